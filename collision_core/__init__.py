@@ -1,0 +1,1 @@
+"""Physics of collisions on a line: the tested core behind every lesson video."""

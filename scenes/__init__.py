@@ -1,0 +1,1 @@
+"""Manim Community scenes for the collision lessons."""
