@@ -2,6 +2,8 @@
 # Set-up behind `make lessons` and `make test`: the Debian packages Manim needs, a virtual
 # environment in .venv and the project installed into it in editable mode.
 #
+# Usage: tools/bootstrap.sh [--system-only]
+#
 # Make calls this only when .venv/.setup-stamp is missing or older than pyproject.toml or this
 # script, so a second run with nothing changed costs nothing. Run it by hand to repair a set-up.
 set -euo pipefail
@@ -15,11 +17,16 @@ MIN_PY=3.11
 
 # What Manim needs to build its wheels (pycairo, manimpango), what MathTex needs (latex with
 # standalone.cls, dvisvgm) and the browser the page test drives.
-DEBIAN_PACKAGES=(
-    libcairo2-dev libpango1.0-dev pkg-config
-    texlive-latex-base texlive-latex-extra texlive-fonts-recommended dvisvgm
-    chromium
-)
+# BOOTSTRAP_PACKAGES replaces the list; the tests use it to check the messages.
+if [[ -n "${BOOTSTRAP_PACKAGES:-}" ]]; then
+    read -r -a DEBIAN_PACKAGES <<<"$BOOTSTRAP_PACKAGES"
+else
+    DEBIAN_PACKAGES=(
+        libcairo2-dev libpango1.0-dev pkg-config
+        texlive-latex-base texlive-latex-extra texlive-fonts-recommended dvisvgm
+        chromium
+    )
+fi
 
 say() { printf 'setup: %s\n' "$*"; }
 die() { printf 'setup: error: %s\n' "$*" >&2; exit 1; }
@@ -38,7 +45,10 @@ install_debian_packages() {
 the equivalents of: ${DEBIAN_PACKAGES[*]} (cairo and pango headers, pkg-config, LaTeX with \
 standalone.cls, dvisvgm, Chromium), then run this again with SKIP_SYSTEM_PACKAGES=1"
     local wanted=("${DEBIAN_PACKAGES[@]}")
-    "$PYTHON" -c 'import ensurepip' >/dev/null 2>&1 || wanted+=(python3-venv)
+    # Debian splits venv out of its python3; a Python of our own (pyenv, conda) has it.
+    if command -v "$PYTHON" >/dev/null 2>&1 && ! "$PYTHON" -c 'import ensurepip' >/dev/null 2>&1; then
+        wanted+=(python3-venv)
+    fi
     mapfile -t missing < <(missing_packages "${wanted[@]}")
     if ((${#missing[@]} == 0)); then
         say "Debian packages: all ${#wanted[@]} present"
@@ -72,12 +82,15 @@ PY
 
 main() {
     local t0=$SECONDS
-    check_python
     if [[ -n "${SKIP_SYSTEM_PACKAGES:-}" ]]; then
         say "SKIP_SYSTEM_PACKAGES is set: not checking Debian packages"
     else
         install_debian_packages
     fi
+    if [[ "${1:-}" == "--system-only" ]]; then
+        return
+    fi
+    check_python
     if [[ ! -x "$VENV/bin/python" ]]; then
         say "creating the virtual environment in $VENV"
         "$PYTHON" -m venv "$VENV"
