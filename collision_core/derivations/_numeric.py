@@ -1,0 +1,98 @@
+"""Numbers substituted into a derived step, shown to a stated number of significant figures.
+
+The numbers written into the expression are sympy Floats whose precision is the number of
+figures shown, so the printer writes "1.00", not "1" or "1.0000000". The value after
+``\\approx`` is the exact result for the exact inputs (what the core computes), rounded once.
+"""
+
+from __future__ import annotations
+
+import decimal
+from collections.abc import Mapping
+from fractions import Fraction
+from typing import Any
+
+import sympy
+from sympy.core.numbers import prec_to_dps
+
+from ._model import Rule, Step, eq, mul
+
+__all__ = ["decimal_float", "significant_figures", "substitute"]
+
+Number = int | float | Fraction
+
+
+def _exact(x: Any) -> Any:
+    if isinstance(x, Fraction):
+        return sympy.Rational(x.numerator, x.denominator)
+    return sympy.Rational(x)  # a float is taken at its exact binary value
+
+
+def decimal_float(x: Any, figures: int) -> Any:
+    """*x* rounded (half to even) to *figures* significant figures, as a sympy Float that
+    prints exactly those figures."""
+    if figures < 1:
+        raise ValueError(f"figures must be a whole number >= 1, got {figures}")
+    q = _exact(x)
+    with decimal.localcontext() as ctx:
+        ctx.prec = figures
+        ctx.rounding = decimal.ROUND_HALF_EVEN
+        d = decimal.Decimal(int(q.p)) / decimal.Decimal(int(q.q))
+    return sympy.Float(str(d), figures)
+
+
+def significant_figures(x: Any) -> int:
+    """How many significant figures the Float *x* carries (and prints)."""
+    return int(prec_to_dps(x._prec))
+
+
+def substitute(
+    step: Step,
+    inputs: Mapping[Any, Number],
+    *,
+    digits: int = 3,
+    input_digits: int | None = None,
+    units: Mapping[Any, Any] | None = None,
+    reason: str | None = None,
+    key: str | None = None,
+) -> Step:
+    """The numeric step that puts *inputs* into *step* (an ``Eq`` with one symbol on the left).
+
+    Each input is written rounded to *input_digits* (default *digits*) significant figures,
+    times its unit when *units* gives one (e.g. the symbol ``metre``); the value after
+    ``\\approx`` is the right-hand side at the exact inputs, rounded to *digits*. The result is
+    a NUMERIC step that the checker verifies against *step*.
+    """
+    if not isinstance(step.expr, sympy.Eq) or not isinstance(step.expr.lhs, sympy.Symbol):
+        raise ValueError(f"step {step.key!r} must be 'symbol = expression' to substitute into")
+    units = dict(units or {})
+    missing = step.expr.rhs.free_symbols - set(inputs)
+    if missing:
+        raise ValueError(f"inputs must give every symbol of step {step.key!r}; "
+                         f"missing {sorted(map(str, missing))}")
+    written = {}
+    for s, x in inputs.items():
+        shown = decimal_float(x, digits if input_digits is None else input_digits)
+        written[s] = mul(shown, units[s]) if s in units else shown
+    exact = {s: _exact(x) for s, x in inputs.items()}
+    value = decimal_float(_rational_value(step.expr.rhs, exact), digits)
+    with sympy.evaluate(False):  # keep the written numbers as written: sqrt(0.600 m/1.00 m)
+        rhs = step.expr.rhs.xreplace(written)
+    return Step.of(
+        eq(step.expr.lhs, rhs),
+        reason or "put in the numbers",
+        key=key or f"{step.key} with numbers",
+        rule=Rule.NUMERIC,
+        uses=(step.key,),
+        value=value,
+        inputs=tuple(exact.items()),
+    )
+
+
+def _rational_value(expr: Any, exact: Mapping[Any, Any]) -> Any:
+    """The exact value of *expr* at *exact*, as a Rational close enough to round correctly."""
+    value = expr.doit().subs(exact)
+    if value.is_Rational:
+        return value
+    # An irrational value (a square root): 40 digits settle any rounding to <= 17 figures.
+    return sympy.Rational(str(sympy.N(value, 40)))

@@ -1,0 +1,274 @@
+"""The core's numeric functions equal the symbolic results, and so do the numbers a scene shows.
+
+Each function of ``collision_core`` named in docs/ARCHITECTURE.md is evaluated at random exact
+Fractions and compared, exactly, with the result its derivation ends at
+(``collision_core.derivations``); ``restitution_from_heights`` returns a float and is held to
+one ulp (exactly, where the root is exact). The substituted step ``e = sqrt(h'/h)`` shows the
+core's e under the scenes' number rule and fails the checker when a number is wrong.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from fractions import Fraction
+
+import pytest
+import sympy
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
+
+import collision_core as core
+from collision_core.derivations import (
+    DerivationError,
+    check_with,
+    decimal_float,
+    derivation,
+    rebound_height_substitution,
+    substitute,
+    to_latex,
+)
+from collision_core.derivations import symbols as S
+from collision_core.derivations._model import step_latex
+
+SETTINGS = settings(max_examples=40, deadline=None)
+
+masses = st.fractions(min_value=Fraction(1, 1000), max_value=1000, max_denominator=1000)
+velocities = st.fractions(min_value=-1000, max_value=1000, max_denominator=1000)
+restitutions = st.fractions(min_value=0, max_value=1, max_denominator=1000)
+heights = st.fractions(min_value=Fraction(1, 100), max_value=100, max_denominator=100)
+
+m1, m2, u1, u2, e, h, hp = S.m1, S.m2, S.u1, S.u2, S.e, S.h, S.h_prime
+m, M, v = S.m, S.M, S.v
+
+
+@functools.cache
+def rhs(name: str, key: str) -> sympy.Expr:
+    """The derived result of step *key*, in the inputs alone (cached: simplify is slow)."""
+    return derivation(name).result(key)
+
+
+def value_at(expr: sympy.Expr, values: dict[sympy.Symbol, Fraction]) -> Fraction:
+    """*expr* at exact *values*: a Fraction, or the test fails."""
+    exact = expr.subs({s: sympy.Rational(x.numerator, x.denominator) for s, x in values.items()})
+    assert exact.is_Rational, exact
+    return Fraction(int(exact.p), int(exact.q))
+
+
+# --- the core equals the symbols ----------------------------------------------------------------
+
+
+@SETTINGS
+@given(m1_=masses, m2_=masses, u1_=velocities, u2_=velocities)
+@example(m1_=Fraction(1, 100), m2_=Fraction(3, 100), u1_=Fraction(5), u2_=Fraction(-5))
+def test_collide_elastic_equals_equations_7_and_8(
+    m1_: Fraction, m2_: Fraction, u1_: Fraction, u2_: Fraction
+) -> None:
+    at = {m1: m1_, m2: m2_, u1: u1_, u2: u2_}
+    got = core.collide(m1_, m2_, u1_, u2_, Fraction(1))
+    assert got == (
+        value_at(rhs("elastic_velocities", "(7)"), at),
+        value_at(rhs("elastic_velocities", "(8)"), at),
+    )
+    if (m1_, m2_, u1_, u2_) == (Fraction(1, 100), Fraction(3, 100), 5, -5):
+        assert got == (-10, 0)  # the lesson's worked example
+
+
+@SETTINGS
+@given(m1_=masses, m2_=masses, u1_=velocities, u2_=velocities, e_=restitutions)
+def test_collide_and_kinetic_energy_lost_equal_the_general_restitution_results(
+    m1_: Fraction, m2_: Fraction, u1_: Fraction, u2_: Fraction, e_: Fraction
+) -> None:
+    at = {m1: m1_, m2: m2_, u1: u1_, u2: u2_, e: e_}
+    assert core.collide(m1_, m2_, u1_, u2_, e_) == (
+        value_at(rhs("restitution_general", "v1"), at),
+        value_at(rhs("restitution_general", "v2"), at),
+    )
+    lost = value_at(rhs("restitution_general", "loss"), at)
+    assert core.kinetic_energy_lost(m1_, m2_, u1_, u2_, e_) == lost
+    if u1_ != 0 or u2_ != 0:
+        before = (m1_ * u1_**2 + m2_ * u2_**2) / 2
+        assert core.fractional_energy_loss(m1_, m2_, u1_, u2_, e_) == lost / before
+
+
+@SETTINGS
+@given(m1_=masses, u1_=velocities, u2_=velocities, e_=restitutions)
+def test_a_wall_is_the_limit_of_an_infinitely_heavy_body(
+    m1_: Fraction, u1_: Fraction, u2_: Fraction, e_: Fraction
+) -> None:
+    at = {u1: u1_, u2: u2_, e: e_}
+    assert core.collide(m1_, math.inf, u1_, u2_, e_) == (
+        value_at(rhs("restitution_general", "wall"), at),
+        u2_,
+    )
+
+
+@SETTINGS
+@given(m_=masses, u1_=velocities, u2_=velocities, m1_=masses, m2_=masses)
+def test_collide_equals_the_special_cases(
+    m_: Fraction, u1_: Fraction, u2_: Fraction, m1_: Fraction, m2_: Fraction
+) -> None:
+    one = Fraction(1)
+    assert core.collide(m_, m_, u1_, u2_, one) == (
+        value_at(rhs("special_cases", "case 1 v1"), {u2: u2_}),
+        value_at(rhs("special_cases", "case 1 v2"), {u1: u1_}),
+    )
+    at = {m1: m1_, m2: m2_, u1: u1_}
+    assert core.collide(m1_, m2_, u1_, Fraction(0), one) == (
+        value_at(rhs("special_cases", "exact v1"), at),
+        value_at(rhs("special_cases", "exact v2"), at),
+    )
+
+
+@SETTINGS
+@given(m1_=masses, m2_=masses)
+@example(m1_=Fraction(1), m2_=Fraction(1))
+def test_energy_transfer_fraction_equals_the_derived_fraction(m1_: Fraction, m2_: Fraction) -> None:
+    expected = value_at(rhs("energy_transfer", "fraction of masses"), {m1: m1_, m2: m2_})
+    assert core.energy_transfer_fraction(m1_, m2_) == expected <= 1
+
+
+@SETTINGS
+@given(m_=masses, M_=masses, v_=velocities, u2_=velocities)
+def test_perfectly_inelastic_and_its_loss_equal_the_dart_and_block(
+    m_: Fraction, M_: Fraction, v_: Fraction, u2_: Fraction
+) -> None:
+    assert core.perfectly_inelastic(m_, M_, v_, Fraction(0)) == value_at(
+        rhs("dart_and_block", "V"), {m: m_, M: M_, v: v_}
+    )
+    at = {m1: m_, m2: M_, u1: v_, u2: u2_, e: Fraction(0)}  # e = 0: both move at v_cm
+    assert core.perfectly_inelastic(m_, M_, v_, u2_) == value_at(
+        rhs("restitution_general", "v1"), at
+    )
+    if v_ != 0:
+        assert core.fractional_energy_loss(m_, M_, v_, Fraction(0), Fraction(0)) == value_at(
+            rhs("dart_and_block", "answer"), {m: m_, M: M_}
+        )
+
+
+@SETTINGS
+@given(h_=heights, share=st.fractions(min_value=0, max_value=1, max_denominator=1000))
+def test_restitution_from_heights_equals_the_derived_root(h_: Fraction, share: Fraction) -> None:
+    exact = sympy.N(
+        rhs("rebound_height", "e from heights").subs(
+            {
+                h: sympy.Rational(h_.numerator, h_.denominator),
+                hp: sympy.Rational((h_ * share).numerator, (h_ * share).denominator),
+            }
+        ),
+        40,
+    )
+    got = core.restitution_from_heights(h_, h_ * share)
+    # A float from exact inputs: one rounding of h'/h and one of the root, so within one ulp.
+    assert abs(sympy.Float(got, 40) - exact) <= math.ulp(got)
+
+
+@SETTINGS
+@given(h_=heights, k=st.integers(min_value=0, max_value=2**10))
+def test_restitution_from_heights_is_exact_when_the_root_is(h_: Fraction, k: int) -> None:
+    e_ = Fraction(k, 2**10)  # a dyadic e: e^2 is a float exactly, and so is its root
+    assert (
+        core.restitution_from_heights(h_, e_**2 * h_)
+        == float(e_)
+        == value_at(rhs("rebound_height", "e from heights"), {h: h_, hp: e_**2 * h_})
+    )
+
+
+@SETTINGS
+@given(h_=heights, e_=restitutions, n=st.integers(min_value=0, max_value=5))
+def test_rebound_height_is_h_prime_equals_e_squared_h_applied_n_times(
+    h_: Fraction, e_: Fraction, n: int
+) -> None:
+    step = rhs("rebound_height", "h'")
+    height = h  # the n-th apex: the rebound of the (n-1)-th, by h' = e^2 h
+    for _ in range(n):
+        height = step.subs(h, height)
+    assert core.rebound_height(h_, e_, n) == value_at(height, {h: h_, e: e_})
+
+
+# --- numbers substituted ------------------------------------------------------------------------
+
+
+def test_the_lessons_heights_give_e_0_7746() -> None:
+    step = rebound_height_substitution(1.00, 0.60, digits=4)
+    assert step.latex == r"e = \sqrt{\frac{0.600 \,\mathrm{m}}{1.00 \,\mathrm{m}}} \approx 0.7746"
+    assert str(step.value) == "0.7746"
+    check_with("rebound_height", step)
+    default = rebound_height_substitution(1.00, 0.60)  # the scenes' three figures
+    assert default.latex.endswith(r"\approx 0.775")
+    check_with("rebound_height", default)
+
+
+def test_numbers_are_written_by_the_scenes_rule() -> None:
+    written = {
+        0.0: "0",
+        0.6: "0.600",
+        1.0: "1.00",
+        0.00123: "0.00123",
+        9990.0: "9990",
+        12345.0: r"1.23 \times 10^{4}",
+        0.000999: r"9.99 \times 10^{-4}",
+    }
+    for x, text in written.items():
+        assert to_latex(decimal_float(x, 3)) == text
+
+
+def test_changed_heights_change_the_shown_step() -> None:
+    step = rebound_height_substitution(2.0, 0.5)
+    assert step.latex == r"e = \sqrt{\frac{0.500 \,\mathrm{m}}{2.00 \,\mathrm{m}}} \approx 0.500"
+    check_with("rebound_height", step)
+
+
+def rounded(x: float, figures: int) -> str:
+    """x (here 0 <= x <= 1) to *figures* significant figures, half to even on its binary
+    value, zero as 0: the scenes' rule (scenes/numbers.py)."""
+    if x == 0:
+        return "0"
+    return format(x, f"#.{figures}g")
+
+
+@SETTINGS
+@given(
+    h_drop=heights,
+    share=st.fractions(min_value=0, max_value=1, max_denominator=100),
+    digits=st.integers(min_value=2, max_value=6),
+)
+@example(h_drop=Fraction(1), share=Fraction(3, 5), digits=4)
+@example(h_drop=Fraction(1, 100), share=Fraction(4, 17), digits=2)  # 0.49 held as 0.4902...
+def test_the_shown_e_is_the_cores_e_rounded(h_drop: Fraction, share: Fraction, digits: int) -> None:
+    h_rebound = float(h_drop * share)
+    step = rebound_height_substitution(float(h_drop), h_rebound, digits=digits)
+    core_e = core.restitution_from_heights(float(h_drop), h_rebound)
+    assert step.latex.endswith(rf"\approx {rounded(core_e, digits)}")
+    check_with("rebound_height", step)
+
+
+def test_a_wrong_shown_value_fails_the_checker() -> None:
+    step = rebound_height_substitution(1.0, 0.6, digits=3)
+    wrong_value = sympy.Float("0.776", 3)
+    wrong = dataclasses.replace(step, value=wrong_value, latex=step_latex(step.expr, wrong_value))
+    with pytest.raises(DerivationError, match="exact value"):
+        check_with("rebound_height", wrong)
+    other = substitute(
+        derivation("rebound_height").step("e from heights"), {h: 1.0, hp: 0.5}, key="e with numbers"
+    )
+    mixed = dataclasses.replace(other, inputs=step.inputs)  # numbers written != inputs
+    with pytest.raises(DerivationError):
+        check_with("rebound_height", mixed)
+
+
+@pytest.mark.parametrize(
+    ("h_drop", "h_rebound", "word"),
+    [
+        (0.0, 0.0, "h must"),
+        (1.0, 1.5, "h_rebound must"),
+        (1.0, -0.1, "h_rebound must"),
+        (math.nan, 0.5, "h must"),
+    ],
+)
+def test_bad_heights_are_refused_naming_the_parameter(
+    h_drop: float, h_rebound: float, word: str
+) -> None:
+    with pytest.raises(ValueError, match=word):
+        rebound_height_substitution(h_drop, h_rebound)
