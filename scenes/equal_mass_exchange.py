@@ -1,0 +1,94 @@
+"""EqualMassExchange: two identical balls collide elastically and swap velocities.
+
+First ball 2 is at rest (ball 1 stops dead, ball 2 takes its velocity); then both move, to show
+that the swap is general: v1 = u2 and v2 = u1 (module, special case 1). Every velocity comes from
+``collision_core.simulate`` / ``collide``.
+
+Render: ``manim -ql scenes/equal_mass_exchange.py EqualMassExchange``.
+"""
+
+from __future__ import annotations
+
+from manim import RIGHT, FadeIn, FadeOut
+
+from scenes import theme
+from scenes.numbers import quantity
+from scenes.two_ball import TwoBallScene, plan_collision, slowed_text
+
+__all__ = ["EqualMassExchange"]
+
+
+class EqualMassExchange(TwoBallScene):
+    """1 kg and 1 kg (lessons.toml): u2 = 0, then both moving."""
+
+    def prepare(self) -> None:
+        p = self.params
+        m = float(p.m)
+        self.m = m
+        self.first = plan_collision("first", m, m, float(p.u1), float(p.u2))
+        self.second = plan_collision("second", m, m, float(p.second_u1), float(p.second_u2))
+
+    def _swap(self, key: str) -> str:
+        c = self.first if key == "first" else self.second
+        s = c.closing_scale
+        u1, u2 = (quantity(x, "m/s", signed=True, scale=s) for x in c.u)
+        v1, v2 = (quantity(x, "m/s", signed=True, scale=s) for x in c.v)
+        return f"v₁ = {v1} = u₂     v₂ = {v2} = u₁" if (v1, v2) == (u2, u1) else \
+            f"v₁ = {v1}, v₂ = {v2}"
+
+    def construct(self) -> None:
+        first, second = self.first, self.second
+        s1, s2 = first.closing_scale, second.closing_scale
+        title = self.title_card()
+        slowed = theme.text(slowed_text(first.slowdown), theme.SMALL, theme.MUTED)
+        slowed.move_to([theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0], aligned_edge=RIGHT)
+        track = theme.track()
+        self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
+        self.say(f"Two identical balls, each of mass {quantity(self.m, 'kg')}, collide "
+                 "elastically.")
+
+        shown = self.collision_part(
+            first,
+            intro=f"Ball 1 moves at {quantity(first.u[0], 'm/s', signed=True, scale=s1)}. "
+                  f"Ball 2 has velocity {quantity(first.u[1], 'm/s', signed=True, scale=s1)}.",
+            motion="Watch what each ball does when they touch.",
+            after=f"Ball 1 now has velocity {quantity(first.v[0], 'm/s', signed=True, scale=s1)}"
+                  f", and ball 2 moves at {quantity(first.v[1], 'm/s', signed=True, scale=s1)}. "
+                  "They have swapped velocities.",
+            agree="Momentum and kinetic energy are the same before and after.",
+        )
+        swap1 = theme.text(self._swap("first"), theme.BODY, theme.HIGHLIGHT)
+        swap1.move_to([0, theme.TAKEAWAY_Y, 0])
+        self.play(FadeIn(swap1), run_time=0.8)
+        self.wait(1.5)
+
+        if second.slowdown != first.slowdown:
+            new_slowed = theme.text(slowed_text(second.slowdown), theme.SMALL, theme.MUTED)
+            new_slowed.move_to(slowed, aligned_edge=RIGHT)
+            self.clear_part(shown, swap1, slowed)
+            self.play(FadeIn(new_slowed), run_time=0.5)
+        else:
+            self.clear_part(shown, swap1)
+        shown = self.collision_part(
+            second,
+            intro=f"Is it only because ball 2 was at rest? Now ball 1 moves at "
+                  f"{quantity(second.u[0], 'm/s', signed=True, scale=s2)} and ball 2 at "
+                  f"{quantity(second.u[1], 'm/s', signed=True, scale=s2)}.",
+            motion="Watch again.",
+            after=f"Now ball 1 moves at {quantity(second.v[0], 'm/s', signed=True, scale=s2)} "
+                  f"and ball 2 at {quantity(second.v[1], 'm/s', signed=True, scale=s2)}: "
+                  "swapped again.",
+            agree="Momentum and kinetic energy are again the same before and after.",
+        )
+        swap2 = theme.text(self._swap("second"), theme.BODY, theme.HIGHLIGHT)
+        swap2.move_to([0, theme.TAKEAWAY_Y + 0.05, 0])
+        takeaway = theme.text("Equal masses, elastic collision: v₁ = u₂ and v₂ = u₁. "
+                              "They swap velocities.", theme.BODY)
+        theme.fit_width(takeaway)
+        self.play(FadeIn(swap2), run_time=0.8)
+        self.wait(1.5)
+        takeaway.move_to([0, theme.TAKEAWAY_Y, 0])
+        self.play(FadeOut(swap2), FadeIn(takeaway), run_time=0.8,
+                  subcaption="Whatever their velocities, two equal balls in an elastic "
+                             "collision swap velocities.")
+        self.finish_caption(extra=1.0)

@@ -1,0 +1,85 @@
+"""HeavyOnLightTwiceU: a heavy ball hits a light ball at rest; v1 stays near u1, v2 near 2 u1.
+
+Physics notes, correction 2: "v1 = u1, v2 = 2 u1" is the limit m1/m2 -> infinity. The scene shows
+the exact values (``collision_core.collide``) beside the limits (``collide`` with m1 = inf).
+
+Render: ``manim -ql scenes/heavy_on_light_twice_u.py HeavyOnLightTwiceU``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from manim import RIGHT, UP, FadeIn, FadeOut, VGroup
+
+from collision_core import collide
+from scenes import theme
+from scenes.numbers import fmt, quantity
+from scenes.two_ball import TwoBallScene, grid, plan_collision, slowed_text
+
+__all__ = ["HeavyOnLightTwiceU"]
+
+
+class HeavyOnLightTwiceU(TwoBallScene):
+    """10 kg on 0.1 kg (lessons.toml): exact v1, v2 beside the limits u1 and 2 u1."""
+
+    def prepare(self) -> None:
+        p = self.params
+        self.m1, self.m2, self.u1 = float(p.m1), float(p.m2), float(p.u1)
+        self.hit = plan_collision("balls", self.m1, self.m2, self.u1, 0.0)
+        self.limit = collide(math.inf, self.m2, self.u1, 0.0)
+
+    def construct(self) -> None:
+        hit, u1 = self.hit, self.u1
+        v1, v2 = hit.v
+        s = hit.closing_scale
+        title = self.title_card()
+        slowed = theme.text(slowed_text(hit.slowdown), theme.SMALL, theme.MUTED)
+        slowed.move_to([theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0], aligned_edge=RIGHT)
+        track = theme.track()
+        self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
+        shown = self.collision_part(
+            hit,
+            intro=f"A heavy ball, {quantity(self.m1, 'kg')}, moves at "
+                  f"{quantity(u1, 'm/s', signed=True)} towards a light ball, "
+                  f"{quantity(self.m2, 'kg')}, at rest. The collision is elastic.",
+            motion="Watch both balls after they touch.",
+            after=f"The heavy ball hardly slows down: {quantity(v1, 'm/s', signed=True, scale=s)}. "
+                  f"The light ball shoots off at {quantity(v2, 'm/s', signed=True, scale=s)}.",
+            agree="Total momentum and total kinetic energy are the same before and after.",
+        )
+
+        lim1, lim2 = self.limit
+        t = theme.text
+        panel = grid([
+            [t(f"m₁/m₂ = {fmt(self.m1 / self.m2)}", theme.SMALL), VGroup(), VGroup()],
+            [t("exact:", theme.SMALL, theme.HIGHLIGHT),
+             t(f"v₁ = {quantity(v1, 'm/s', signed=True, scale=s)} = "
+               f"{fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
+             t(f"v₂ = {quantity(v2, 'm/s', signed=True, scale=s)} = "
+               f"{fmt(v2 / u1, signed=True)} u₁", theme.SMALL)],
+            [t("limit m₁/m₂ → ∞:", theme.SMALL, theme.LIMIT),
+             t(f"v₁ → u₁ = {quantity(lim1, 'm/s', signed=True, scale=s)}", theme.SMALL),
+             t(f"v₂ → 2u₁ = {quantity(lim2, 'm/s', signed=True, scale=s)}", theme.SMALL)],
+        ], equations=False)
+        theme.fit_width(panel)
+        panel.move_to([0, theme.READOUT_Y, 0], aligned_edge=UP)
+        self.play(FadeOut(shown.table), run_time=0.6)
+        self.play(FadeIn(panel[0]), FadeIn(panel[1]), run_time=0.8,
+                  subcaption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁ and v₂ = "
+                             f"{fmt(v2 / u1, signed=True)} u₁: close "
+                             "to u₁ and 2u₁, but not equal.")
+        self.finish_caption()
+        self.play(FadeIn(panel[2]), run_time=0.8,
+                  subcaption="Only an infinitely heavy ball 1 would keep exactly u₁ and send "
+                             "ball 2 off at exactly 2u₁.")
+        self.finish_caption(extra=0.5)
+
+        takeaway = theme.text("Heavy on light: the heavy ball keeps almost u₁; the light one "
+                              "leaves at almost 2u₁.", theme.BODY)
+        theme.fit_width(takeaway)
+        takeaway.move_to([0, theme.TAKEAWAY_Y, 0])
+        self.play(FadeIn(takeaway), run_time=0.8,
+                  subcaption="The heavy ball hardly notices the light one, which leaves at "
+                             "almost twice the heavy ball's speed.")
+        self.finish_caption(extra=1.0)

@@ -1,0 +1,111 @@
+"""LightOnHeavyRebound: a light ball hits a heavy ball at rest and comes back at almost -u1.
+
+Physics notes, corrections 2 and 3: v1 = -u1 is the limit m2/m1 -> infinity, not an equality,
+so the scene shows the exact v1, v2 (``collision_core.collide`` through ``simulate``) beside the
+limit (the core's ``collide`` with m2 = inf), then a fixed wall, where the limit is reached.
+
+Render: ``manim -ql scenes/light_on_heavy_rebound.py LightOnHeavyRebound``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from manim import RIGHT, UP, FadeIn, FadeOut, VGroup
+
+from collision_core import collide, kinetic_energy
+from scenes import theme
+from scenes.numbers import fmt, quantity
+from scenes.two_ball import TwoBallScene, grid, plan_collision, slowed_text
+
+__all__ = ["LightOnHeavyRebound"]
+
+
+class LightOnHeavyRebound(TwoBallScene):
+    """0.1 kg on 10 kg (lessons.toml): exact values beside the limit, then the wall."""
+
+    def prepare(self) -> None:
+        p = self.params
+        self.m1, self.m2, self.u1 = float(p.m1), float(p.m2), float(p.u1)
+        self.hit = plan_collision("balls", self.m1, self.m2, self.u1, 0.0)
+        self.limit = collide(self.m1, math.inf, self.u1, 0.0)
+        self.wall_hit = plan_collision("wall", self.m1, math.inf, self.u1, 0.0, wall=True,
+                                       contact_x=self.hit.origin_x, slowdown=self.hit.slowdown)
+
+    def _panel(self) -> VGroup:
+        """Exact values, the limit, and the wall, one row each, columns aligned."""
+        hit, u1, s = self.hit, self.u1, self.hit.closing_scale
+        v1, v2 = hit.v
+        lim1, lim2 = self.limit
+        w1 = self.wall_hit.v[0]
+        k_before = kinetic_energy(self.m1, u1)
+        k_after = kinetic_energy(self.m1, w1)
+        t = theme.text
+        return grid([
+            [t(f"m₂/m₁ = {fmt(self.m2 / self.m1)}", theme.SMALL), VGroup(), VGroup()],
+            [t("exact:", theme.SMALL, theme.HIGHLIGHT),
+             t(f"v₁ = {quantity(v1, 'm/s', signed=True, scale=s)} = "
+               f"{fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
+             t(f"v₂ = {quantity(v2, 'm/s', signed=True, scale=s)} = "
+               f"{fmt(v2 / u1, signed=True)} u₁", theme.SMALL)],
+            [t("limit m₂/m₁ → ∞:", theme.SMALL, theme.LIMIT),
+             t(f"v₁ → −u₁ = {quantity(lim1, 'm/s', signed=True, scale=s)}", theme.SMALL),
+             t(f"v₂ → {quantity(lim2, 'm/s', signed=True, scale=s)}", theme.SMALL)],
+            [t("wall, m₂ = ∞:", theme.SMALL, theme.LIMIT),
+             t(f"v₁ = {quantity(w1, 'm/s', signed=True)} = {fmt(w1 / u1, signed=True)} u₁",
+               theme.SMALL),
+             t(f"K = {quantity(k_before, 'J')} before, {quantity(k_after, 'J')} after",
+               theme.SMALL)],
+        ], equations=False)
+
+    def construct(self) -> None:
+        hit, wall_hit, u1 = self.hit, self.wall_hit, self.u1
+        v1, v2 = hit.v
+        s = hit.closing_scale
+        title = self.title_card()
+        slowed = theme.text(slowed_text(hit.slowdown), theme.SMALL, theme.MUTED)
+        slowed.move_to([theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0], aligned_edge=RIGHT)
+        track = theme.track()
+        self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
+
+        shown = self.collision_part(
+            hit,
+            intro=f"A light ball, {quantity(self.m1, 'kg')}, moves at "
+                  f"{quantity(u1, 'm/s', signed=True)} towards a heavy ball, "
+                  f"{quantity(self.m2, 'kg')}, at rest. The collision is elastic.",
+            motion="Watch the light ball.",
+            after=f"It comes back at {quantity(v1, 'm/s', signed=True, scale=s)}. The heavy "
+                  f"ball moves off slowly, at {quantity(v2, 'm/s', signed=True, scale=s)}.",
+            agree="Total momentum and total kinetic energy are the same before and after.",
+        )
+
+        panel = theme.fit_width(self._panel())
+        panel.move_to([0, theme.READOUT_Y, 0], aligned_edge=UP)
+        self.play(FadeOut(shown.table), run_time=0.5)
+        self.play(FadeIn(panel[0]), FadeIn(panel[1]), FadeIn(panel[2]), run_time=0.8,
+                  subcaption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁: close to −u₁, but not "
+                             "equal. Only an infinitely heavy ball gives exactly −u₁.")
+        self.finish_caption(extra=0.5)
+
+        self.clear_part(shown, track)
+        wall = theme.wall(wall_hit.origin_x, theme.TRACK_Y - 1.1, theme.TRACK_Y + 1.1)
+        short_track = theme.track(x1=wall_hit.origin_x)
+        self.collision_part(
+            wall_hit,
+            intro="A wall fixed to the ground is that limit: a body of infinite mass.",
+            motion="The ball hits the wall.",
+            after=f"It comes back at {quantity(wall_hit.v[0], 'm/s', signed=True)}: exactly "
+                  "−u₁, with all its kinetic energy.",
+            agree=None,
+            table=False,
+            extra=[short_track, wall],
+        )
+        self.play(FadeIn(panel[3]), run_time=0.8)
+        takeaway = theme.text("Light on heavy: the light ball comes back at almost −u₁. "
+                              "A wall (m₂ → ∞) is the limit.", theme.BODY)
+        theme.fit_width(takeaway)
+        takeaway.move_to([0, theme.TAKEAWAY_Y, 0])
+        self.play(FadeIn(takeaway), run_time=0.8,
+                  subcaption="A light ball hitting a much heavier one bounces back with almost "
+                             "its own speed.")
+        self.finish_caption(extra=1.0)

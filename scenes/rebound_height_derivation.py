@@ -1,0 +1,234 @@
+"""ReboundHeightDerivation: a dropped ball bounces lower each time; why h' = e^2 h.
+
+The ball is simulated by ``collision_core.simulate`` (gravity ``g`` from lessons.toml, a fixed
+floor of infinite mass, ``e = restitution_from_heights(h, h')``) and drawn against a scaled height
+axis; each apex is marked with the core's ``bounce_schedule`` heights ``e^(2n) h``. Then the
+core's verified derivation ``rebound_height`` is shown step by step (its LaTeX, never retyped),
+ending with the module's numbers put in by ``rebound_height_substitution``.
+
+The ball's mass cancels (the derivation shows it); the simulation uses ``BALL_MASS``.
+
+Render: ``manim -ql scenes/rebound_height_derivation.py ReboundHeightDerivation``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from manim import (
+    DOWN,
+    LEFT,
+    RIGHT,
+    UP,
+    DashedLine,
+    FadeIn,
+    FadeOut,
+    Line,
+    MathTex,
+    VGroup,
+    Write,
+)
+
+from collision_core import Body, bounce_schedule, bounce_totals, restitution_from_heights, simulate
+from collision_core.derivations import derivation, rebound_height_substitution
+from scenes import theme
+from scenes.base import LessonScene, TrackBody
+from scenes.numbers import SIG_FIGS, fmt, quantity
+from scenes.two_ball import slowed_text
+
+__all__ = ["ReboundHeightDerivation"]
+
+BALL_MASS = 0.057  # kg, a tennis ball; e and h' do not depend on it
+SLOWDOWN = 2.0
+FLOOR_Y = -2.3
+AXIS_X = -5.8
+BALL_X = -5.0
+#: Scene height of the drop height h (the top of the axis).
+AXIS_HEIGHT = 4.3
+PANEL_LEFT = -0.6
+PANEL_TOP = 2.75
+ROW_GAP = 0.28
+MATH_SIZE = 44
+LABEL_GAP = 0.34
+#: Show the bounces until the ball rests if that comes soon after the last marked apex.
+REST_SHOWN_WITHIN_T0 = 4.0
+_SUPERSCRIPT = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
+#: The step the module's numbers are put into (rebound_height_substitution's step).
+NUMBERS_INTO = "e from heights"
+# The derivation as pages of beats; a beat is shown at once with one caption, and is a list of
+# rows, each row the core's step keys shown side by side.
+PAGES = (
+    (
+        ((("e",), ("u2", "v2")),
+         "Start from e, with up as positive. The floor is at rest before and after the bounce."),
+        ((("fall", "u1"), ("rise", "v1")),
+         "Energy gives the speeds: down at √(2gh) before the bounce, up at √(2gh′) after it."),
+    ),
+    (
+        ((("substituted",), ("roots",)), "Put them into e. The two minus signs cancel."),
+        ((("e from heights",), ("h'",)),
+         "2g cancels, so e = √(h′/h). Squared: each bounce reaches e² of the height before."),
+    ),
+)
+
+
+def nice_step(top: float) -> float:
+    """A tick step of 1, 2, 2.5 or 5 times a power of ten giving at most 5 intervals."""
+    base = 10 ** math.floor(math.log10(top / 5))
+    for k in (1, 2, 2.5, 5, 10):
+        if top / (k * base) <= 5:
+            return k * base
+    return 10 * base
+
+class ReboundHeightDerivation(LessonScene):
+    """Dropped from h = 1.00 m, rebounding to 0.600 m (lessons.toml): e = √0.6."""
+
+    def prepare(self) -> None:
+        p = self.params
+        self.h, self.h_rebound, self.g = float(p.h), float(p.h_rebound), float(p.g)
+        self.n = int(p.bounces)
+        self.e = restitution_from_heights(self.h, self.h_rebound)
+        self.schedule = bounce_schedule(self.h, self.e, self.g, self.n + 1)
+        t_rest, _ = bounce_totals(self.h, self.e, self.g)
+        last_apex = float(self.schedule.apex_times[self.n - 1])
+        if t_rest <= last_apex + REST_SHOWN_WITHIN_T0 * self.schedule.t0:
+            self.t_show = t_rest
+        else:
+            # Nearly elastic: stop when the ball lands after the last marked bounce.
+            self.t_show = float(self.schedule.impact_times[self.n])
+        self.scale = AXIS_HEIGHT / self.h
+        radius_scene = theme.ball_radius(BALL_MASS)
+        self.radius = radius_scene / self.scale
+        floor = Body(math.inf, 0.0, 0.0, radius=0.0, name="floor")
+        ball = Body(BALL_MASS, self.h + self.radius, 0.0, radius=self.radius, name="ball")
+        # e < 1: the run ends by itself when the ball comes to rest (exact at any later time).
+        t_end = None if self.e < 1 else self.t_show
+        self.run = simulate([floor, ball], restitution=self.e, gravity=self.g, t_end=t_end)
+        self.body = TrackBody(name="ball", mass=BALL_MASS, radius=self.radius,
+                              colour=theme.BALL_COLOURS[0], index=1,
+                              origin=(BALL_X, FLOOR_Y, 0.0), axis=(0.0, 1.0, 0.0),
+                              scale=self.scale)
+        self.derivation = derivation("rebound_height")
+        self.numbers = rebound_height_substitution(self.h, self.h_rebound, digits=SIG_FIGS,
+                                                   height_digits=SIG_FIGS)
+
+    # -- the bounce --------------------------------------------------------------------------
+
+    def _axis(self) -> VGroup:
+        top = FLOOR_Y + AXIS_HEIGHT + 0.25
+        axis = Line([AXIS_X, FLOOR_Y, 0], [AXIS_X, top, 0], color=theme.MUTED, stroke_width=3)
+        step = nice_step(self.h)
+        ticks = VGroup()
+        k = 0
+        while k * step <= self.h * (1 + 1e-9):
+            y = FLOOR_Y + self.scale * k * step
+            tick = Line([AXIS_X - 0.1, y, 0], [AXIS_X, y, 0], color=theme.MUTED, stroke_width=3)
+            label = theme.text(fmt(k * step), theme.SMALL, theme.MUTED)
+            label.next_to(tick, LEFT, buff=0.08)
+            ticks.add(tick, label)
+            k += 1
+        unit = theme.text("height / m", theme.SMALL, theme.MUTED)
+        unit.next_to(axis, UP, buff=0.12).align_to(axis, LEFT).shift(LEFT * 0.6)
+        return VGroup(axis, ticks, unit)
+
+    def _apex_marks(self) -> list[VGroup]:
+        """Mark n = 0 (the drop height h) and the apexes e^(2n) h, n = 1 .. bounces."""
+        heights = [self.h, *self.schedule.apex_heights[: self.n]]
+        marks = []
+        label_y = math.inf
+        for n, height in enumerate(heights):
+            y = FLOOR_Y + self.scale * float(height)
+            power = "" if n == 0 else ("e²" if n == 1 else f"e{str(2 * n).translate(_SUPERSCRIPT)}")
+            name = "h" if n == 0 else f"{power}h"
+            if n == 1:
+                name = f"h′ = {name}"
+            label = theme.text(f"{name} = {quantity(height, 'm')}", theme.SMALL)
+            label_y = min(y, label_y - LABEL_GAP)
+            x0 = BALL_X + self.body.radius_scene + 0.15
+            label.move_to([x0 + 0.55, label_y, 0], aligned_edge=LEFT)
+            line = DashedLine([AXIS_X, y, 0], [x0 + 0.4, y, 0], color=theme.MUTED,
+                              stroke_width=2, dash_length=0.08)
+            leader = Line([x0 + 0.4, y, 0], [x0 + 0.5, label_y, 0], color=theme.MUTED,
+                          stroke_width=2)
+            marks.append(VGroup(line, leader, label))
+        return marks
+
+    def _bounce(self) -> None:
+        ball = theme.ball(self.body.radius_scene, self.body.colour)
+        self.add_run("bounce", self.run, [self.body], [ball], slowdown=SLOWDOWN)
+        floor = theme.floor(FLOOR_Y, AXIS_X, PANEL_LEFT - 1.0)
+        given = theme.text(f"g = {quantity(self.g, 'acceleration')}    {slowed_text(SLOWDOWN)}",
+                           theme.SMALL, theme.MUTED)
+        given.move_to([theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0], aligned_edge=RIGHT)
+        marks = self._apex_marks()
+        # Marks go behind the ball: a dashed line never covers it.
+        self.play(FadeIn(self._axis()), FadeIn(floor), FadeIn(marks[0]), FadeIn(ball),
+                  FadeIn(given), run_time=1.0)
+        self.bodies_at_rest("bounce")
+        self.say(f"A ball dropped from h = {quantity(self.h, 'm')} bounces back up to "
+                 f"h′ = {quantity(self.h_rebound, 'm')}.")
+        self.finish_caption()
+        self.bodies_at_rest(None)
+        apex_times = self.schedule.apex_times[: self.n]
+        for n, t_apex in enumerate(apex_times, start=1):
+            self.advance("bounce", float(t_apex),
+                         subcaption="Each bounce is lower. The marks show the tops."
+                         if n == 1 else None)
+            self.add(marks[n])
+            self.bring_to_back(marks[n])
+        self.advance("bounce", self.t_show)
+        self.bodies_at_rest("bounce")
+        self.finish_caption()
+        ratios = ", ".join(quantity(x, "m") for x in self.schedule.apex_heights[: min(self.n, 3)])
+        self.say(f"The tops: {ratios}. Each is the same fraction of the one before. Why?")
+        self.finish_caption()
+
+    # -- the derivation ----------------------------------------------------------------------
+
+    def _row(self, keys: tuple[str, ...]) -> VGroup:
+        parts = [MathTex(self.derivation.step(k).latex, font_size=MATH_SIZE, color=theme.TEXT)
+                 for k in keys]
+        return VGroup(*parts).arrange(RIGHT, buff=0.9)
+
+    def _page(self, rows: list[VGroup]) -> VGroup:
+        page = VGroup(*rows).arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
+        page.move_to([PANEL_LEFT, PANEL_TOP, 0], aligned_edge=UP + LEFT)
+        return page
+
+    def _derive(self) -> None:
+        for p, page_beats in enumerate(PAGES):
+            beats = [[self._row(keys) for keys in rows] for rows, _ in page_beats]
+            last = p == len(PAGES) - 1
+            page = self._page([row for beat in beats for row in beat])
+            for (_, caption), rows in zip(page_beats, beats, strict=True):
+                self.play(*[Write(row) for row in rows], run_time=1.5, subcaption=caption)
+                self.finish_caption()
+            if last:
+                # The numbers go into e = sqrt(h'/h), beside it.
+                target = next(row for (rows, _), beat in zip(page_beats, beats, strict=True)
+                              for keys, row in zip(rows, beat, strict=True)
+                              if NUMBERS_INTO in keys)
+                numbers = MathTex(self.numbers.latex, font_size=MATH_SIZE, color=theme.HIGHLIGHT)
+                numbers.next_to(target, RIGHT, buff=0.8)
+                theme.fit_width(numbers, theme.FRAME_RIGHT - numbers.get_left()[0])
+                numbers.next_to(target, RIGHT, buff=0.8)
+                self.play(FadeIn(numbers), run_time=0.8,
+                          subcaption=f"With h = {quantity(self.h, 'm')} and "
+                                     f"h′ = {quantity(self.h_rebound, 'm')}: e ≈ {fmt(self.e)}.")
+                self.mark_poster()
+                self.finish_caption()
+            else:
+                self.play(FadeOut(page), run_time=0.6)
+
+    def construct(self) -> None:
+        title = self.title_card()
+        self.play(FadeIn(title), run_time=0.8)
+        self._bounce()
+        self._derive()
+        takeaway = theme.text("Each bounce rises to e² of the height before: h′ = e²h, "
+                              "so e = √(h′/h).", theme.BODY)
+        theme.fit_width(takeaway)
+        takeaway.move_to([0, theme.TAKEAWAY_Y - 0.2, 0])
+        self.play(FadeIn(takeaway), run_time=0.8,
+                  subcaption="So a rebound height tells us e, and e tells us every rebound.")
+        self.finish_caption(extra=1.0)

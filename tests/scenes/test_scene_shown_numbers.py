@@ -1,0 +1,112 @@
+"""Every number a scene shows is the core's value under the number rule, for the default
+lessons and for a changed lessons file; the formulas are the core's verified LaTeX."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from manim import MathTex
+from scene_oracle import expected, shown, slowdowns
+from scene_support import CHANGED, changed_lessons_file
+
+from scenes.base import LessonScene
+from scenes.numbers import numbers_in
+from scenes.params import Lesson, load_lessons
+
+LESSONS = list(load_lessons())
+TWO_BALL = ["equal-mass-exchange", "light-on-heavy-rebound", "heavy-on-light-twice-u"]
+
+
+def _lesson(name: str, changed: bool, tmp_path: Path) -> Lesson:
+    lessons = load_lessons(changed_lessons_file(tmp_path)) if changed else load_lessons()
+    return lessons[name]
+
+
+@pytest.mark.parametrize("changed", [False, True], ids=["defaults", "changed"])
+@pytest.mark.parametrize("name", LESSONS)
+def test_every_number_shown_is_the_cores_value_under_the_rule(
+    built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
+) -> None:
+    lesson = _lesson(name, changed, tmp_path)
+    scene = built(lesson)
+    exp = expected(lesson, slowdowns(scene))
+    seen = shown(scene)
+    unexplained = sorted(set(seen.numbers) - exp.allowed)
+    assert not unexplained, f"numbers on screen that the core does not give: {unexplained}"
+    missing = sorted(exp.required - set(seen.numbers))
+    assert not missing, f"values the scene must show but does not: {missing}"
+    # Captions name the balls "ball 1" and "ball 2"; those are names, not values.
+    caption_numbers = {n for c in seen.captions
+                       for n in numbers_in(re.sub(r"\b[Bb]all [12]\b", "ball", c))}
+    assert caption_numbers <= exp.allowed, sorted(caption_numbers - exp.allowed)
+
+
+def test_a_changed_lessons_file_changes_what_every_scene_shows(
+    built: Callable[[Lesson], LessonScene], tmp_path: Path
+) -> None:
+    changed = load_lessons(changed_lessons_file(tmp_path))
+    for name, lesson in load_lessons().items():
+        before = set(shown(built(lesson)).numbers)
+        after = set(shown(built(changed[name])).numbers)
+        assert before != after, name
+        # The changed parameters themselves are on screen.
+        if name != "rebound-height-derivation":
+            assert any(n in after for n in ("2.50", "0.500", "3.00")), (name, sorted(after))
+    assert set(CHANGED) == set(changed)
+
+
+@pytest.mark.parametrize("changed", [False, True], ids=["defaults", "changed"])
+def test_the_derivation_shows_the_cores_latex_step_by_step_then_the_numbers(
+    built: Callable[[Lesson], LessonScene], tmp_path: Path, changed: bool
+) -> None:
+    lesson = _lesson("rebound-height-derivation", changed, tmp_path)
+    scene = built(lesson)
+    exp = expected(lesson, slowdowns(scene))
+    seen = shown(scene)
+    assert set(seen.tex) == exp.tex, "every derivation step and the substitution, nothing else"
+    numeric = [t for t in seen.tex if r"\approx" in t]
+    assert len(numeric) == 1
+    decimals = re.findall(r"\d+\.\d+", numeric[0])
+    p = lesson.params
+    from collision_core import restitution_from_heights
+    from scenes.numbers import fmt
+    assert decimals == [fmt(p.h_rebound), fmt(p.h), fmt(restitution_from_heights(p.h, p.h_rebound))]
+
+
+def test_the_derivation_steps_appear_in_the_cores_order(
+    built: Callable[[Lesson], LessonScene]
+) -> None:
+    from collision_core.derivations import derivation
+
+    scene = built(load_lessons()["rebound-height-derivation"])
+    order = [s.latex for s in derivation("rebound_height")]
+    tex = [t for t in shown(scene).tex if t in order]
+    assert tex == order
+
+
+@pytest.mark.parametrize("name", TWO_BALL)
+def test_a_scene_without_a_formula_asks_latex_for_nothing(
+    built: Callable[[Lesson], LessonScene], name: str
+) -> None:
+    scene = built(load_lessons()[name])
+    assert scene.test_tex_calls == 0  # type: ignore[attr-defined]
+    assert not [t for t in scene.shown_texts if isinstance(t, MathTex)]
+
+
+def test_the_formula_scene_does_use_latex(built: Callable[[Lesson], LessonScene]) -> None:
+    # The spy counts: without this the check above could never fail.
+    scene = built(load_lessons()["rebound-height-derivation"])
+    assert scene.test_tex_calls >= len(shown(scene).tex) > 0  # type: ignore[attr-defined]
+
+
+@pytest.mark.parametrize("name", LESSONS)
+def test_every_scene_shows_its_title_and_a_takeaway(
+    built: Callable[[Lesson], LessonScene], name: str
+) -> None:
+    lesson = load_lessons()[name]
+    texts = shown(built(lesson)).texts
+    assert lesson.title in texts
+    assert any(":" in t and len(t) > 40 for t in texts[-3:]), texts[-3:]
