@@ -1,0 +1,38 @@
+"""Shared set-up of the pipeline tests: copies of a project, and renders shared by many tests.
+
+Tests never touch the real tree or its ``media/``: they work on a copy (of the small fixture
+project in ``fixtures/project``, or of this repository), with ``--root`` pointing at it. The
+renders are made once per session (the fixture at preview quality, the real lessons at preview
+quality) and each test that changes something works on its own copy of the rendered project.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from pipeline_helpers import FIXTURE, REPO, copy_rendered, copy_tree, run_cli
+
+
+@pytest.fixture(scope="session")
+def rendered_fixture(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The fixture project, every lesson rendered at preview quality with two workers."""
+    root = copy_tree(FIXTURE, tmp_path_factory.mktemp("fixture") / "project")
+    outcome = run_cli(root, "render", "--quality", "preview", "--jobs", "2")
+    assert outcome.code == 0, outcome.out + outcome.err
+    return root
+
+
+@pytest.fixture
+def fixture_copy(rendered_fixture: Path, tmp_path: Path) -> Path:
+    """This test's own copy of the rendered fixture project."""
+    return copy_rendered(rendered_fixture, tmp_path / "project")
+
+
+@pytest.fixture(scope="session")
+def rendered_repo(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A copy of this repository with every real lesson rendered at preview quality."""
+    root = copy_tree(REPO, tmp_path_factory.mktemp("repo") / "repo")
+    outcome = run_cli(root, "render", "--quality", "preview", "--jobs", "2")
+    assert outcome.code == 0, outcome.out + outcome.err
+    return root

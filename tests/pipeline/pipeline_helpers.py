@@ -1,0 +1,59 @@
+"""Helpers of the pipeline tests: copies of a project, and the CLI run in or out of process."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from scenes.cli import main
+
+__all__ = ["CLI", "FIXTURE", "REPO", "Outcome", "copy_rendered", "copy_tree", "run_cli",
+           "run_cli_process"]
+
+REPO = Path(__file__).resolve().parents[2]
+FIXTURE = Path(__file__).with_name("fixtures") / "project"
+CLI = Path(sys.executable).with_name("collision-lessons")
+#: What a copy of the repository leaves out.
+_NOT_COPIED = shutil.ignore_patterns(
+    ".git", ".venv", "media", "__pycache__", ".pytest_cache", ".hypothesis", ".mypy_cache",
+    ".ruff_cache", "*.egg-info", "build", "dist",
+)
+
+
+@dataclass
+class Outcome:
+    code: int
+    out: str
+    err: str
+
+
+def run_cli(root: Path, *args: str) -> Outcome:
+    """``collision-lessons --root <root> ARGS`` in this process (its workers are processes)."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(["--root", str(root), *args])
+    return Outcome(code, out.getvalue(), err.getvalue())
+
+
+def run_cli_process(root: Path, *args: str, timeout: float = 300,
+                    env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    """The installed console script, as a user runs it (start-up included)."""
+    return subprocess.run([str(CLI), "--root", str(root), *args], capture_output=True,
+                          text=True, timeout=timeout, check=False, env=env)
+
+
+def copy_tree(source: Path, target: Path) -> Path:
+    shutil.copytree(source, target, ignore=_NOT_COPIED, symlinks=True)
+    return target
+
+
+def copy_rendered(source: Path, target: Path) -> Path:
+    """A copy of a rendered project, its media included (minus caches)."""
+    shutil.copytree(source, target, symlinks=True,
+                    ignore=shutil.ignore_patterns("__pycache__", ".cache", ".tmp"))
+    return target

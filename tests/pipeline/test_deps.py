@@ -1,0 +1,247 @@
+"""A lesson depends on the definitions its render can reach, and on nothing else."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+from scenes.pipeline.deps import MISSING, Closure, ModuleGraph
+from scenes.pipeline.project import load_project
+
+EMPTY = "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"  # sha256 of nothing
+
+def code(text: str) -> str:
+    return textwrap.dedent(text).lstrip("\n")
+
+
+CORE = {
+    "core/__init__.py": '''
+        """Re-exports, as collision_core does."""
+        from core.a import f
+        from core.b import g
+        ''',
+    "core/a.py": '''
+        """Module a."""
+        K = 2.0
+
+
+        def f(x):
+            """Doubles."""
+            return K * x
+
+
+        def unused(x):
+            return x
+        ''',
+    "core/b.py": '''
+        def g(x):
+            return -x
+        ''',
+}
+CORE = {name: code(text) for name, text in CORE.items()}
+
+
+def closure(tmp_path: Path, files: dict[str, str], *roots: tuple[str, str | None],
+            exclude: tuple[str, ...] = ()) -> Closure:
+    for name, text in files.items():
+        path = tmp_path / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+        for parent in path.relative_to(tmp_path).parents:
+            if parent != Path(".") and not (tmp_path / parent / "__init__.py").exists():
+                (tmp_path / parent / "__init__.py").write_text("", encoding="utf-8")
+    (tmp_path / "pyproject.toml").write_text(
+        '[tool.collision-lessons]\npackages = ["core", "app"]\n'
+        f"exclude = {list(exclude)!r}\n".replace("'", '"'), encoding="utf-8")
+    return ModuleGraph(load_project(tmp_path)).closure(list(roots))
+
+
+def scene(body: str) -> dict[str, str]:
+    return {**CORE, "app/scene.py": code(body)}
+
+
+USES_F = scene('''
+    from core import f
+
+
+    class Scene:
+        def construct(self):
+            return f(1.0)
+    ''')
+
+
+def test_a_function_reached_through_a_package_reexport_is_a_dependency(tmp_path: Path) -> None:
+    deps = closure(tmp_path, USES_F, ("app.scene", "Scene"))
+    assert deps.names["core.a"] == ["K", "f"]
+    assert deps.names["app.scene"] == ["Scene", "f"]
+    assert deps.names["core"] == ["f"]
+
+
+def test_a_module_that_is_only_imported_contributes_no_definition(tmp_path: Path) -> None:
+    deps = closure(tmp_path, USES_F, ("app.scene", "Scene"))
+    assert deps.digests["core.b"] == EMPTY  # imported by core/__init__, never used
+
+
+def edited(tmp_path: Path, files: dict[str, str], path: str, old: str, new: str,
+           root: tuple[str, str | None] = ("app.scene", "Scene")) -> tuple[Closure, Closure]:
+    before = closure(tmp_path / "before", files, root)
+    changed = dict(files)
+    assert old in changed[path]
+    changed[path] = changed[path].replace(old, new)
+    return before, closure(tmp_path / "after", changed, root)
+
+
+def test_editing_the_function_used_changes_the_hash(tmp_path: Path) -> None:
+    before, after = edited(tmp_path, USES_F, "core/a.py", "return K * x", "return K * x + 1")
+    assert before.digests["core.a"] != after.digests["core.a"]
+
+
+def test_editing_a_constant_the_function_reads_changes_the_hash(tmp_path: Path) -> None:
+    before, after = edited(tmp_path, USES_F, "core/a.py", "K = 2.0", "K = 3.0")
+    assert before.digests["core.a"] != after.digests["core.a"]
+
+
+def test_editing_an_unused_function_of_the_same_module_changes_nothing(tmp_path: Path) -> None:
+    before, after = edited(tmp_path, USES_F, "core/a.py", "return x\n", "return x + 1\n")
+    assert before.digests == after.digests
+
+
+def test_editing_a_function_of_another_module_changes_nothing(tmp_path: Path) -> None:
+    before, after = edited(tmp_path, USES_F, "core/b.py", "return -x", "return -2 * x")
+    assert before.digests == after.digests
+
+
+def test_comments_and_formatting_do_not_count(tmp_path: Path) -> None:
+    before, after = edited(tmp_path, USES_F, "core/a.py", "    return K * x",
+                           "    # why: twice\n    return (K\n            * x)  # see notes\n\n")
+    assert before.digests == after.digests
+
+
+def test_a_docstring_counts_as_code(tmp_path: Path) -> None:
+    # A scene could show a docstring; only comments are certainly never seen.
+    before, after = edited(tmp_path, USES_F, "core/a.py", '"""Doubles."""', '"""Twice."""')
+    assert before.digests["core.a"] != after.digests["core.a"]
+
+
+def test_an_attribute_chain_through_modules_reaches_the_function(tmp_path: Path) -> None:
+    deps = closure(tmp_path, scene('''
+        import core.a
+        from core import b
+
+
+        class Scene:
+            def construct(self):
+                return core.a.f(1.0) + b.g(2.0)
+        '''), ("app.scene", "Scene"))
+    assert deps.names["core.a"] == ["K", "f"]
+    assert deps.names["core.b"] == ["g"]
+
+
+def test_a_module_passed_around_as_a_value_counts_whole(tmp_path: Path) -> None:
+    deps = closure(tmp_path, scene('''
+        from core import a
+
+
+        class Scene:
+            def construct(self):
+                return getattr(a, "unused")(1.0)
+        '''), ("app.scene", "Scene"))
+    assert deps.names["core.a"] == ["K", "f", "unused"]
+
+
+def test_an_import_inside_a_function_counts_when_the_function_is_reached(tmp_path: Path) -> None:
+    files = scene('''
+        class Scene:
+            def construct(self):
+                from core.b import g
+                return g(1.0)
+
+
+        def never_called():
+            from core.a import unused
+            return unused(1.0)
+        ''')
+    deps = closure(tmp_path, files, ("app.scene", "Scene"))
+    assert deps.names["core.b"] == ["g"]
+    assert deps.digests.get("core.a", EMPTY) == EMPTY
+
+
+def test_a_star_import_is_followed_for_the_names_used(tmp_path: Path) -> None:
+    deps = closure(tmp_path, scene('''
+        from core.a import *
+
+
+        class Scene:
+            def construct(self):
+                return f(1.0)
+        '''), ("app.scene", "Scene"))
+    assert "f" in deps.names["core.a"]
+
+
+def test_a_relative_import_is_resolved(tmp_path: Path) -> None:
+    files = {**CORE, "app/helpers.py": "def h():\n    return 1\n",
+             "app/scene.py": "from .helpers import h\n\n\nclass Scene:\n    x = h()\n"}
+    deps = closure(tmp_path, files, ("app.scene", "Scene"))
+    assert deps.names["app.helpers"] == ["h"]
+
+
+def test_a_base_class_in_another_module_and_what_its_methods_use_are_reached(
+        tmp_path: Path) -> None:
+    files = {**CORE,
+             "app/base.py": "from core import g\n\n\nclass Base:\n    def m(self):\n"
+                            "        return g(1)\n",
+             "app/scene.py": "from app.base import Base\n\n\nclass Scene(Base):\n    pass\n"}
+    deps = closure(tmp_path, files, ("app.scene", "Scene"))
+    assert deps.names["app.base"] == ["Base", "g"]
+    assert deps.names["core.b"] == ["g"]
+
+
+def test_top_level_side_effects_of_every_imported_module_count(tmp_path: Path) -> None:
+    files = {**CORE,
+             "core/b.py": "SEEN = []\nSEEN.append(1)\n\n\ndef g(x):\n    return -x\n\n\n"
+                          "if __name__ == '__main__':\n    print(g(1))\n",
+             "app/scene.py": "from core import f\n\n\nclass Scene:\n    pass\n"}
+    before = closure(tmp_path / "1", files, ("app.scene", "Scene"))
+    # The call at top level runs on import; the main block never does.
+    assert before.names["core.b"] == ["SEEN"]
+    changed = {**files, "core/b.py": files["core/b.py"].replace("print(g(1))", "print(2)")}
+    assert closure(tmp_path / "2", changed, ("app.scene", "Scene")).digests == before.digests
+    changed = {**files, "core/b.py": files["core/b.py"].replace("append(1)", "append(2)")}
+    assert closure(tmp_path / "3", changed, ("app.scene", "Scene")).digests != before.digests
+
+
+def test_a_definition_with_an_unknown_decorator_counts_as_a_side_effect(tmp_path: Path) -> None:
+    files = {**CORE,
+             "core/b.py": "REGISTRY = {}\n\n\ndef register(fn):\n    REGISTRY[fn.__name__] = fn\n"
+                          "    return fn\n\n\n@register\ndef g(x):\n    return -x\n",
+             "app/scene.py": "import core\n\n\nclass Scene:\n    pass\n"}
+    deps = closure(tmp_path, files, ("app.scene", "Scene"))
+    assert deps.names["core.b"] == ["REGISTRY", "g", "register"]
+
+
+def test_a_module_that_does_not_parse_counts_whole_by_its_text(tmp_path: Path) -> None:
+    files = {**CORE, "core/b.py": "def g(x:\n    return -x\n"}
+    before = closure(tmp_path / "1", files, ("core", "f"))
+    after = closure(tmp_path / "2", {**files, "core/b.py": files["core/b.py"] + "# more\n"},
+                    ("core", "f"))
+    assert before.digests["core.b"] != after.digests["core.b"]
+
+
+def test_a_missing_module_is_recorded_as_missing(tmp_path: Path) -> None:
+    deps = closure(tmp_path, USES_F, ("app.gone", "Scene"))
+    assert deps.digests["app.gone"] == MISSING
+
+
+def test_excluded_packages_are_not_dependencies(tmp_path: Path) -> None:
+    files = {**CORE, "app/tools/__init__.py": "", "app/tools/x.py": "def t():\n    return 1\n",
+             "app/scene.py": "from app.tools.x import t\n\n\nclass Scene:\n    y = t()\n"}
+    deps = closure(tmp_path, files, ("app.scene", "Scene"), exclude=("app.tools",))
+    assert not any(module.startswith("app.tools") for module in deps.digests)
+
+
+def test_the_real_scenes_depend_on_the_core_functions_they_call() -> None:
+    repo = Path(__file__).resolve().parents[2]
+    graph = ModuleGraph(load_project(repo))
+    deps = graph.closure([("scenes.base", "LessonScene")])
+    assert "scenes.theme" in deps.digests
+    assert deps.names["scenes.base"]  # the machinery every lesson shares

@@ -1,0 +1,91 @@
+"""The page: every rendered lesson with its video, poster and captions; texts escaped; links
+relative (so media/ can be copied anywhere)."""
+
+from __future__ import annotations
+
+import re
+from html.parser import HTMLParser
+from typing import Any
+
+from scenes.pipeline.manifest import empty_manifest
+from scenes.pipeline.page import page_html
+from scenes.pipeline.project import RawLesson
+
+EVIL = '<script>alert("x")</script> & "quotes"'
+
+
+def lesson(name: str, title: str = "Title", description: str = "Description") -> RawLesson:
+    return RawLesson(name, "DotA", title, description, {}, {})
+
+
+def rendered(name: str, *qualities: str) -> dict[str, Any]:
+    files = {f"{name}.mp4": 1, f"{name}.png": 1, f"{name}.vtt": 1, f"{name}.srt": 1}
+    return {q: {"width": 854, "height": 480, "duration": 61.2, "bytes": files} for q in qualities}
+
+
+class Elements(HTMLParser):
+    def __init__(self) -> None:
+        super().__init__()
+        self.found: list[tuple[str, dict[str, str | None]]] = []
+        self.text: list[str] = []
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        self.found.append((tag, dict(attrs)))
+
+    def handle_data(self, data: str) -> None:
+        self.text.append(data)
+
+
+def parse(html: str) -> Elements:
+    elements = Elements()
+    elements.feed(html)
+    return elements
+
+
+def test_every_rendered_lesson_has_a_video_with_poster_and_default_english_captions() -> None:
+    manifest = empty_manifest()
+    manifest["lessons"] = {"a": rendered("a", "preview"), "b": rendered("b", "1080p", "preview")}
+    page = parse(page_html({"a": lesson("a"), "b": lesson("b")}, manifest))
+    videos = [attrs for tag, attrs in page.found if tag == "video"]
+    tracks = [attrs for tag, attrs in page.found if tag == "track"]
+    sources = [attrs["src"] for tag, attrs in page.found if tag == "source"]
+    assert len(videos) == 2 and len(tracks) == 2
+    assert all("controls" in v and v["preload"] == "metadata" for v in videos)
+    assert [v["poster"] for v in videos] == ["lessons/a/preview/a.png", "lessons/b/1080p/b.png"]
+    assert sources == ["lessons/a/preview/a.mp4", "lessons/b/1080p/b.mp4"]
+    assert all(t["kind"] == "captions" and t["srclang"] == "en" and "default" in t
+               for t in tracks)
+    assert "1 min 01 s" in "".join(page.text)
+
+
+def test_the_page_prefers_1080p_and_links_the_other_qualities() -> None:
+    manifest = empty_manifest()
+    manifest["lessons"] = {"b": rendered("b", "preview", "1080p")}
+    html = page_html({"b": lesson("b")}, manifest)
+    assert 'src="lessons/b/1080p/b.mp4"' in html
+    assert '<a href="lessons/b/preview/b.mp4">preview</a>' in html
+
+
+def test_texts_from_the_lessons_file_are_escaped() -> None:
+    manifest = empty_manifest()
+    manifest["lessons"] = {"a": rendered("a", "preview")}
+    html = page_html({"a": lesson("a", title=EVIL, description=EVIL)}, manifest)
+    assert "<script>" not in html
+    assert html.count("&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt; &amp; &quot;quotes"
+                      "&quot;") == 2
+
+
+def test_every_link_is_relative() -> None:
+    manifest = empty_manifest()
+    manifest["lessons"] = {"a": rendered("a", "preview", "720p")}
+    html = page_html({"a": lesson("a")}, manifest)
+    links = re.findall(r'(?:src|href|poster)="([^"]*)"', html)
+    assert links and all(not re.match(r"^(/|[a-z]+:)", link) or link == "data:,"
+                         for link in links)
+
+
+def test_a_lesson_not_rendered_yet_is_named_without_a_video() -> None:
+    manifest = empty_manifest()
+    html = page_html({"a": lesson("a", title="Lesson <A>")}, manifest)
+    assert "<video" not in html
+    assert "Not rendered yet: Lesson &lt;A&gt;." in html

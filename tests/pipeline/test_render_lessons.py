@@ -1,0 +1,276 @@
+"""The course's own lessons, rendered at preview quality in a copy of this repository: what the
+MOOC gets (checked with PyAV and in headless Chromium), and re-rendering only what changed,
+checked against a run-time trace of what each lesson really calls."""
+
+from __future__ import annotations
+
+import ast
+import functools
+import http.server
+import json
+import shutil
+import subprocess
+import sys
+import threading
+import time
+import tomllib
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+from pipeline_helpers import REPO, copy_rendered, run_cli, run_cli_process
+
+from scenes.pipeline.captions import parse_srt, parse_vtt
+from scenes.pipeline.deps import ModuleGraph
+from scenes.pipeline.manifest import read_manifest
+from scenes.pipeline.plan import make_plan
+from scenes.pipeline.project import load_project, read_lessons
+from scenes.pipeline.webready import probe, problems
+
+pytestmark = pytest.mark.render
+
+LESSONS = list(tomllib.loads((REPO / "scenes" / "lessons.toml").read_text("utf-8"))["lessons"])
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                 "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync"]
+
+
+def entry(root: Path, lesson: str) -> dict[str, Any]:
+    manifest, _ = read_manifest(root / "media" / "manifest.json")
+    return manifest["lessons"][lesson]["preview"]
+
+
+@pytest.mark.parametrize("lesson", LESSONS)
+def test_every_lesson_renders_a_web_ready_video_with_captions_poster_and_track(
+        rendered_repo: Path, lesson: str) -> None:
+    folder = rendered_repo / "media" / "lessons" / lesson / "preview"
+    names = {p.name for p in folder.iterdir()}
+    assert names == {f"{lesson}{s}" for s in (".mp4", ".srt", ".vtt", ".png", ".track.json")}
+    info = probe(folder / f"{lesson}.mp4")
+    assert problems(info) == []
+    assert (info.codec, info.pix_fmt, info.audio, info.faststart) == ("h264", "yuv420p", (),
+                                                                      True)
+    assert (info.width, info.height, info.fps) == (854, 480, 15)
+    item = entry(rendered_repo, lesson)
+    assert item["duration"] == pytest.approx(info.duration) and item["frames"] == info.frames
+    cues = parse_srt((folder / f"{lesson}.srt").read_text(encoding="utf-8"))
+    assert len(cues) >= 3
+    assert parse_vtt((folder / f"{lesson}.vtt").read_text(encoding="utf-8")) == cues
+    assert cues[-1].end_ms <= info.duration * 1000 + 1
+
+
+# -- the page in a browser ----------------------------------------------------------------------
+
+class _Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, format: str, *args: Any) -> None:
+        pass
+
+
+@pytest.fixture
+def served(rendered_repo: Path) -> Iterator[str]:
+    """``media/`` over HTTP on localhost (file:// URLs may not load video)."""
+    handler = functools.partial(_Quiet, directory=str(rendered_repo / "media"))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}/index.html"
+    finally:
+        server.shutdown()
+        thread.join()
+
+
+_CHECK_EVERY_VIDEO = """async (posterTimes) => {
+  const wait = (target, ok, bad) => new Promise((resolve, reject) => {
+    target.addEventListener(ok, resolve, {once: true});
+    if (bad) target.addEventListener(bad, () => reject(new Error(bad)), {once: true});
+  });
+  const out = [];
+  const videos = [...document.querySelectorAll('video')];
+  for (const [index, video] of videos.entries()) {
+    if (video.readyState < 1) { const loaded = wait(video, 'loadedmetadata', 'error');
+                                video.load(); await loaded; }
+    const element = video.querySelector('track');
+    element.track.mode = 'hidden';
+    if (element.readyState !== 2) await wait(element, 'load', 'error');
+    // Play from the poster's frame (one with much drawn), so that a decoded frame is shown.
+    const seeked = wait(video, 'seeked');
+    video.currentTime = posterTimes[index];
+    await seeked;
+    video.muted = true;
+    await video.play();
+    await new Promise(resolve => setTimeout(resolve, 600));
+    video.pause();
+    const canvas = document.createElement('canvas');
+    canvas.width = video.videoWidth; canvas.height = video.videoHeight;
+    const context = canvas.getContext('2d', {willReadFrequently: true});
+    context.drawImage(video, 0, 0);
+    const pixels = context.getImageData(0, 0, canvas.width, canvas.height).data;
+    let lit = 0;
+    for (let i = 0; i < pixels.length; i += 4) {
+      if (pixels[i] + pixels[i + 1] + pixels[i + 2] > 300) lit++;
+    }
+    out.push({src: video.currentSrc, duration: video.duration, width: video.videoWidth,
+              cues: element.track.cues.length, decoded: video.webkitDecodedFrameCount,
+              lit: lit, poster: video.poster, kind: element.kind, lang: element.srclang});
+  }
+  return out;
+}"""
+
+
+@pytest.mark.browser
+def test_the_page_plays_every_video_with_its_captions_in_chromium(rendered_repo: Path,
+                                                                  served: str) -> None:
+    from playwright.sync_api import sync_playwright
+
+    problems_seen: list[str] = []
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        try:
+            page = browser.new_page()
+            page.on("console", lambda m: m.type == "error" and problems_seen.append(m.text))
+            page.on("pageerror", lambda e: problems_seen.append(f"page error: {e}"))
+            page.on("requestfailed", lambda r: problems_seen.append(f"failed: {r.url}"))
+            page.on("response", lambda r: r.status >= 400 and problems_seen.append(
+                f"HTTP {r.status}: {r.url}"))
+            page.goto(served)
+            videos = page.evaluate(_CHECK_EVERY_VIDEO,
+                                   [entry(rendered_repo, name)["poster_time"] for name in LESSONS])
+            can_play = page.evaluate(
+                "document.createElement('video').canPlayType('video/mp4; codecs=\"avc1.640028\"')")
+        finally:
+            browser.close()
+    assert can_play == "probably"  # Debian's Chromium decodes H.264
+    assert [v["src"].split("/lessons/", 1)[1] for v in videos] == [
+        f"{name}/preview/{name}.mp4" for name in LESSONS]
+    for name, video in zip(LESSONS, videos, strict=True):
+        item = entry(rendered_repo, name)
+        assert video["duration"] == pytest.approx(item["duration"], abs=0.1)
+        assert video["width"] == 854
+        vtt = (rendered_repo / "media" / "lessons" / name / "preview" / f"{name}.vtt")
+        assert video["cues"] == len(parse_vtt(vtt.read_text(encoding="utf-8"))) > 0
+        assert video["decoded"] > 0 and video["lit"] > 0  # frames really decode and show
+        assert video["poster"].endswith(f"/lessons/{name}/preview/{name}.png")
+        assert (video["kind"], video["lang"]) == ("captions", "en")
+    assert problems_seen == []
+
+
+# -- only what changed --------------------------------------------------------------------------
+
+def test_a_render_with_nothing_changed_takes_under_two_seconds(rendered_repo: Path) -> None:
+    started = time.perf_counter()
+    result = run_cli_process(rendered_repo, "render", "--quality", "preview")
+    elapsed = time.perf_counter() - started
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert f"nothing to render; {len(LESSONS)} up to date" in result.stdout
+    assert elapsed < 2.0
+
+
+Calls = dict[str, dict[str, set[tuple[str, str]]]]
+
+
+@pytest.fixture(scope="module")
+def calls(rendered_repo: Path, tmp_path_factory: pytest.TempPathFactory) -> Calls:
+    """lesson -> {"called": every (module, top-level name) of project code its scene ran,
+    "direct": those called from another package (core functions a scene calls itself)}."""
+    folder = tmp_path_factory.mktemp("trace")
+    tex = folder / "Tex"  # the formulas the render already typeset, so none is typeset again
+    tex.mkdir()
+    for svg in (rendered_repo / "media" / ".cache").glob("worker-*/Tex/*"):
+        shutil.copy2(svg, tex / svg.name)
+    out = folder / "calls.json"
+    subprocess.run([sys.executable, str(Path(__file__).with_name("trace_calls.py")),
+                    str(rendered_repo), str(out)], check=True, cwd=rendered_repo,
+                   env={"PYTHONPATH": str(rendered_repo), "PATH": "/usr/bin:/bin",
+                        "TRACE_TEX_DIR": str(tex)}, timeout=300)
+    data = json.loads(out.read_text(encoding="utf-8"))
+    return {lesson: {kind: {(m, n) for m, n in pairs} for kind, pairs in sets.items()}
+            for lesson, sets in data.items()}
+
+
+def test_every_function_a_lesson_calls_is_in_its_depfile(rendered_repo: Path,
+                                                         calls: Calls) -> None:
+    graph = ModuleGraph(load_project(rendered_repo))
+    for lesson in LESSONS:
+        roots = [tuple(root) for root in entry(rendered_repo, lesson)["deps"]["roots"]]
+        names = graph.closure(roots).names
+        called = calls[lesson]["called"]
+        missing = sorted((m, n) for m, n in called if n not in names.get(m, []))
+        assert missing == [], f"{lesson} calls code its depfile does not list"
+        assert any(m.startswith("collision_core") for m, _ in called)
+
+
+def _core_functions(root: Path) -> Iterator[tuple[Path, str, int, int]]:
+    """Every top-level function of the core with a body of its own lines: (file, name, line
+    where its body ends, indentation of its body). Overload stubs (``def f(...): ...``) have
+    none and are left out."""
+    for path in sorted((root / "collision_core").rglob("*.py")):
+        for node in ast.parse(path.read_bytes()).body:
+            if (isinstance(node, ast.FunctionDef) and node.end_lineno is not None
+                    and node.body[0].lineno > node.lineno):
+                yield path, node.name, node.end_lineno, node.body[0].col_offset
+
+
+def _to_render(root: Path) -> set[str]:
+    project = load_project(root)
+    lessons = read_lessons(project)
+    manifest, _ = read_manifest(project.manifest_path)
+    plan = make_plan(project, lessons, list(lessons), "preview", manifest)
+    return {item.lesson for item in plan.to_render}
+
+
+def test_editing_a_core_function_re_renders_the_lessons_that_call_it(
+        rendered_repo: Path, calls: Calls, tmp_path: Path) -> None:
+    """Every core function a lesson ran: editing it re-renders at least the lessons that ran
+    it (never fewer: a stale video), and exactly that lesson for a function one scene calls
+    itself (the bounce lesson's ``bounce_schedule``). What the code of several lessons can
+    reach re-renders all of them even if their parameters never take that branch today (the
+    floor in ``simulate`` can reach ``collide``): definitions are what is hashed, not runs."""
+    root = copy_rendered(rendered_repo, tmp_path / "repo")
+    checked = exact = 0
+    for path, name, end, indent in _core_functions(root):
+        module = ".".join(path.relative_to(root).with_suffix("").parts).removesuffix(".__init__")
+        callers = {lesson for lesson, sets in calls.items() if (module, name) in sets["called"]}
+        direct = any((module, name) in sets["direct"] for sets in calls.values())
+        if not callers:
+            continue
+        original = path.read_text(encoding="utf-8")
+        lines = original.splitlines(keepends=True)
+        # One more statement at the end of the function: its code (and AST) changes.
+        lines.insert(end, " " * indent + "pass\n")
+        path.write_text("".join(lines), encoding="utf-8")
+        try:
+            rendered = _to_render(root)
+        finally:
+            path.write_text(original, encoding="utf-8")
+        assert rendered >= callers, f"editing {module}.{name}"
+        if direct and len(callers) == 1:
+            assert rendered == callers, f"editing {module}.{name}, which one scene calls"
+            exact += 1
+        checked += 1
+    assert checked >= 10 and exact >= 4
+    assert _to_render(root) == set()
+
+
+def test_editing_one_lessons_parameters_re_renders_that_lesson_alone(rendered_repo: Path,
+                                                                     tmp_path: Path) -> None:
+    root = copy_rendered(rendered_repo, tmp_path / "repo")
+    lessons = root / "scenes" / "lessons.toml"
+    text = lessons.read_text(encoding="utf-8")
+    assert "h_rebound = 0.6" in text
+    lessons.write_text(text.replace("h_rebound = 0.6", "h_rebound = 0.5"), encoding="utf-8")
+    result = run_cli(root, "render", "--quality", "preview", "--dry-run")
+    assert f"1 to render: 1 parameters changed; {len(LESSONS) - 1} up to date" in result.out
+    assert "render      rebound-height-derivation: parameters changed" in result.out
+
+
+def test_comments_in_the_core_and_the_theme_re_render_nothing(rendered_repo: Path,
+                                                              tmp_path: Path) -> None:
+    root = copy_rendered(rendered_repo, tmp_path / "repo")
+    for path in [*sorted((root / "collision_core").glob("*.py")), root / "scenes" / "theme.py"]:
+        text = path.read_text(encoding="utf-8")
+        path.write_text("# A comment changes no video.\n" + text.replace(
+            "\n\n\ndef ", "\n\n\n# Nor does this one.\ndef "), encoding="utf-8")
+    assert _to_render(root) == set()
