@@ -1,0 +1,94 @@
+"""``collision-lessons bench``: rerun every benchmark and write ``docs/BENCHMARKS.md``.
+
+The pipeline's command line (``scenes/cli.py``) adds this as its ``bench`` subcommand through
+:mod:`scenes.benchmarks.options` (cheap to import); ``python -m scenes.benchmarks`` runs it on
+its own.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shlex
+import sys
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from scenes.benchmarks.config import BenchConfig, preset
+from scenes.benchmarks.machine import describe_machine
+from scenes.benchmarks.options import SECTIONS, add_arguments
+from scenes.benchmarks.report import write_report
+from scenes.benchmarks.report_model import Section
+
+__all__ = ["main", "run", "run_bench"]
+
+def _runner(number: int) -> Callable[[BenchConfig, Path], Section]:
+    if number == 1:
+        from scenes.benchmarks.core_bench import run_core_section
+
+        return run_core_section
+    if number == 2:
+        from scenes.benchmarks.render_bench import run_render_section
+
+        return run_render_section
+    from scenes.benchmarks.stress_bench import run_stress_section
+
+    return run_stress_section
+
+
+def run_bench(cfg: BenchConfig, numbers: Sequence[int], output: Path, *, command: str,
+              log: Callable[[str], None] = print) -> tuple[list[Section], bool]:
+    """Run the chosen sections and write the report; returns the sections and whether all
+    of them ran (a section that raised is written as not measured, with the error)."""
+    machine = describe_machine()
+    start = time.perf_counter()
+    figures = output.parent / "benchmarks"
+    sections: list[Section] = []
+    ok = True
+    for number in sorted(SECTIONS):
+        key, title = SECTIONS[number]
+        if number not in numbers:
+            sections.append(Section(key, title, not_measured=(
+                f"section {number} was not selected (--sections "
+                f"{','.join(str(n) for n in numbers)})")))
+            continue
+        log(f"bench: section {title} ...")
+        load = os.getloadavg()
+        t0 = time.perf_counter()
+        try:
+            section = _runner(number)(cfg, figures)
+        except Exception as exc:  # a failing section must not lose the others' results
+            ok = False
+            traceback.print_exc()
+            section = Section(key, title, not_measured=f"it failed: {type(exc).__name__}: {exc}")
+        section.seconds = time.perf_counter() - t0
+        section.intro.insert(0, f"Load average when this section started: {load[0]:.2f} "
+                                f"(1 min), {load[1]:.2f} (5 min) on {os.cpu_count()} cores.")
+        log(f"bench: {title} done in {section.seconds:.1f} s")
+        sections.append(section)
+    total = time.perf_counter() - start
+    page, raw = write_report(output, machine, cfg, sections, command=command,
+                             total_seconds=total)
+    log(f"bench: wrote {page} and {raw} ({total:.1f} s)")
+    return sections, ok
+
+
+def run(args: argparse.Namespace) -> int:
+    """The ``bench`` handler: the preset, the sections and the page from parsed options."""
+    name = args.preset or ("quick" if args.quick else "full")
+    cfg = preset(name)
+    command = getattr(args, "command_line", None) or shlex.join(
+        ["collision-lessons", *sys.argv[1:]])
+    _, ok = run_bench(cfg, args.sections, args.output, command=command)
+    return 0 if ok else 1
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="collision-lessons bench", description=__doc__)
+    add_arguments(parser)
+    given = list(sys.argv[1:] if argv is None else argv)
+    args = parser.parse_args(given)
+    args.command_line = shlex.join(["collision-lessons", "bench", *given])
+    return run(args)
