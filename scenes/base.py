@@ -48,6 +48,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from manim import (
     Animation,
+    FadeOut,
     Mobject,
     Scene,
     Text,
@@ -228,12 +229,22 @@ class LessonScene(Scene):
         """``Scene.play`` lasting a whole number of frames (``run_time`` rounded to frames)."""
         if len(args) == 1 and isinstance(args[0], Wait):
             raise TypeError("use LessonScene.wait for waits")
+        for anim in args:
+            # FadeOut adds its mobject back for the fade, so fading out what is already gone
+            # makes it flash back on screen for the length of the fade.
+            if isinstance(anim, FadeOut) and not self.shows(anim.mobject):
+                raise RuntimeError(f"FadeOut of {anim.mobject!r}, which is not on screen")
         n = self._n_frames(run_time)
         frame0 = self.frames
         super().play(*args, run_time=(n - 0.5) / self.frame_rate, **kwargs)
         self._after(frame0, n)
         if subcaption:
             self.say(subcaption, at_frame=frame0)
+
+    def shows(self, mobject: Mobject) -> bool:
+        """Whether any part of ``mobject`` is on screen (a group may be shown part by part)."""
+        on_screen = set(self.get_mobject_family_members())
+        return any(m in on_screen for m in mobject.get_family())
 
     def wait(self, duration: float = 1.0, stop_condition: Callable[[], bool] | None = None,
              frozen_frame: bool | None = None) -> None:

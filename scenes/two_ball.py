@@ -254,7 +254,10 @@ class TwoBallScene(LessonScene):
 
     def clear_part(self, shown: Shown, *extra: Mobject) -> None:
         self.bodies_at_rest(None)
-        self.play(*[FadeOut(m) for m in (*shown.all(), *extra)], run_time=0.8)
+        # FadeOut adds its mobject back for the fade: a part already faded out (the table a
+        # scene replaced by its limit panel) would flash back on screen.
+        on_screen = [m for m in (*shown.all(), *extra) if self.shows(m)]
+        self.play(*[FadeOut(m) for m in on_screen], run_time=0.8)
 
     def balls_for(self, c: Collision) -> list[Mobject]:
         balls = [theme.ball(b.radius_scene, b.colour) for b in c.bodies]
