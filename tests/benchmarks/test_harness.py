@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from scenes.benchmarks import bounce_methods as B
+from scenes.benchmarks import harness
 from scenes.benchmarks import methods as M
 from scenes.benchmarks.clacks import clacks_count, clacks_loop
 from scenes.benchmarks.config import PRESETS, preset
@@ -49,18 +51,22 @@ def test_automatic_warmup_discards_a_short_first_call() -> None:
     assert len(calls) == 4
 
 
-def test_automatic_number_makes_short_calls_add_up_to_a_measurable_repeat() -> None:
-    import time
-
+def test_automatic_number_makes_short_calls_add_up_to_a_measurable_repeat(monkeypatch) -> None:
+    # A clock that advances 2 ms per call, so the count does not depend on the machine's load
+    # (with a real sleep a loaded machine stretched the first call and the count fell short).
+    now = [0.0]
     calls = []
 
     def short() -> None:
         calls.append(1)
-        time.sleep(0.002)
+        now[0] += 0.002
 
+    monkeypatch.setattr(harness, "time", SimpleNamespace(perf_counter=lambda: now[0]))
     got = measure(short, label="short", repeats=2)
+    per_repeat = math.ceil(harness.REPEAT_AT_LEAST / 0.002)
     assert got.timing.repeats == 2
-    assert len(calls) >= 1 + 2 * 10  # >= 0.05 s per repeat of 2 ms calls
+    assert len(calls) == 1 + 2 * per_repeat  # one call to judge, then two timed repeats
+    assert got.timing.seconds == pytest.approx((0.002, 0.002))
 
 
 def test_a_timing_needs_at_least_one_repeat() -> None:
