@@ -239,6 +239,9 @@ def test_momentum_is_kept_within_a_few_ulp_of_the_momentum_scale(worst_case, cas
 @STRESS
 @given(case=collisions(walls=True) | collisions())
 @edge_cases(walls=True)
+# Momentum cancels exactly (v_cm = 0) but the computed v_cm does not, so each v_i carries a
+# rounding of that residue: the bound must use the computed |v_i|, not the exact ones.
+@example(case=(1.0, 10.0, 1e8, -1e7, 1.5501346226275983e-18))
 def test_relative_velocity_is_reversed_and_scaled_by_e(worst_case, case: Case) -> None:
     m1, m2, u1, u2, e = case
     v1, v2 = collide(*case)
@@ -250,8 +253,11 @@ def test_relative_velocity_is_reversed_and_scaled_by_e(worst_case, case: Case) -
         bounds = velocity_bounds(m1, m2, u1, u2, exact)
         bound = bounds[0] if math.isinf(m2) else bounds[1]
     else:
+        # v2 - v1 = (B1 - B2) + (A - B2) d2 - (A - B1) d1 with A = fl((1 + e) v_cm) shared and
+        # B_i = fl(e u_i): the final roundings d_i act on the computed |v_i| = |A - B_i|.
+        shown = [max(abs(x), abs(Fraction(v))) for x, v in zip(exact, (v1, v2), strict=True)]
         bound = (
-            U * SLACK * (e_ * abs(u1_) + e_ * abs(u2_) + abs(exact[0]) + abs(exact[1]))
+            U * SLACK * (e_ * abs(u1_) + e_ * abs(u2_) + shown[0] + shown[1])
             + 2 * SUBNORMAL_ROUNDINGS_PER_BODY * HALF_SUBNORMAL_STEP
         )
     assert error <= bound
