@@ -11,7 +11,9 @@ Every function computes on
 - numpy arrays or sequences, with broadcasting and without Python loops, in float64.
 
 The array path performs the same float operations in the same order as the scalar path, so it
-returns the same bits element by element (the stress tests check this).
+returns the same bits element by element (the stress tests check this). ``collide`` on large
+float64 arrays runs block by block in the cache (:mod:`collision_core._blocked`), with the
+same operations and so the same bits.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from typing import Any, overload
 
 import numpy as np
 
+from ._blocked import collide_blocked
 from ._validate import (
     RealOrArray,
     arithmetic_kind,
@@ -172,10 +175,25 @@ def collide(m1: Any, m2: Any, u1: Any, u2: Any, e: Any = 1.0) -> Any:
     ``((m1 - e m2) u1 + (1 + e) m2 u2)/(m1 + m2)``, 7.2 and 7.3; for ``u1 - (1 + e) w2 (u1 - u2)``,
     8.3 and 8.7. The classic form also overflows in ``m u`` and gives inf * 0 for a wall.
     """
+    blocked = collide_blocked(
+        m1, m2, u1, u2, e,
+        general=lambda *block: _collide("array", *block),
+        validate=lambda: _check_collide(m1, m2, u1, u2, e),
+    )
+    if blocked is not None:
+        return blocked
+    _check_collide(m1, m2, u1, u2, e)
+    kind = arithmetic_kind(m1, m2, u1, u2, e)
+    return _collide(kind, *_prepare(kind, m1, m2, u1, u2, e))
+
+
+def _check_collide(m1: object, m2: object, u1: object, u2: object, e: object) -> None:
     _check_pair(m1, m2, u1, u2)
     check_restitution("e", e)
-    kind = arithmetic_kind(m1, m2, u1, u2, e)
-    m1, m2, u1, u2, e = _prepare(kind, m1, m2, u1, u2, e)
+
+
+def _collide(kind: str, m1: Any, m2: Any, u1: Any, u2: Any, e: Any) -> tuple[Any, Any]:
+    """The centre-of-mass form on checked, prepared inputs of one arithmetic kind."""
     with _gradual_underflow():
         w1, w2 = _weights(kind, m1, m2)
         vcm = w1 * u1 + w2 * u2

@@ -26,7 +26,9 @@ from collision_core import (
     fractional_energy_loss,
     kinetic_energy_lost,
     perfectly_inelastic,
+    two_body,
 )
+from collision_core._blocked import collide_blocked
 
 STRESS = settings.get_profile("collision_core.stress")
 
@@ -357,6 +359,24 @@ def test_the_array_path_returns_the_scalar_path_bits(cases: list[Case]) -> None:
         for name, values in _all_paths(*case).items():
             got = [float(column[i]).hex() for column in arrays[name]]
             assert got == [value.hex() for value in values], (name, case)
+
+
+@STRESS
+@given(cases=st.lists(collisions(walls=True) | collisions(), min_size=1, max_size=30),
+       block=st.integers(1, 8))
+@example(cases=EDGE_CASES + WALL_CASES, block=3)
+def test_the_blocked_array_path_returns_the_scalar_path_bits(cases: list[Case], block: int) -> None:
+    """Blocks of any size, with walls and huge masses among the cases, change no bit."""
+    columns = [np.array(column) for column in zip(*cases, strict=True)]
+    blocked = collide_blocked(
+        *columns, block=block, min_size=1,
+        general=lambda *b: two_body._collide("array", *b),
+        validate=lambda: two_body._check_collide(*columns),
+    )
+    assert blocked is not None
+    for i, case in enumerate(cases):
+        got = [float(column[i]).hex() for column in blocked]
+        assert got == [value.hex() for value in collide(*case)], case
 
 
 @STRESS
