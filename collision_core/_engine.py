@@ -8,11 +8,12 @@ breakpoint ``(t_k, x_k, v_k, h_k)`` and moves in closed form after it:
 for a fixed or resting one. The loops record per collision only its time, its pair and the
 velocities after it; :mod:`collision_core._trajectory` rebuilds the rest, vectorised.
 
-The next collision is the minimum of the pairs' scheduled times: a plain ``min`` over a list
-for up to :data:`HEAP_MIN_PAIRS` pairs (one C-level scan beats a heap for few pairs), a heap
-with lazy deletion beyond. Ties go to the pair of lowest index (``list.index`` finds the first
-minimum; heap entries are ``(time, pair)``): the rule that resolves contacts at one instant,
-one pair at a time, until no touching pair approaches.
+The next collision is the minimum of the pairs' scheduled times: two comparisons for one or
+two pairs (the clacks problem), a plain ``min`` over a list for up to :data:`HEAP_MIN_PAIRS`
+pairs (one C-level scan beats a heap for few pairs), a heap with lazy deletion beyond. Ties
+go to the pair of lowest index (the comparisons keep pair 0 on a tie, ``list.index`` finds the
+first minimum, heap entries are ``(time, pair)``): the rule that resolves contacts at one
+instant, one pair at a time, until no touching pair approaches.
 
 Two loops, because without gravity every gap closes linearly and a pair that has just collided
 parts for good until a neighbour hits it: :func:`run_free` (the lean loop the clacks benchmark
@@ -24,6 +25,7 @@ from __future__ import annotations
 
 import math
 from heapq import heapify, heappop, heappush
+from typing import cast
 
 from ._roots import contact_time, linear_contact_time
 from ._stick import (
@@ -75,12 +77,16 @@ def run_free(
     use_heap = npair > HEAP_MIN_PAIRS
     hq = [(tk, k) for k, tk in enumerate(tp) if tk < _INF] + [(_INF, npair)]
     heapify(hq)
+    # With one or two pairs, tp[1] is a pair or the sentinel: two comparisons pick the same
+    # pair as min and index (ties to pair 0; inf < t never holds) at a third of their cost.
+    pick2 = 1 <= npair <= 2
     out = RawRun()
-    t_app = out.times.append
-    p_app = out.pairs.append
-    vi_app = out.v_i.append
-    vj_app = out.v_j.append
+    # Collisions go to one flat list, (t, p, v_i, v_j) per collision, one extend each (four
+    # appends cost ~30 ns more); it is moved into ``out`` before ``stick`` and at the end.
+    rec: list[float] = []
+    record = rec.extend
     t_stop = stop_time(t_end)
+    inf = _INF  # a local: the loop stores it once or twice per collision
     last = npair - 1
     limit = max_events  # events still allowed = limit - iterations (a stick records several)
     # Collisions per pair at the current instant, kept only if some pair is inelastic (an
@@ -89,7 +95,15 @@ def run_free(
     instant = -1.0
     collided: dict[int, int] = {}
     for n in range(max_events + 1):
-        if use_heap:
+        if pick2:
+            t = tp[0]
+            t1 = tp[1]
+            if t1 < t:
+                t = t1
+                p = 1
+            else:
+                p = 0
+        elif use_heap:
             while True:
                 t, p = heappop(hq)
                 if tp[p] == t:
@@ -100,6 +114,7 @@ def run_free(
         if t > t_stop:
             break
         if n >= limit:
+            _flush(rec, out)
             raise MaxEventsExceeded(max_events, out.times[-1] if out.times else 0.0, t, p)
         j = p + 1
         ui = cv[p]
@@ -125,6 +140,7 @@ def run_free(
                 # Too slow to part (or an elastic rebound lost to rounding): they stick.
                 first, group_last = p, j
             if first >= 0:
+                _flush(rec, out)
                 a, b = stick(first, group_last, t, vc if group_last == first + 1 else None,
                              ct=ct, cx=cx, cv=cv, ch=None, hg=None, mass=mass,
                              rs=rs, e=e, tol=tol, rest_speed=rest_speed, out=out)
@@ -147,11 +163,8 @@ def run_free(
         cx[j] = xj
         cv[p] = vi
         cv[j] = vj
-        t_app(t)
-        p_app(p)
-        vi_app(vi)
-        vj_app(vj)
-        tp[p] = _INF  # the pair parts, and only a neighbour's collision can bring it back
+        record((t, p, vi, vj))
+        tp[p] = inf  # the pair parts, and only a neighbour's collision can bring it back
         if p:
             k = p - 1
             vk = cv[k]
@@ -162,7 +175,7 @@ def run_free(
                 if use_heap:
                     heappush(hq, (tn, k))
             else:
-                tp[k] = _INF
+                tp[k] = inf
         if p < last:
             k = j + 1
             vk = cv[k]
@@ -173,8 +186,19 @@ def run_free(
                 if use_heap:
                     heappush(hq, (tn, j))
             else:
-                tp[j] = _INF
+                tp[j] = inf
+    _flush(rec, out)
     return out
+
+
+def _flush(rec: list[float], out: RawRun) -> None:
+    """Move the flat records ``(t, p, v_i, v_j), ...`` of :func:`run_free` into ``out``."""
+    if rec:
+        out.times.extend(rec[0::4])
+        out.pairs.extend(cast("list[int]", rec[1::4]))  # the p of each record
+        out.v_i.extend(rec[2::4])
+        out.v_j.extend(rec[3::4])
+        rec.clear()
 
 
 def run_gravity(

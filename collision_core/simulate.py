@@ -30,11 +30,12 @@ from __future__ import annotations
 
 import math
 import sys
+from collections import deque
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from fractions import Fraction
 from functools import cached_property, partial
-from itertools import pairwise
+from itertools import pairwise, repeat
 
 import numpy as np
 import numpy.typing as npt
@@ -147,6 +148,26 @@ class Event:
     v_j: float
 
 
+# The slots of Event in field order, set directly as a frozen dataclass's __init__ does (but
+# with no Python-level call per field and per event).
+_EVENT_SETTERS = tuple(vars(Event)[f.name].__set__ for f in fields(Event))
+
+
+def _engine_events(columns: Sequence[npt.NDArray[np.generic]]) -> tuple[Event, ...]:
+    """Events from the engine's records: one array per field of :class:`Event`, in field order.
+
+    A run has up to ``max_events`` collisions. ``Event(...)`` costs ~1 us each, setting the
+    slots column by column in C-level ``map`` calls ~0.5 us (measured on the clacks run with
+    the garbage collector off; with it on, its passes over the new objects add ~1.5 us either
+    way). The values are the engine's own floats and ints, converted by ``tolist`` as before.
+    Only one column is a list at a time: the collector traverses every live list at each pass.
+    """
+    events = tuple(map(Event.__new__, repeat(Event, len(columns[0]))))
+    for set_field, column in zip(_EVENT_SETTERS, columns, strict=True):
+        deque(map(set_field, events, column.tolist()), maxlen=0)
+    return events
+
+
 @dataclass(frozen=True, eq=False)
 class Run:
     """The outcome of :func:`simulate`: every collision, and the motion at any time.
@@ -185,14 +206,8 @@ class Run:
     def events(self) -> tuple[Event, ...]:
         """Every collision in time order (built on first access: long runs have many)."""
         tr = self._trajectory
-        pairs = tr.event_pair.tolist()
-        return tuple(
-            Event(t, p, p + 1, ui, uj, vi, vj)
-            for t, p, ui, uj, vi, vj in zip(
-                tr.event_t.tolist(), pairs, tr.event_u_i.tolist(), tr.event_u_j.tolist(),
-                tr.event_v_i.tolist(), tr.event_v_j.tolist(), strict=True,
-            )
-        )
+        return _engine_events((tr.event_t, tr.event_pair, tr.event_pair + 1, tr.event_u_i,
+                               tr.event_u_j, tr.event_v_i, tr.event_v_j))
 
     @property
     def event_times(self) -> FloatArray:
