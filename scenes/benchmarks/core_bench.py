@@ -114,7 +114,8 @@ def _bandwidth_tables(b: dict[str, Any]) -> list[Table]:
               ["code", "median [min – max]", "over the bound (medians / minima)",
                "peak temporaries"])
     names = {"collide": "collision_core.collide", "naive": "naive numpy (eqs. 7-8)",
-             "proposal": "proposed impulse form, blocked (prototype)"}
+             "unblocked": "collision_core.collide before blocking (checks + general array path)",
+             "proposal": "impulse form, blocked (alternative, not adopted)"}
     for key, label in names.items():
         tm = b["timings"][key]
         peak = b["peak_temporaries"][key]
@@ -229,7 +230,8 @@ def _targets(cfg: BenchConfig, section: Section) -> None:
         fmt_time(b["timings"]["collide"]["median"]), fmt_time(b["bound_seconds"]),
         b["ratios"]["collide"], COLLIDE_LIMIT,
         f"ratio of minima {fmt_ratio(b['ratios_min']['collide'])}; naive numpy: "
-        f"{fmt_ratio(b['ratios']['naive'])}; the proposed blocked impulse form: "
+        f"{fmt_ratio(b['ratios']['naive'])}; collide before blocking: "
+        f"{fmt_ratio(b['ratios']['unblocked'])}; the blocked impulse form (not adopted): "
         f"{fmt_ratio(b['ratios']['proposal'])} (minima {fmt_ratio(b['ratios_min']['proposal'])}).",
     ))
     c = clacks_target(cfg.clacks_digits, cfg.repeats)

@@ -147,8 +147,9 @@ def run_problem_a(cfg: BenchConfig) -> list[MethodResult]:
     closed("collision_core.collide, arrays", "core", _core_collide_arrays, cfg.n_cases)
     from scenes.benchmarks.proposals import collide_blocked_cases
 
-    closed("proposed collide (impulse form, blocked; prototype)", "proposal",
-           collide_blocked_cases, cfg.n_cases, "the fix proposed for collide, see the target")
+    closed("impulse form, blocked (alternative, not adopted)", "proposal",
+           collide_blocked_cases, cfg.n_cases,
+           "not adopted: at e = 0 it gives v1 != v2 by a rounding, see the target")
     closed("exact Fraction", "exact", M.fraction_loop, cfg.n_exact)
     try:
         solution = M.sympy_solution()

@@ -53,6 +53,14 @@ def peak_temporaries(fn: Callable[[], object]) -> int:
         tracemalloc.stop()
 
 
+def _collide_unblocked(*cases: Any) -> object:
+    """What `collide` did on arrays before it was blocked: full checks, then the general path."""
+    from collision_core import two_body
+
+    two_body._check_collide(*cases)
+    return two_body._collide("array", *two_body._prepare("array", *cases))
+
+
 def bandwidth_target(n: int, repeats: int) -> dict[str, Any]:
     """Time `collide`, naive numpy and the proposal on ``n`` cases against numpy moving the
     same bytes (each of the 5 inputs read once, 2 fresh outputs written), interleaved."""
@@ -64,6 +72,7 @@ def bandwidth_target(n: int, repeats: int) -> dict[str, Any]:
     fns: dict[str, Callable[[], object]] = {
         "collide": lambda: collide(m1, m2, u1, u2, e),
         "naive": lambda: naive_numpy(cases),
+        "unblocked": lambda: _collide_unblocked(m1, m2, u1, u2, e),
         "proposal": lambda: collide_blocked_cases(cases),
         "same_bytes": lambda: (np.add(m1, m2), np.add(u1, u2), float(np.add.reduce(e))),
         "same_bytes_preallocated": lambda: (np.add(m1, m2, out=o1), np.add(u1, u2, out=o2),
@@ -74,7 +83,7 @@ def bandwidth_target(n: int, repeats: int) -> dict[str, Any]:
     timings = measure_interleaved(fns, repeats=max(repeats, 5), cases=n)
     bytes_moved = 8 * n * (READ_ARRAYS + WRITTEN_ARRAYS)
     bound = timings["same_bytes"]
-    codes = ("collide", "naive", "proposal")
+    codes = ("collide", "naive", "unblocked", "proposal")
     return {
         "n": n,
         "bytes": bytes_moved,

@@ -34,9 +34,10 @@ def encode_only(width: int, height: int, fps: int, frames: int, *,
 
     if frames < 1:
         raise ValueError(f"frames must be >= 1, got {frames}")
-    options = {"crf": "23"}
-    if preset:
-        options["preset"] = preset
+    from scenes.pipeline.worker import ENCODER_PRESET
+
+    preset = preset or ENCODER_PRESET  # the settings the pipeline renders with
+    options = {"crf": "23", "preset": preset}
     blank = np.empty((height, width, 4), dtype=np.uint8)
     blank[:] = background
     pictures = content or [blank]
@@ -59,7 +60,7 @@ def encode_only(width: int, height: int, fps: int, frames: int, *,
         seconds = time.perf_counter() - start
         size = target.stat().st_size
     return {"seconds": seconds, "bytes": size, "frames": frames,
-            "per_frame": seconds / frames, "preset": preset or "medium", "width": width,
+            "per_frame": seconds / frames, "preset": preset, "width": width,
             "height": height, "fps": fps, "content": bool(content)}
 
 

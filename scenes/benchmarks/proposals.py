@@ -1,7 +1,10 @@
-"""A prototype of the change proposed for ``collision_core.collide`` on large arrays.
+"""The alternative considered for ``collision_core.collide`` on large arrays, kept for comparison.
 
-Not used by the lessons: it is here so the benchmark can show, on this machine, what the
-proposed change buys before the core adopts it. Two ideas:
+Not used by the lessons. ``collide`` adopted the second idea below (blocking, in
+:mod:`collision_core._blocked`) but not the first: at ``e = 0`` the impulse form gives the two
+bodies velocities that differ by a rounding (in about half of 10^5 random cases), so bodies that
+must move on together drift apart, while the centre-of-mass form gives both the same bits. The
+benchmark shows what the impulse form would still buy. The two ideas:
 
 1. The impulse form: with ``d = u1 - u2``, ``s = m1 + m2`` and ``q = (1 + e) d / s``,
    ``v1 = u1 - m2 q`` and ``v2 = u2 + m1 q`` (the impulse ``J = mu (1 + e) d`` shared out).

@@ -16,7 +16,8 @@ __all__ = ["PRESETS", "PROFILE_LESSON", "experiments", "profile_tables"]
 
 #: The lesson profiled: it has the most kinds of work (LaTeX, text, a bouncing ball).
 PROFILE_LESSON = "rebound-height-derivation"
-#: x264 speed presets tried (Manim's default leaves x264 at medium).
+#: x264 speed presets tried: the pipeline's (veryfast), faster, and x264's default that Manim
+#: leaves it at (medium).
 PRESETS = ("ultrafast", "veryfast", "medium")
 #: Frames cycled for the encode bound with real pictures.
 CONTENT_FRAMES = 60
@@ -115,7 +116,8 @@ def experiments(copy: ProjectCopy, quality: str, section: Section,
                      "encode-only bound"])
     results = {}
     for preset in PRESETS:
-        got = base if preset == "medium" else copy.probe(lesson, quality, "--preset", preset)[0]
+        got = (base if preset == base["preset"]
+               else copy.probe(lesson, quality, "--preset", preset)[0])
         bound = encode_only(w, h, fps, frames, preset=preset)
         results[preset] = {"probe": got, "bound": bound}
     medium = results["medium"]["probe"]["bytes"]
@@ -127,6 +129,20 @@ def experiments(copy: ProjectCopy, quality: str, section: Section,
         presets.add(preset, fmt_time(got["render_seconds"]), fmt_time(got["stages"].get(enc, 0)),
                     fmt_bytes(got["bytes"]), f"{got['bytes'] / medium:.2f}",
                     fmt_time(r["bound"]["seconds"]))
+    chosen = results.get(base["preset"], {}).get("probe")
+    slow = results["medium"]["probe"]
+    if chosen is not None and slow is not None and base["preset"] != "medium":
+        presets.notes.append(
+            f"The pipeline encodes at {base['preset']} (scenes.pipeline.worker.ENCODER_PRESET); "
+            "Manim alone would leave x264 at medium: "
+            f"{fmt_ratio(slow['render_seconds'] / chosen['render_seconds'])} the render time "
+            f"for {slow['bytes'] / chosen['bytes']:.2f}x the file size.")
+        fast = results.get("ultrafast", {}).get("probe")
+        if fast is not None and base["preset"] != "ultrafast":
+            speed = fmt_ratio(fast["render_seconds"] / chosen["render_seconds"])
+            presets.notes.append(
+                f"ultrafast renders in {speed} the time of {base['preset']} but writes "
+                f"{fast['bytes'] / chosen['bytes']:.2f}x the bytes, which every viewer downloads.")
     section.tables.append(presets)
     out["presets"] = results
 
@@ -149,6 +165,11 @@ def experiments(copy: ProjectCopy, quality: str, section: Section,
                          f"{differ} of {compared} ({worst})")
         out["static_out"] = {"probe": static, "compared": compared, "differ": differ,
                              "worst": worst}
+        static_table.notes.append(
+            f"Not adopted: it changes what is drawn ({differ} of {compared} frames differ, by up "
+            f"to {worst} in a channel), for a saving that is small next to encoding."
+            if differ else
+            "It changes no frame here; not adopted: the saving is small next to encoding.")
     else:
         static_table.notes.append(f"The variant failed: {run.tail()}")
     section.tables.append(static_table)

@@ -21,7 +21,8 @@ imports, is what a worker pays. Stages are timed by wrapping Manim's own functio
   parsing, the scene's own code);
 - faststart: the pipeline's remux that moves the ``moov`` atom to the front.
 
-``--preset`` sets x264's speed preset (Manim passes only crf 23: x264's default is medium);
+``--preset`` sets x264's speed preset (default: the pipeline's ``ENCODER_PRESET``; Manim itself
+passes only crf 23, which leaves x264 at medium);
 ``--static-out`` makes Manim treat only animated mobjects and mobjects with updaters as moving,
 so every other mobject is drawn once into the static background instead of on every frame.
 """
@@ -97,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m scenes.benchmarks.render_probe")
     parser.add_argument("lesson")
     parser.add_argument("--quality", default="1080p", choices=sorted(QUALITY_SIZES))
-    parser.add_argument("--preset", default=None, help="x264 preset (default: Manim's)")
+    parser.add_argument("--preset", default=None, help="x264 preset (default: the pipeline's)")
     parser.add_argument("--static-out", action="store_true")
     parser.add_argument("--keep", type=Path, default=None, help="copy the MP4 here")
     args = parser.parse_args(argv)
@@ -112,6 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     stages.seconds["imports: manim"] = time.perf_counter() - t0 + (t0 - _STARTED)
     t0 = time.perf_counter()
     from scenes.params import SCENES, load_lessons
+    from scenes.pipeline.worker import ENCODER_PRESET
 
     lesson = load_lessons()[args.lesson]
     module = importlib.import_module(SCENES[lesson.scene])
@@ -158,8 +160,7 @@ def main(argv: list[str] | None = None) -> int:
         "disable_caching": True, "progress_bar": "none", "verbosity": "WARNING",
         "preview": False, "save_sections": False, "log_to_file": False,
     }
-    if args.preset:
-        settings["video_encoder_options"] = {"preset": args.preset}
+    settings["video_encoder_options"] = {"preset": args.preset or ENCODER_PRESET}
     t0 = time.perf_counter()
     cpu0 = time.process_time()
     with tempconfig(settings):
@@ -190,7 +191,7 @@ def main(argv: list[str] | None = None) -> int:
     result = {
         "lesson": args.lesson, "quality": args.quality, "width": width, "height": height,
         "fps": fps, "frames": frames, "duration": duration, "bytes": out.stat().st_size,
-        "preset": args.preset or "medium (x264 default; Manim sets only crf 23)",
+        "preset": args.preset or ENCODER_PRESET,
         "static_out": args.static_out, "render_seconds": render_seconds,
         "render_cpu_seconds": render_cpu,
         "wall_seconds": time.perf_counter() - _STARTED,

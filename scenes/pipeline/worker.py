@@ -53,7 +53,7 @@ from scenes.pipeline.project import (
 from scenes.pipeline.record import Recorder, font_file, tex_files
 from scenes.pipeline.webready import faststart, probe, problems
 
-__all__ = ["describe_error", "main"]
+__all__ = ["ENCODER_PRESET", "describe_error", "main"]
 
 #: Seconds between two progress events of one lesson.
 PROGRESS_INTERVAL_S = 0.5
@@ -61,6 +61,10 @@ PROGRESS_INTERVAL_S = 0.5
 PUBLISHED_MODE = 0o644
 #: Longest one-line cause reported for a failure.
 MAX_CAUSE = 400
+#: x264's speed preset. Manim sets only crf 23, which leaves x264 at its "medium" preset: that
+#: encoding was 92 % of a 1080p lesson's render. "veryfast" at the same crf measured 102 s ->
+#: 80 s for a lesson and a 16 % smaller file (docs/BENCHMARKS.md, "Encoder speed presets").
+ENCODER_PRESET = "veryfast"
 
 
 def resolve(spec: str) -> Any:
@@ -173,6 +177,7 @@ class Worker:
             "text_dir": str(cache / "texts"),
             "output_file": name,
             "format": "mp4",
+            "video_encoder_options": {"preset": ENCODER_PRESET},
             # The pipeline's own hashes decide what to render; Manim's segment cache would
             # only cost the hashing of every mobject of every play.
             "disable_caching": True,

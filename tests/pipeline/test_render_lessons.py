@@ -61,6 +61,37 @@ def test_every_lesson_renders_a_web_ready_video_with_captions_poster_and_track(
     assert cues[-1].end_ms <= info.duration * 1000 + 1
 
 
+def _x264_settings(data: bytes) -> dict[str, str]:
+    """The encoder settings x264 writes into every stream it makes ("options: cabac=1 ...")."""
+    start = data.index(b"x264 - core")
+    text = data[start:data.index(b"\x00", start)].decode("ascii", "replace")
+    return dict(item.split("=", 1) for item in text.split("options: ", 1)[1].split()
+                if "=" in item)
+
+
+@pytest.mark.parametrize("lesson", LESSONS)
+def test_every_lesson_is_encoded_with_the_pipelines_x264_preset(
+        rendered_repo: Path, lesson: str, tmp_path: Path) -> None:
+    import av
+    import numpy as np
+
+    from scenes.pipeline.worker import ENCODER_PRESET
+
+    reference = tmp_path / "reference.mp4"  # one frame from x264 at that preset, crf 23
+    with av.open(str(reference), mode="w") as container:
+        stream = container.add_stream("libx264", rate=15,
+                                      options={"crf": "23", "preset": ENCODER_PRESET})
+        stream.width, stream.height, stream.pix_fmt = 854, 480, "yuv420p"
+        frame = av.VideoFrame.from_ndarray(np.zeros((480, 854, 3), np.uint8), format="rgb24")
+        for packet in [*stream.encode(frame), *stream.encode()]:
+            container.mux(packet)
+    video = rendered_repo / "media" / "lessons" / lesson / "preview" / f"{lesson}.mp4"
+    got, expected = _x264_settings(video.read_bytes()), _x264_settings(reference.read_bytes())
+    # The fields a speed preset sets (the search effort), and the rate factor.
+    for key in ("ref", "subme", "me", "trellis", "rc_lookahead", "crf"):
+        assert got[key] == expected[key], (key, got[key], expected[key])
+
+
 # -- the page in a browser ----------------------------------------------------------------------
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):
