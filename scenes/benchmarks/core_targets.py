@@ -8,6 +8,7 @@ import math
 import pstats
 import tracemalloc
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -20,6 +21,8 @@ from scenes.benchmarks.proposals import collide_blocked_cases
 
 __all__ = ["bandwidth_target", "clacks_target", "peak_temporaries", "profile_top"]
 
+#: The checkout's root as profiles print it ("collision_core/..." reads the same in any clone).
+_ROOT = str(Path(__file__).resolve().parents[2]) + "/"
 #: Arrays read (m1, m2, u1, u2, e) and written (v1, v2) by collide, 8 bytes per element each.
 READ_ARRAYS, WRITTEN_ARRAYS = 5, 2
 
@@ -34,7 +37,7 @@ def profile_top(fn: Callable[[], object], *, top: int = 8) -> list[dict[str, Any
     total = sum(row[2] for row in stats.stats.values())  # type: ignore[attr-defined]
     rows = []
     for (filename, line, name), (_, calls, tottime, cumtime, _) in stats.stats.items():  # type: ignore[attr-defined]
-        short = filename.split("site-packages/")[-1].split("/work/main/")[-1]
+        short = filename.split("site-packages/")[-1].removeprefix(_ROOT)
         rows.append({"function": f"{short}:{line}({name})", "calls": calls, "self": tottime,
                      "cumulative": cumtime, "share": tottime / total if total else math.nan})
     rows.sort(key=lambda r: r["self"], reverse=True)
