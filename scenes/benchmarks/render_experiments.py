@@ -120,17 +120,17 @@ def experiments(copy: ProjectCopy, quality: str, section: Section,
                else copy.probe(lesson, quality, "--preset", preset)[0])
         bound = encode_only(w, h, fps, frames, preset=preset)
         results[preset] = {"probe": got, "bound": bound}
-    medium = results["medium"]["probe"]["bytes"]
+    slow = results["medium"]["probe"]
     for preset, r in results.items():
         got = r["probe"]
         if got is None:
             presets.add(preset, "failed", "", "", "", fmt_time(r["bound"]["seconds"]))
             continue
         presets.add(preset, fmt_time(got["render_seconds"]), fmt_time(got["stages"].get(enc, 0)),
-                    fmt_bytes(got["bytes"]), f"{got['bytes'] / medium:.2f}",
+                    fmt_bytes(got["bytes"]),
+                    f"{got['bytes'] / slow['bytes']:.2f}" if slow is not None else "–",
                     fmt_time(r["bound"]["seconds"]))
     chosen = results.get(base["preset"], {}).get("probe")
-    slow = results["medium"]["probe"]
     if chosen is not None and slow is not None and base["preset"] != "medium":
         presets.notes.append(
             f"The pipeline encodes at {base['preset']} (scenes.pipeline.worker.ENCODER_PRESET); "
