@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ._validate import FloatArray
+from ._validate import HALVE_ABOVE, FloatArray
 
 __all__ = ["BLOCK", "MIN_BLOCKED_SIZE", "collide_blocked"]
 
@@ -34,8 +34,6 @@ __all__ = ["BLOCK", "MIN_BLOCKED_SIZE", "collide_blocked"]
 BLOCK = 16_384
 #: Arrays shorter than this gain nothing from blocking and take the general array path.
 MIN_BLOCKED_SIZE = 2 * BLOCK
-#: Below this, ``m1 + m2`` cannot overflow and the general path scales nothing.
-_HALVE_ABOVE = 2.0**1022
 
 #: The general array path for one block (no checks): ``(m1, m2, u1, u2, e) -> (v1, v2)``.
 GeneralPath = Callable[[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray],
@@ -82,7 +80,7 @@ def collide_blocked(
     m1: Any, m2: Any, u1: Any, u2: Any, e: Any,
     *,
     general: GeneralPath,
-    validate: Callable[[], None],
+    validate: Callable[[Any, Any, Any, Any, Any], None],
     block: int = BLOCK,
     min_size: int = MIN_BLOCKED_SIZE,
 ) -> tuple[FloatArray, FloatArray] | None:
@@ -95,9 +93,10 @@ def collide_blocked(
     general
         The general array path for one block, used for blocks holding walls or huge masses.
     validate
-        The full input checks of ``collide``: called (at most once) when a block fails the
-        cheap checks; it raises the error ``collide`` would raise, or returns when the inputs
-        are valid after all (walls, huge masses, or results that overflow honestly).
+        The full input checks of ``collide``, called (at most once) on the inputs as given
+        when a block fails the cheap checks: it raises the error ``collide`` would raise, or
+        returns when the inputs are valid after all (walls, huge masses, or results that
+        overflow honestly).
     block, min_size
         Elements per block, and the smallest total size blocked (the tests use tiny values).
 
@@ -131,10 +130,10 @@ def collide_blocked(
             with np.errstate(over="ignore"):  # m1 + m2 = inf sends the block to the general path
                 np.add(x1, x2, out=s)
             # Every comparison is false for NaN, so a NaN fails here as well.
-            if not (x1.min() > 0.0 and x2.min() > 0.0 and s.max() <= _HALVE_ABOVE
+            if not (x1.min() > 0.0 and x2.min() > 0.0 and s.max() <= HALVE_ABOVE
                     and r.min() >= 0.0 and r.max() <= 1.0):
                 if not validated:
-                    validate()
+                    validate(m1, m2, u1, u2, e)
                     validated = True
                 o1[:], o2[:] = general(x1, x2, y1, y2, r)
                 continue
@@ -151,6 +150,6 @@ def collide_blocked(
             np.subtract(s, o2, out=o2)
             # A non-finite velocity in, and only then (or on overflow), makes a sum non-finite.
             if not validated and not np.isfinite(np.add.reduce(o1) + np.add.reduce(o2)):
-                validate()
+                validate(m1, m2, u1, u2, e)
                 validated = True
     return v1.reshape(shape), v2.reshape(shape)

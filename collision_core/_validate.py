@@ -42,6 +42,8 @@ FloatArray: TypeAlias = npt.NDArray[np.float64]
 RealOrArray: TypeAlias = float | Fraction | npt.NDArray[np.float64]
 
 _INF = math.inf
+#: Two masses up to this add without overflow; above it the weights halve them first (exact).
+HALVE_ABOVE = 2.0**1022
 
 
 def _format(value: object) -> str:

@@ -51,6 +51,7 @@ from ._validate import (
     check_restitution,
     check_velocity,
 )
+from .two_body import _weights
 
 __all__ = [
     "DEFAULT_MAX_EVENTS",
@@ -70,7 +71,6 @@ REST_SPEED_FRACTION = 1e-9
 
 _TOUCH_ULPS = 4.0 * sys.float_info.epsilon  # a gap within this times the positions is contact
 _INF = math.inf
-_HALVE_ABOVE = 2.0**1022
 _REAL = (int, float, Fraction, np.integer, np.floating)
 
 
@@ -404,19 +404,10 @@ def simulate(
     fj: list[float] = []
     for a, b in pairwise(chain):
         rs.append(a.radius + b.radius)
-        if a.fixed:
-            fi.append(1.0)
-            fj.append(0.0)
-        elif b.fixed:
-            fi.append(0.0)
-            fj.append(1.0)
-        else:
-            # The weights of two_body.collide, bit for bit: masses above 2**1022 are halved
-            # (exactly) first so that their sum cannot overflow.
-            scale = 0.5 if max(a.mass, b.mass) > _HALVE_ABOVE else 1.0
-            total = a.mass * scale + b.mass * scale
-            fi.append(a.mass * scale / total)
-            fj.append(b.mass * scale / total)
+        # collide's own weights (1 and 0 beside a fixed body), so the loop's law is its bits.
+        w_a, w_b = _weights("float", a.mass, b.mass)
+        fi.append(w_a)
+        fj.append(w_b)
     tol = 2.0 * _TOUCH_ULPS * max(abs(b.x) + b.radius for b in chain)
     hg = [0.0 if b.fixed else 0.5 * g for b in chain]
     h0 = list(hg)

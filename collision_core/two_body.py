@@ -26,6 +26,7 @@ import numpy as np
 
 from ._blocked import collide_blocked
 from ._validate import (
+    HALVE_ABOVE,
     RealOrArray,
     arithmetic_kind,
     as_exact,
@@ -51,7 +52,6 @@ __all__ = [
 ]
 
 _INF = math.inf
-_HALVE_ABOVE = 2.0**1022  # the sum of two masses up to this cannot overflow
 
 
 def _gradual_underflow() -> np.errstate:
@@ -84,7 +84,7 @@ def _weights(kind: str, m1: Any, m2: Any) -> tuple[Any, Any]:
     if kind == "array":
         inf1 = m1 == _INF
         inf2 = m2 == _INF
-        scale = np.where(np.maximum(m1, m2) > _HALVE_ABOVE, 0.5, 1.0)
+        scale = np.where(np.maximum(m1, m2) > HALVE_ABOVE, 0.5, 1.0)
         a1 = np.where(inf1, 1.0, np.where(inf2, 0.0, m1 * scale))
         a2 = np.where(inf2, 1.0, np.where(inf1, 0.0, m2 * scale))
         total = a1 + a2
@@ -99,7 +99,7 @@ def _weights(kind: str, m1: Any, m2: Any) -> tuple[Any, Any]:
         return 1.0, 0.0
     if m2 == _INF:
         return 0.0, 1.0
-    scale_ = 0.5 if max(m1, m2) > _HALVE_ABOVE else 1.0
+    scale_ = 0.5 if max(m1, m2) > HALVE_ABOVE else 1.0
     b1 = m1 * scale_
     b2 = m2 * scale_
     total_ = b1 + b2
@@ -175,11 +175,7 @@ def collide(m1: Any, m2: Any, u1: Any, u2: Any, e: Any = 1.0) -> Any:
     ``((m1 - e m2) u1 + (1 + e) m2 u2)/(m1 + m2)``, 7.2 and 7.3; for ``u1 - (1 + e) w2 (u1 - u2)``,
     8.3 and 8.7. The classic form also overflows in ``m u`` and gives inf * 0 for a wall.
     """
-    blocked = collide_blocked(
-        m1, m2, u1, u2, e,
-        general=lambda *block: _collide("array", *block),
-        validate=lambda: _check_collide(m1, m2, u1, u2, e),
-    )
+    blocked = collide_blocked(m1, m2, u1, u2, e, general=_collide_array, validate=_check_collide)
     if blocked is not None:
         return blocked
     _check_collide(m1, m2, u1, u2, e)
@@ -201,6 +197,11 @@ def _collide(kind: str, m1: Any, m2: Any, u1: Any, u2: Any, e: Any) -> tuple[Any
         v1 = _keep_wall(kind, m1, u1, rebound - e * u1)
         v2 = _keep_wall(kind, m2, u2, rebound - e * u2)
     return v1, v2
+
+
+def _collide_array(m1: Any, m2: Any, u1: Any, u2: Any, e: Any) -> tuple[Any, Any]:
+    """:func:`_collide` on float64 arrays: what a block holding a wall or a huge mass needs."""
+    return _collide("array", m1, m2, u1, u2, e)
 
 
 @overload

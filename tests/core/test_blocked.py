@@ -39,7 +39,7 @@ def test_large_arrays_take_the_blocked_path() -> None:
     calls = []
     m1, m2, u1, u2, e = _cases(N)
     result = collide_blocked(m1, m2, u1, u2, e, general=lambda *b: calls.append(b),  # type: ignore[arg-type, func-returns-value]
-                             validate=lambda: calls.append("validate"))  # type: ignore[func-returns-value]
+                             validate=lambda *inputs: calls.append("validate"))  # type: ignore[func-returns-value]
     assert result is not None
     assert calls == []  # no block needed the general path or the full checks
 

@@ -370,8 +370,7 @@ def test_the_blocked_array_path_returns_the_scalar_path_bits(cases: list[Case], 
     columns = [np.array(column) for column in zip(*cases, strict=True)]
     blocked = collide_blocked(
         *columns, block=block, min_size=1,
-        general=lambda *b: two_body._collide("array", *b),
-        validate=lambda: two_body._check_collide(*columns),
+        general=two_body._collide_array, validate=two_body._check_collide,
     )
     assert blocked is not None
     for i, case in enumerate(cases):
