@@ -10,12 +10,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
-from scenes.benchmarks.problems import FloatArray, TwoBodyCases
+from scenes.benchmarks.problems import FloatArray, TwoBodyCases, exact_velocities
 
 __all__ = [
     "SPRING_CONTACT_TIME",
@@ -88,17 +87,8 @@ def naive_numpy(cases: TwoBodyCases) -> tuple[FloatArray, FloatArray]:
 
 def fraction_loop(cases: TwoBodyCases) -> tuple[FloatArray, FloatArray]:
     """Exact rational arithmetic on the float inputs, rounded to float64 once at the end."""
-    v1s: list[float] = []
-    v2s: list[float] = []
-    for m1, m2, u1, u2, e in zip(
-        cases.m1.tolist(), cases.m2.tolist(), cases.u1.tolist(), cases.u2.tolist(),
-        cases.e.tolist(), strict=True,
-    ):
-        fm1, fm2, fu1, fu2, fe = map(Fraction, (m1, m2, u1, u2, e))
-        vcm = (fm1 * fu1 + fm2 * fu2) / (fm1 + fm2)
-        v1s.append(float((1 + fe) * vcm - fe * fu1))
-        v2s.append(float((1 + fe) * vcm - fe * fu2))
-    return np.array(v1s), np.array(v2s)
+    v1s, v2s = exact_velocities(cases)
+    return np.array([float(v) for v in v1s]), np.array([float(v) for v in v2s])
 
 
 def sympy_solution() -> tuple[Any, Any, tuple[Any, ...]]:
