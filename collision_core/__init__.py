@@ -27,7 +27,7 @@ from .bounce import (
     rebound_height,
     restitution_from_heights,
 )
-from .simulate import Body, Event, MaxEventsExceeded, Run, simulate
+from .simulate import Body, ContactBeyondFloatRange, Event, MaxEventsExceeded, Run, simulate
 from .two_body import (
     average_force,
     collide,
@@ -44,6 +44,7 @@ from .two_body import (
 __all__ = [
     "Body",
     "BounceSchedule",
+    "ContactBeyondFloatRange",
     "Event",
     "MaxEventsExceeded",
     "Run",

@@ -31,14 +31,23 @@ from ._roots import contact_time, linear_contact_time
 from ._stick import (
     INSTANT_REPEATS,
     ROUNDING_SPEED,
+    ContactBeyondFloatRange,
     MaxEventsExceeded,
     RawRun,
+    approaching_pair,
     cycling_group,
     stick,
     stop_time,
 )
 
-__all__ = ["HEAP_MIN_PAIRS", "MaxEventsExceeded", "RawRun", "run_free", "run_gravity"]
+__all__ = [
+    "HEAP_MIN_PAIRS",
+    "ContactBeyondFloatRange",
+    "MaxEventsExceeded",
+    "RawRun",
+    "run_free",
+    "run_gravity",
+]
 
 HEAP_MIN_PAIRS = 20
 """Above this many pairs the next collision comes from a heap instead of a scan (measured on
@@ -188,6 +197,8 @@ def run_free(
             else:
                 tp[j] = inf
     _flush(rec, out)
+    if t_end is None:
+        out.beyond = approaching_pair(cx, cv, ct, rs, None)
     return out
 
 
@@ -355,5 +366,7 @@ def run_gravity(
         schedule(p, t)
         if p < last:
             schedule(j, t)
+    if t_end is None:
+        out.beyond = approaching_pair(cx, cv, ct, rs, ch)
     return out
 

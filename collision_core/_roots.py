@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["contact_time", "linear_contact_time"]
+__all__ = ["closes", "contact_time", "linear_contact_time"]
 
 _INF = math.inf
 
@@ -93,3 +93,17 @@ def contact_time(d: float, w: float, q: float, tol: float = 0.0) -> float:
         return _INF
     s = math.sqrt((speed - r) * (speed + r))
     return 2.0 * d / (speed + s)
+
+
+def closes(d: float, w: float, q: float) -> bool:
+    """Whether the gap ``d + w tau + q tau**2`` (as for :func:`contact_time`) closes at some
+    ``tau >= 0`` in exact arithmetic, whether or not that time is a float.
+
+    The event loops use it once, at the end of a run, to tell a pair that never meets from one
+    whose contact time overflowed (both have an infinite scheduled time).
+    """
+    if q < 0.0:
+        return True
+    if w >= 0.0:
+        return False
+    return q == 0.0 or -w >= 2.0 * math.sqrt(q * max(d, 0.0))

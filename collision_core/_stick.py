@@ -19,11 +19,15 @@ import math
 import sys
 from dataclasses import dataclass, field
 
+from ._roots import closes
+
 __all__ = [
     "INSTANT_REPEATS",
     "ROUNDING_SPEED",
+    "ContactBeyondFloatRange",
     "MaxEventsExceeded",
     "RawRun",
+    "approaching_pair",
     "cycling_group",
     "stick",
     "stop_time",
@@ -57,6 +61,31 @@ class MaxEventsExceeded(RuntimeError):
         )
 
 
+class ContactBeyondFloatRange(ArithmeticError):
+    """Two neighbours approach but touch only after the largest float time: a run without
+    ``t_end`` cannot reach its end. Every float time comes before that contact, so the same
+    bodies simulate exactly with any finite ``t_end``."""
+
+    def __init__(self, pair: int, names: tuple[str, str], gap: float, closing_speed: float,
+                 time: float) -> None:
+        self.pair = pair
+        self.gap = gap
+        self.closing_speed = closing_speed
+        self.time = time
+        log_t = (math.log10(gap) - math.log10(closing_speed)
+                 if gap > 0.0 and closing_speed > 0.0 else math.inf)
+        who = " and ".join(f"{k} {name!r}" if name else str(k)
+                           for k, name in zip((pair, pair + 1), names, strict=True))
+        super().__init__(
+            f"simulate cannot run until nothing collides: bodies {who} approach each other "
+            f"(closing at {closing_speed!r} m/s across a gap of {gap!r} m, at t={time!r} s) but "
+            f"would touch only about 10^{log_t:.1f} s later, beyond the largest float "
+            f"({sys.float_info.max:.3g} s). Every representable time comes before that contact: "
+            "pass a finite t_end (the run is then exact up to it), or express the problem in "
+            "other units."
+        )
+
+
 @dataclass
 class RawRun:
     """What a loop hands back: one entry per collision, in time order."""
@@ -73,6 +102,32 @@ class RawRun:
     to rest is put exactly in contact with its support."""
     rest_time: float = 0.0
     """Latest closed-form end of a summed bounce sequence (0 if none)."""
+    beyond: tuple[int, float, float, float] | None = None
+    """``(pair, gap, closing speed, time)`` of a pair left approaching when a run without a stop
+    time ran out of float time (:class:`ContactBeyondFloatRange`), else None."""
+
+
+def approaching_pair(cx: list[float], cv: list[float], ct: list[float], rs: list[float],
+                     ch: list[float] | None) -> tuple[int, float, float, float] | None:
+    """The first neighbour pair whose gap still closes, as ``(pair, gap, closing speed, time)``
+    at the later of its two bodies' last breakpoints; None if no pair ever meets again.
+
+    Called when a run without ``t_end`` has no finite contact time left: a pair that closes is
+    then one whose contact time is beyond the float range.
+    """
+    for k in range(len(cx) - 1):
+        j = k + 1
+        t = max(ct[k], ct[j])
+        hi = 0.0 if ch is None else ch[k]
+        hj = 0.0 if ch is None else ch[j]
+        dti, dtj = t - ct[k], t - ct[j]
+        xi = cx[k] + (cv[k] - hi * dti) * dti
+        xj = cx[j] + (cv[j] - hj * dtj) * dtj
+        w = (cv[j] - 2.0 * hj * dtj) - (cv[k] - 2.0 * hi * dti)
+        gap = xj - xi - rs[k]
+        if closes(gap, w, hi - hj):
+            return k, gap, -w, t
+    return None
 
 
 def stop_time(t_end: float | None) -> float:

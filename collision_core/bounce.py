@@ -19,10 +19,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Any, overload
 
 import numpy as np
 
+from ._scaled import ldexp, split
 from ._validate import (
     FloatArray,
     RealOrArray,
@@ -130,12 +132,18 @@ def landing_speed(h: Any, g: Any) -> Any:
     """Speed in m/s of a body dropped from rest through height ``h``: ``v0 = sqrt(2 g h)``.
 
     From energy conservation ``m g h = m v0^2 / 2``. The module's jumper: 5 m at g = 10 m/s^2
-    gives 10 m/s.
+    gives 10 m/s. ``2 g h`` is formed on mantissas (:func:`_sqrt_scaled`), so it cannot
+    overflow while the speed itself is a float.
     """
     _check_drop(h, g)
-    if arithmetic_kind(h, g) == "array":
-        return np.sqrt(2 * np.asarray(g, dtype=np.float64) * np.asarray(h, dtype=np.float64))
-    return math.sqrt(2 * float(g) * float(h))
+    kind = "array" if arithmetic_kind(h, g) == "array" else "float"
+    if kind == "array":
+        h, g = np.asarray(h, dtype=np.float64), np.asarray(g, dtype=np.float64)
+    else:
+        h, g = float(h), float(g)
+    gm, kg = split(kind, g)
+    hm, kh = split(kind, h)
+    return _sqrt_scaled(kind, 2 * gm * hm, kg + kh)
 
 
 @overload
@@ -147,7 +155,8 @@ def restitution_from_heights(h: Any, h_rebound: Any) -> Any:
 
     ``e = sqrt(h_rebound/h)``: the speeds just before and after the impact are ``sqrt(2 g h)``
     and ``sqrt(2 g h_rebound)`` and the floor does not move (module, section 10). The module's
-    100 cm to 60 cm gives ``e = sqrt(0.6) = 0.7746``.
+    100 cm to 60 cm gives ``e = sqrt(0.6) = 0.7746``. The ratio is formed on mantissas
+    (:func:`_sqrt_scaled`): heights 1e-300 m and 1e100 m give 1e-200, not 0.
 
     Raises
     ------
@@ -169,15 +178,30 @@ def restitution_from_heights(h: Any, h_rebound: Any) -> Any:
                 f"h_rebound={float(np.broadcast_to(rebound_array, above.shape)[index])!r} with "
                 f"h={float(np.broadcast_to(h_array, above.shape)[index])!r}{first_index(above)}"
             )
-        return np.sqrt(rebound_array / h_array)
+        rm, kr = split(kind, rebound_array)
+        hm, kh = split(kind, h_array)
+        return _sqrt_scaled(kind, rm / hm, kr - kh)
     if h_rebound > h:
         raise ValueError(
             "h_rebound must be <= h (a ball cannot rebound above its drop height), got "
             f"h_rebound={h_rebound} with h={h}"
         )
     if kind == "exact":
-        return math.sqrt(as_exact(h_rebound) / as_exact(h))
-    return math.sqrt(float(h_rebound) / float(h))
+        ratio = as_exact(h_rebound) / as_exact(h)
+        # A power of four out first, so that the float conversion cannot underflow.
+        shift = (ratio.numerator.bit_length() - ratio.denominator.bit_length()) & ~1
+        return _sqrt_scaled("float", float(ratio / Fraction(2) ** shift), shift)
+    rm, kr = split("float", float(h_rebound))
+    hm, kh = split("float", float(h))
+    return _sqrt_scaled("float", rm / hm, kr - kh)
+
+
+def _sqrt_scaled(kind: str, m: Any, k: Any) -> Any:
+    """``sqrt(m 2^k)`` as ``sqrt(m') 2^(k'/2)`` with ``k'`` even: square roots commute exactly
+    with powers of four, so this has the bits of ``sqrt`` of the product whenever that product
+    is a normal float, and no overflow or underflow of it when it is not (:mod:`._scaled`)."""
+    odd = k % 2
+    return ldexp(kind, (np.sqrt if kind == "array" else math.sqrt)(m * (1 + odd)), (k - odd) // 2)
 
 
 @overload

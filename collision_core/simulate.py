@@ -40,7 +40,7 @@ from itertools import pairwise, repeat
 import numpy as np
 import numpy.typing as npt
 
-from ._engine import MaxEventsExceeded, run_free, run_gravity
+from ._engine import ContactBeyondFloatRange, MaxEventsExceeded, run_free, run_gravity
 from ._trajectory import Trajectory, build_trajectory
 from ._validate import (
     FloatArray,
@@ -57,6 +57,7 @@ __all__ = [
     "DEFAULT_MAX_EVENTS",
     "REST_SPEED_FRACTION",
     "Body",
+    "ContactBeyondFloatRange",
     "Event",
     "MaxEventsExceeded",
     "Run",
@@ -176,6 +177,8 @@ class Run:
     ----------
     bodies : tuple of Body
         The bodies as given (their start state).
+    restitution : tuple of float
+        ``e`` of each neighbour pair ``(k, k + 1)``, in pair order (``len(bodies) - 1``).
     gravity : float
         ``g``, m/s^2, along ``-x``.
     t_end : float or None
@@ -190,6 +193,7 @@ class Run:
     """
 
     bodies: tuple[Body, ...]
+    restitution: tuple[float, ...]
     gravity: float
     t_end: float | None
     t_final: float
@@ -342,6 +346,9 @@ def simulate(
         For a parameter of the wrong type (a body that is not a :class:`Body`, a bool mass).
     MaxEventsExceeded
         When more than ``max_events`` collisions are due before the run ends.
+    ContactBeyondFloatRange
+        Without ``t_end``, when two bodies approach but would touch only after the largest
+        float time (rule 7).
 
     Notes
     -----
@@ -377,6 +384,17 @@ def simulate(
        sticks as in rule 4: the limit the cycle converges to. Elastic cycles at one instant
        always end by themselves and are never cut (the clacks with no gaps still count 314).
     6. *Bounded.* The ``max_events + 1``-th collision due raises, with ``t_end`` or without.
+    7. *Beyond the float range.* Two bodies closing so slowly, or from so far, that they would
+       touch after the largest float time (``1 m`` apart at ``2e-313 m/s``: ``4.5e312 s``)
+       never touch at any time a float can name. With ``t_end`` that is exact and the run
+       goes on; without it the run cannot reach "no collision any more" and raises
+       :class:`ContactBeyondFloatRange` naming the bodies.
+
+    Precision. Positions are absolute float64 coordinates, so after a time ``t`` a body's
+    position is known to about ``eps (|x| + |v| t)`` (``eps = 2^-52``): a run whose bodies
+    travel far compared with their gaps keeps the order of events but not gaps smaller than
+    that; contact times are floats of relative resolution ``eps`` too. Both are the rounding
+    of the coordinates, not an accumulated drift (the motion between collisions is exact).
 
     Between collisions the motion is exact; :meth:`Run.velocities` at a collision instant
     gives the velocities after it (after the last one at that instant).
@@ -421,9 +439,13 @@ def simulate(
     else:
         raw = run_gravity(x, v, mass, h0, hg, rs, fi, fj, e, g=g, tol=tol, t_end=t_end,
                           max_events=max_events, rest_speed=rest)
+    if raw.beyond is not None:
+        pair, gap, closing, t_at = raw.beyond
+        raise ContactBeyondFloatRange(pair, (chain[pair].name, chain[pair + 1].name), gap,
+                                      closing, t_at)
     if t_end is not None:
         t_final = t_end
     else:
         t_final = max(raw.times[-1] if raw.times else 0.0, raw.rest_time)
-    return Run(bodies=chain, gravity=g, t_end=t_end, t_final=t_final,
+    return Run(bodies=chain, restitution=tuple(e), gravity=g, t_end=t_end, t_final=t_final,
                n_events=len(raw.times), _build=partial(build_trajectory, raw, x, v, h0, hg))

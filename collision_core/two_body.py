@@ -25,6 +25,7 @@ from typing import Any, overload
 import numpy as np
 
 from ._blocked import collide_blocked
+from ._scaled import ldexp, split, split_common
 from ._validate import (
     HALVE_ABOVE,
     RealOrArray,
@@ -235,8 +236,10 @@ def restitution(u1: Any, u2: Any, v1: Any, v2: Any) -> Any:
     """Coefficient of restitution from measured velocities: ``e = (v2 - v1)/(u1 - u2)``.
 
     Speed of separation over speed of approach (module, section 10). The formula is unchanged
-    when the two bodies swap labels. The result is returned as computed: a value outside
-    [0, 1] means the velocities do not describe a physical collision, and it is not clamped.
+    when the two bodies swap labels. Each difference is formed from its pair of velocities
+    scaled by a power of two (exactly), so that neither overflows nor underflows. The result is
+    returned as computed: a value outside [0, 1] means the velocities do not describe a
+    physical collision, and it is not clamped.
 
     Raises
     ------
@@ -247,13 +250,23 @@ def restitution(u1: Any, u2: Any, v1: Any, v2: Any) -> Any:
         check_velocity(name, value)
     kind = arithmetic_kind(u1, u2, v1, v2)
     u1, u2, v1, v2 = _prepare(kind, u1, u2, v1, v2)
-    approach = u1 - u2
+    if kind == "exact":
+        approach, k_approach = u1 - u2, 0
+        separation, k_separation = v2 - v1, 0
+    else:
+        # Each difference formed from its pair scaled by one power of two, so that neither
+        # overflows (inf / inf) nor loses its digits below the normal range.
+        (s1, s2), k_approach = split_common(kind, u1, u2)
+        (r1, r2), k_separation = split_common(kind, v1, v2)
+        approach, separation = s1 - s2, r2 - r1
     if np.any(approach == 0):
         raise ValueError(
             "u1 - u2 must be non-zero (the bodies must approach each other for e to be "
             f"defined), got u1 == u2{first_index(approach == 0)}"
         )
-    return (v2 - v1) / approach
+    if kind == "exact":
+        return separation / approach
+    return ldexp(kind, separation / approach, k_separation - k_approach)
 
 
 @overload
@@ -274,13 +287,23 @@ def kinetic_energy(m: float, v: float) -> float: ...
 @overload
 def kinetic_energy(m: RealOrArray, v: RealOrArray) -> RealOrArray: ...
 def kinetic_energy(m: Any, v: Any) -> Any:
-    """Kinetic energy ``K = m v^2 / 2`` in J (a finite mass; inf beyond the float range)."""
+    """Kinetic energy ``K = m v^2 / 2`` in J (a finite mass).
+
+    Computed as ``((m v) v) / 2`` on the mantissas of ``m`` and ``v`` (:mod:`._scaled`): the
+    plain formula's bits wherever its intermediates are normal, and no spurious ``inf`` when
+    ``m v^2`` overflows although ``K`` does not. ``inf`` beyond the float range; below the
+    normal range accurate to the subnormal spacing ``2^-1074`` J (a speed so small that
+    ``K < 2^-1075`` J gives 0).
+    """
     check_mass("m", m, allow_inf=False)
     check_velocity("v", v)
     kind = arithmetic_kind(m, v)
     m, v = _prepare(kind, m, v)
-    with _energy_range():
+    if kind == "exact":
         return m * v * v / 2
+    mm, km = split(kind, m)
+    vm, kv = split(kind, v)
+    return ldexp(kind, mm * vm * vm / 2, km + 2 * kv)
 
 
 def _reduced_mass_factors(kind: str, m1: Any, m2: Any) -> tuple[Any, Any]:
@@ -311,19 +334,25 @@ def kinetic_energy_lost(m1: Any, m2: Any, u1: Any, u2: Any, e: Any) -> Any:
 
     (kinetic energy in the centre-of-mass frame is ``mu (u1 - u2)^2 / 2``, and that frame's
     velocities are scaled by ``e``). Against a wall ``mu`` is the finite mass. ``1 - e^2`` is
-    computed as ``(1 - e)(1 + e)``, accurate for ``e`` near 1. A loss beyond the float range
-    (huge masses at high speed) is ``inf``, without a warning.
+    computed as ``(1 - e)(1 + e)``, accurate for ``e`` near 1. The speeds are scaled by a common
+    power of two and the light mass split into mantissa and exponent (:mod:`._scaled`), so that
+    ``u1 - u2`` cannot overflow nor its square underflow while the loss itself is a normal float
+    (same bits as the plain formula otherwise). A loss beyond the float range (huge masses at
+    high speed) is ``inf``, without a warning.
     """
     _check_pair(m1, m2, u1, u2)
     check_restitution("e", e)
     kind = arithmetic_kind(m1, m2, u1, u2, e)
     m1, m2, u1, u2, e = _prepare(kind, m1, m2, u1, u2, e)
-    d = u1 - u2
     with _energy_range():
         m_light, w_heavy = _reduced_mass_factors(kind, m1, m2)
-        # Ordered so that every intermediate lies within a factor 2 of the result: nothing
-        # overflows or underflows unless the result itself is out of the normal float range.
-        return m_light * (((1 - e) * (1 + e)) * (d * d) / 2) * w_heavy
+        if kind == "exact":
+            d = u1 - u2
+            return m_light * (((1 - e) * (1 + e)) * (d * d) / 2) * w_heavy
+        (s1, s2), k = split_common(kind, u1, u2)
+        d = s1 - s2
+        mm, km = split(kind, m_light)
+        return ldexp(kind, mm * (((1 - e) * (1 + e)) * (d * d) / 2) * w_heavy, km + 2 * k)
 
 
 @overload
@@ -385,8 +414,13 @@ def fractional_energy_loss(m1: Any, m2: Any, u1: Any, u2: Any, e: Any = 0.0) -> 
             "u1 and u2 must not both be 0 (no kinetic energy before the collision, so the "
             f"fractional loss is undefined), got u1 = u2 = 0{first_index(at_rest)}"
         )
+    k = 0
+    u1_given, u2_given = u1, u2
+    if kind != "exact":
+        # The fraction does not change when every speed is scaled by one power of two: scaled
+        # so that the larger is in [0.5, 1), no difference overflows and no square underflows.
+        (u1, u2), k = split_common(kind, u1, u2)
     d = u1 - u2
-    heavy: Any  # R u_L^2, the heavier body's share of the energy per unit of the lighter mass
     with _energy_range():
         w1, w2 = _weights(kind, m1, m2)
         if kind == "array":
@@ -394,16 +428,58 @@ def fractional_energy_loss(m1: Any, m2: Any, u1: Any, u2: Any, e: Any = 0.0) -> 
             m_light, m_heavy = np.where(light_is_1, m1, m2), np.where(light_is_1, m2, m1)
             u_light, u_heavy = np.where(light_is_1, u1, u2), np.where(light_is_1, u2, u1)
             w_heavy = np.where(light_is_1, w2, w1)
-            with np.errstate(invalid="ignore"):  # inf * 0 for a wall at rest, replaced by 0
-                heavy = np.where(u_heavy == 0, 0.0, (m_heavy / m_light) * (u_heavy * u_heavy))
+            u_heavy_given = np.where(light_is_1, u2_given, u1_given)
         else:
-            m_light, m_heavy, u_light, u_heavy, w_heavy = (
-                (m1, m2, u1, u2, w2) if m1 <= m2 else (m2, m1, u2, u1, w1)
+            m_light, m_heavy, u_light, u_heavy, w_heavy, u_heavy_given = (
+                (m1, m2, u1, u2, w2, u2_given) if m1 <= m2 else (m2, m1, u2, u1, w1, u1_given)
             )
-            heavy = 0 if u_heavy == 0 else (m_heavy / m_light) * (u_heavy * u_heavy)
-            if kind == "exact" and heavy == _INF:
+        lost = ((1 - e) * (1 + e)) * w_heavy * (d * d)
+        if kind == "exact":
+            if u_heavy == 0:
+                return lost / (u_light * u_light)
+            if m_heavy == _INF:
                 return Fraction(0)  # a moving wall; Fraction / inf would give a float
-        return ((1 - e) * (1 + e)) * w_heavy * (d * d) / (u_light * u_light + heavy)
+            return lost / (u_light * u_light + (m_heavy / m_light) * (u_heavy * u_heavy))
+        # The heavy body's speed as given (scaled, a speed far below the other would have lost
+        # its digits, and the mass ratio may be large enough to make them count).
+        return _over_energy(kind, lost, u_light, m_heavy, m_light, u_heavy_given, k)
+
+
+#: Exponent of ``R u_L^2`` above which ``u_S^2 < 1`` no longer changes the sum (and the sum
+#: itself may lie beyond the float range).
+_SHARE_DOMINATES = 1000
+
+
+def _over_energy(kind: str, lost: Any, u_light: Any, m_heavy: Any, m_light: Any, u_heavy: Any,
+                 k: Any) -> Any:
+    """``lost / (u_S^2 + R (u_L 2^-k)^2)`` with the second term formed on mantissas
+    (:mod:`._scaled`).
+
+    ``u_S`` is already scaled by ``2^-k`` (so ``u_S^2 < 1``), ``u_L`` is not; a mass ratio
+    beyond the float range times a tiny speed squared is still their product, and a
+    denominator beyond the float range still gives the (then subnormal) quotient. A wall
+    (``m_heavy = inf``) that moves has infinite energy: the fraction is 0; one at rest
+    contributes nothing.
+    """
+    mh, kh = split(kind, m_heavy)
+    ml, kl = split(kind, m_light)
+    uh, ku = split(kind, u_heavy)
+    with np.errstate(invalid="ignore"):  # inf * 0 for a wall at rest, replaced below
+        share_m, share_k = mh / ml * (uh * uh), kh - kl + 2 * (ku - k)
+    if kind == "array":
+        at_rest = u_heavy == 0
+        share_m = np.where(at_rest, 0.0, share_m)
+        dominant = (share_k > _SHARE_DOMINATES) & ~at_rest
+        total = u_light * u_light + ldexp(kind, share_m, np.where(dominant, 0, share_k))
+        total_m, total_k = split(kind, total)
+        total_m = np.where(dominant, share_m, total_m)
+        total_k = np.where(dominant, share_k, total_k)
+    elif u_heavy == 0 or share_k <= _SHARE_DOMINATES:
+        total = u_light * u_light + (0.0 if u_heavy == 0 else ldexp(kind, share_m, share_k))
+        total_m, total_k = split(kind, total)
+    else:
+        total_m, total_k = share_m, share_k
+    return ldexp(kind, lost / total_m, -total_k)
 
 
 @overload
@@ -411,13 +487,30 @@ def impulse(m: float, u: float, v: float) -> float: ...
 @overload
 def impulse(m: RealOrArray, u: RealOrArray, v: RealOrArray) -> RealOrArray: ...
 def impulse(m: Any, u: Any, v: Any) -> Any:
-    """Impulse on a body, in N s: its change of momentum ``J = m (v - u)`` (module, section 7)."""
+    """Impulse on a body, in N s: its change of momentum ``J = m (v - u)`` (module, section 7).
+
+    Formed on mantissas (:mod:`._scaled`): ``v - u`` near the top of the float range does not
+    overflow when ``m`` brings the impulse back into range."""
     check_mass("m", m, allow_inf=False)
     check_velocity("u", u)
     check_velocity("v", v)
     kind = arithmetic_kind(m, u, v)
     m, u, v = _prepare(kind, m, u, v)
-    return m * (v - u)
+    if kind == "exact":
+        return m * (v - u)
+    return _scaled_change(kind, m, u, v)
+
+
+def _scaled_change(kind: str, m: Any, u: Any, v: Any, dt: Any = None) -> Any:
+    """``m (v - u)`` (divided by ``dt`` if given) on mantissas: the plain formula's bits while
+    its intermediates are normal; no overflow of ``v - u`` or ``m (v - u)`` while the result
+    is in range."""
+    (sv, su), k = split_common(kind, v, u)
+    mm, km = split(kind, m)
+    if dt is None:
+        return ldexp(kind, mm * (sv - su), km + k)
+    dm, kd = split(kind, dt)
+    return ldexp(kind, mm * (sv - su) / dm, km + k - kd)
 
 
 @overload
@@ -431,7 +524,8 @@ def average_force(m: Any, u: Any, v: Any, dt: Any) -> Any:
 
     Newton's second law as rate of change of momentum. The module's jumper: 50 kg landing at
     ``u = -10`` m/s (``landing_speed(5, 10)``, downward) and stopped in 0.1 s feels
-    ``+5000`` N (upward), about ten times his weight.
+    ``+5000`` N (upward), about ten times his weight. Formed on mantissas like
+    :func:`impulse`, so a large ``m (v - u)`` over a long ``dt`` does not overflow on the way.
     """
     check_mass("m", m, allow_inf=False)
     check_velocity("u", u)
@@ -439,4 +533,6 @@ def average_force(m: Any, u: Any, v: Any, dt: Any) -> Any:
     check_positive("dt", dt, what="a contact time in s")
     kind = arithmetic_kind(m, u, v, dt)
     m, u, v, dt = _prepare(kind, m, u, v, dt)
-    return m * (v - u) / dt
+    if kind == "exact":
+        return m * (v - u) / dt
+    return _scaled_change(kind, m, u, v, dt)

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis_examples import examples
 
 from collision_core import (
     bounce_schedule,
@@ -20,7 +21,7 @@ from collision_core import (
     restitution_from_heights,
 )
 
-EXAMPLES = settings(max_examples=100, deadline=None)
+EXAMPLES = settings(max_examples=examples(100), deadline=None)
 # Entries are a few roundings apart (see tests/stress for the measured errors): 1e-14 relative
 # leaves a margin of ~50 u for identities that combine two or three of them.
 CLOSE = 1e-14

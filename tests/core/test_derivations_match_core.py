@@ -18,6 +18,7 @@ import pytest
 import sympy
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from hypothesis_examples import examples
 
 import collision_core as core
 from collision_core.derivations import (
@@ -32,7 +33,7 @@ from collision_core.derivations import (
 from collision_core.derivations import symbols as S
 from collision_core.derivations._model import step_latex
 
-SETTINGS = settings(max_examples=40, deadline=None)
+SETTINGS = settings(max_examples=examples(40), deadline=None)
 
 masses = st.fractions(min_value=Fraction(1, 1000), max_value=1000, max_denominator=1000)
 velocities = st.fractions(min_value=-1000, max_value=1000, max_denominator=1000)

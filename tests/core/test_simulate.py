@@ -19,6 +19,7 @@ import pytest
 
 from collision_core import (
     Body,
+    ContactBeyondFloatRange,
     Event,
     MaxEventsExceeded,
     Run,
@@ -659,3 +660,34 @@ def test_invalid_sample_times_are_refused_naming_times(times: object) -> None:
         run.positions(times)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"^times must be"):
         run.velocities(times)  # type: ignore[arg-type]
+
+
+def test_a_contact_beyond_the_largest_float_time_is_an_error_naming_the_bodies() -> None:
+    # 1 m apart closing at 2.2e-313 m/s: they meet at 4.5e312 s, which no float holds.
+    bodies = [Body(1.0, 0.0, 0.0, name="left"), Body(1.0, 1.0, -2.2250738585e-313, name="right")]
+    with pytest.raises(ContactBeyondFloatRange, match=r"bodies 0 'left' and 1 'right' approach.*"
+                       r"about 10\^312\.7 s later.*pass a finite t_end") as caught:
+        simulate(bodies)
+    assert (caught.value.pair, caught.value.gap) == (0, 1.0)
+
+
+def test_with_t_end_the_same_bodies_run_exactly_up_to_it() -> None:
+    bodies = [Body(1.0, 0.0, 0.0), Body(1.0, 1.0, -2.2250738585e-313)]
+    run = simulate(bodies, t_end=1e308)
+    assert run.n_events == 0 and run.t_final == 1e308
+    x = run.positions([1e308])[0]
+    assert x[1] == 1.0 - 2.2250738585e-313 * 1e308  # still a metre minus 2.2e-5 m apart
+
+
+def test_a_contact_time_that_overflows_after_a_collision_is_caught_too() -> None:
+    # The first collision is ordinary; it sends body 1 creeping towards body 2, 1e300 m away.
+    bodies = [Body(1.0, 0.0, 1e-300), Body(1.0, 1e-5, 0.0), Body(1.0, 1e300, 0.0)]
+    with pytest.raises(ContactBeyondFloatRange, match="bodies 1 and 2"):
+        simulate(bodies)
+
+
+def test_a_run_records_the_restitution_of_every_pair() -> None:
+    bodies = [wall(), Body(1.0, 1.0, -1.0), Body(2.0, 2.0, 0.0)]
+    assert simulate(bodies, restitution=0.5).restitution == (0.5, 0.5)
+    per_pair = simulate(bodies, restitution={(0, 1): 1.0, (1, 2): 0.25})
+    assert per_pair.restitution == (1.0, 0.25)

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from hypothesis_examples import examples
 
 from collision_core import (
     average_force,
@@ -28,7 +29,7 @@ from collision_core import (
     restitution,
 )
 
-EXAMPLES = settings(max_examples=100, deadline=None)
+EXAMPLES = settings(max_examples=examples(100), deadline=None)
 
 positive_fractions = st.fractions(min_value=Fraction(1, 1000), max_value=1000).filter(
     lambda x: x > 0

@@ -7,8 +7,8 @@ printed in the terminal summary and written as JSON to the pytest cache
 reported next to the bounds.
 
 The number of hypothesis examples per stress test is ``COLLISION_STRESS_EXAMPLES`` (default
-200, which keeps the default run fast); set it higher for a long search, e.g.
-``COLLISION_STRESS_EXAMPLES=20000 .venv/bin/pytest tests/stress``.
+200, which keeps the suite fast), times the search factor (20) under ``make stress``
+(tests/conftest.py).
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from typing import Any
 
 import pytest
 from hypothesis import HealthCheck, settings
+from hypothesis_examples import examples
 
 STRESS_PROFILE = "collision_core.stress"
 DEFAULT_STRESS_EXAMPLES = 200
@@ -29,7 +30,8 @@ CACHE_KEY = "collision_core/stress_worst_case"
 # that loading the stress tests does not change hypothesis defaults for anyone else's tests.
 settings.register_profile(
     STRESS_PROFILE,
-    max_examples=int(os.environ.get("COLLISION_STRESS_EXAMPLES", DEFAULT_STRESS_EXAMPLES)),
+    max_examples=examples(int(os.environ.get("COLLISION_STRESS_EXAMPLES",
+                                             DEFAULT_STRESS_EXAMPLES))),
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],
 )

@@ -16,7 +16,14 @@ import numpy as np
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
-from collision_core import Body, MaxEventsExceeded, Run, bounce_totals, simulate
+from collision_core import (
+    Body,
+    ContactBeyondFloatRange,
+    MaxEventsExceeded,
+    Run,
+    bounce_totals,
+    simulate,
+)
 
 STRESS = settings.get_profile("collision_core.stress")
 # Many-body runs cost ~1000 times a single collision: a quarter of the examples keeps the suite
@@ -56,6 +63,14 @@ def min_gap(run: Run, times: np.ndarray) -> tuple[float, float]:
     return (float(gaps.min()) if gaps.size else INF), allowed
 
 
+#: The smallest subnormal float: below the normal range a rounding is off by half of it, not by
+#: u relative (velocities, momenta and energies of bodies creeping at 1e-310 m/s).
+SUBNORMAL = 2.0**-1074
+#: Roundings per collision that may fall below the normal range, per body (collide's weights
+#: times speeds, v_cm and the two final operations).
+SUBNORMAL_ROUNDINGS = 6
+
+
 def elastic_error_bounds(run: Run) -> tuple[float, float]:
     """Sum over the run's collisions of collide's momentum and energy error bounds."""
     mass = [b.mass for b in run.bodies]
@@ -63,8 +78,24 @@ def elastic_error_bounds(run: Run) -> tuple[float, float]:
     for ev in run.events:
         mi, mj = mass[ev.i], mass[ev.j]
         momentum += MOMENTUM_ULPS * U * (mi * abs(ev.u_i) + mj * abs(ev.u_j))
+        momentum += SUBNORMAL_ROUNDINGS * SUBNORMAL * (mi + mj)
         energy += KINETIC_ENERGY_ULPS * U * 0.5 * (mi * ev.u_i**2 + mj * ev.u_j**2)
+        energy += SUBNORMAL_ROUNDINGS * SUBNORMAL * (
+            mi * (abs(ev.u_i) + abs(ev.v_i)) + mj * (abs(ev.u_j) + abs(ev.v_j)))
     return 1.01 * momentum, 1.01 * energy
+
+
+def run_to_the_end(bodies: list[Body], **kwargs: object) -> Run | None:
+    """``simulate(bodies)`` until nothing collides; None when a contact lies beyond the float
+    range (the documented ContactBeyondFloatRange), after checking what the error says."""
+    try:
+        return simulate(bodies, **kwargs)  # type: ignore[arg-type]
+    except ContactBeyondFloatRange as far:
+        # The pair it names approaches, and gap / speed is no float time.
+        assert far.closing_speed > 0.0
+        assert far.gap > 0.0 and far.gap / far.closing_speed == INF
+        assert far.time + far.gap / far.closing_speed == INF
+        return None
 
 
 # --- 100 bodies between two walls, 10^5 collisions at e = 1 -----------------------------------
@@ -160,8 +191,15 @@ def free_systems(draw: st.DrawFn, *, n_max: int = 6) -> list[Body]:
 @MANY_BODY
 @given(bodies=free_systems())
 @example(bodies=[Body(1.0, 0.0, 1.0), Body(1e6, 1.0, 0.0), Body(1.0, 2.0, -1.0)])  # 3000 clacks
+# A newcomer's run found these: they meet at t = 4.5e312 s, which no float holds.
+@example(bodies=[Body(1.0, 0.0, 0.0), Body(1.0, 1.0, -2.2250738585e-313)])
+@example(bodies=[Body(1.0, 0.0, 1e-300), Body(2.0, 1e-5, -1e-300), Body(1.0, 1e300, 0.0)])
+# Creeping bodies: their collisions round below the normal range.
+@example(bodies=[Body(1.0, 0.0, 1e-310), Body(3.0, 1e-300, 0.0), Body(1.0, 1e-299, -1e-311)])
 def test_random_elastic_systems_keep_momentum_and_energy(bodies: list[Body], worst_case) -> None:
-    run = simulate(bodies)  # elastic bodies in free space collide finitely often
+    run = run_to_the_end(bodies)  # elastic bodies in free space collide finitely often
+    if run is None:
+        return
     times = np.array([0.0, run.t_final, run.t_final + 1.0])
     mass = np.array([b.mass for b in bodies])
     v = run.velocities(times)
@@ -192,13 +230,16 @@ def test_random_elastic_systems_keep_momentum_and_energy(bodies: list[Body], wor
 def test_random_inelastic_systems_come_to_an_end_keeping_momentum(
     bodies: list[Body], e: float, worst_case
 ) -> None:
-    run = simulate(bodies, restitution=e)
+    run = run_to_the_end(bodies, restitution=e)
+    if run is None:
+        return
     times = np.array([0.0, run.t_final, run.t_final + 1.0])
     mass = np.array([b.mass for b in bodies])
     v = run.velocities(times)
     scale_p = float(np.max(np.abs(v) @ mass))
     # Collisions and clusters alike keep momentum to a few ulp of the momentum scale each.
-    bound = (MOMENTUM_ULPS * run.n_events + 4 * len(bodies)) * U * scale_p
+    bound = (MOMENTUM_ULPS * run.n_events + 4 * len(bodies)) * U * scale_p + (
+        SUBNORMAL_ROUNDINGS * SUBNORMAL * run.n_events * float(np.sum(mass)))
     error = float(np.max(np.abs(v @ mass - v[0] @ mass)))
     if scale_p > 0.0:
         worst_case.record("simulate random inelastic systems: momentum", error / scale_p,
