@@ -13,15 +13,32 @@ Collision frames
     meets the fit after it (straight lines, or parabolas under gravity, each over up to
     ``FIT_FRAMES`` frames between neighbouring collisions; the split between "before" and
     "after" is chosen by the seen positions themselves, as the one that fits best). The body
-    used is the one whose seen velocity changes most. The uncertainty ``sigma`` of the seen time
-    follows from the fits: ``s sqrt(v_before(t) + v_after(t)) / |change of slope|``, ``s`` the
-    residual scatter of the seen positions (at least ``NOISE_FLOOR_PX``) and ``v`` the fits'
-    prediction variances per unit scatter. A collision is **timed** when ``3 sigma`` is under
-    half a frame (a one-frame shift would then be seen for sure) and there are
-    ``deg + MIN_FIT_FRAMES - 1`` seen frames on each side; otherwise it is counted as not timed
-    (the last bounces of a ball coming to rest move it by less than a pixel). It is shown at
-    the right frame when the seen contact is inside the interval of the frame that holds the
-    exact contact, or within ``3 sigma`` of it; a frame early or late never is.
+    used is the one whose seen velocity changes most. Two things make the seen time uncertain:
+
+    * the noise of the seen positions: ``sigma = sqrt(var_before(t) + var_after(t)) /
+      |change of slope|``, the variances of the two fits' predictions at the meeting time for
+      seen positions of standard deviation ``s`` each, with ``s`` the larger of this fit's
+      residual scatter, the scatter pooled over every collision of the same body in the lesson
+      (``sqrt(sum SSE / sum dof)``: a fit through a dozen frames can show less than the
+      encoder's noise by chance) and ``NOISE_FLOOR_PX``; but at least ``NOISE_CONTACT_PX`` for
+      frames in which the body is within ``CONTACT_ZONE_PX`` of where it makes contact. There
+      its edge mixes with the floor, the wall or the other ball: measured at 1080p on the bounce
+      lesson, seen positions within 1 px of the floor are off by 0.18 px RMS (0.14 px bias),
+      within 1-3 px by 0.13 px, farther by 0.055 px; the detector is specified to 0.2 px after
+      H.264 (tests/verify/test_detect.py). Near the end of a bounce every frame is such a
+      frame;
+    * which frame belongs to which side: where the ball barely moves near the contact (the
+      last bounces of a ball coming to rest) a neighbouring split of the frames fits the seen
+      positions about as well (its sum of squares within ``SPLIT_CHI2 s^2`` of the best) and
+      meets elsewhere. ``spread`` is the largest distance from the best split's meeting time
+      to such a split's.
+
+    The contact's seen time is known to ``3 sigma + spread``. A collision is **timed** when that
+    is under ``MAX_UNCERTAINTY_FRAMES`` (half a frame: a one-frame shift is then seen for sure)
+    and there are ``deg + MIN_FIT_FRAMES - 1`` seen frames on each side; otherwise it is counted
+    as not timed, with its uncertainty. A timed collision is shown at the right frame when the
+    seen contact is inside the interval of the frame that holds the exact contact, or within
+    its uncertainty of it; a frame early or late never is.
 Contact gap
     At the seen contact time, the gap between the seen edges: centre distance from the "before"
     fits minus the seen radii (median over the fitted frames), or, with a wall or floor, the
@@ -38,6 +55,7 @@ import math
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -45,10 +63,13 @@ from scenes.verify.measure import FaceSighting, Observation
 from scenes.verify.track import Track
 
 __all__ = [
+    "CONTACT_ZONE_PX",
     "FIT_FRAMES",
-    "MAX_THREE_SIGMA_FRAMES",
+    "MAX_UNCERTAINTY_FRAMES",
     "MIN_FIT_FRAMES",
+    "NOISE_CONTACT_PX",
     "NOISE_FLOOR_PX",
+    "SPLIT_CHI2",
     "ApexCheck",
     "CollisionCheck",
     "PositionStats",
@@ -62,8 +83,16 @@ MIN_FIT_FRAMES = 3
 #: Smallest scatter of seen positions assumed, px (encoding noise; a fit through few points can
 #: show less by chance).
 NOISE_FLOOR_PX = 0.03
-#: A collision is timed when three standard deviations of its seen time are under this, frames.
-MAX_THREE_SIGMA_FRAMES = 0.5
+#: Smallest scatter assumed for a body seen within ``CONTACT_ZONE_PX`` of its contact position,
+#: px (see the module docstring for the measurements).
+NOISE_CONTACT_PX = 0.2
+CONTACT_ZONE_PX = 3.0
+#: A collision is timed when the uncertainty of its seen time (3 sigma + split spread) is under
+#: this, in frames.
+MAX_UNCERTAINTY_FRAMES = 0.5
+#: A split of the frames into "before" and "after" whose sum of squared residuals is within this
+#: many times the squared scatter of the best one fits the seen positions as well (2 sigma).
+SPLIT_CHI2 = 4.0
 
 
 @dataclass(frozen=True)
@@ -118,21 +147,31 @@ class CollisionCheck:
         return self.frame_seen is not None
 
     @property
+    def uncertainty_frames(self) -> float | None:
+        """How far the seen contact time may be off, frames: ``3 sigma + spread``."""
+        if self.sigma_frames is None:
+            return None
+        return 3 * self.sigma_frames + (self.spread_frames or 0.0)
+
+    @property
     def right_frame(self) -> bool:
-        """The seen contact is in the interval of the exact contact's frame, or within three
-        standard deviations of it (see the module docstring)."""
+        """The seen contact is in the interval of the exact contact's frame, or within its
+        uncertainty of it (see the module docstring)."""
         if self.frame_seen is None or self.frame_expected is None:
             return False
         if self.frame_seen == self.frame_expected:
             return True
-        if self.offset_frames is None or self.sigma_frames is None or self.edge_frames is None:
+        uncertainty = self.uncertainty_frames
+        if self.offset_frames is None or uncertainty is None or self.edge_frames is None:
             return False
         # How far the seen contact lies outside the expected frame's interval, in frames.
         outside = abs(self.offset_frames) - self.edge_frames
-        return outside <= 3 * self.sigma_frames
+        return outside <= uncertainty
 
     edge_frames: float | None = None
     """Distance from the exact contact to its frame interval's edge on the seen side, frames."""
+    spread_frames: float | None = None
+    """Largest distance to the meeting time of an equally good split of the frames, frames."""
 
 
 def _polyfit(t: np.ndarray, y: np.ndarray, deg: int) -> tuple[np.ndarray, float]:
@@ -196,16 +235,15 @@ def collision_checks(track: Track, obs: Sequence[Observation],
             continue
         t_first, t_last = frames[0][0], frames[-1][0]
         times = [float(e["time"]) for e in events]
+        need = MIN_FIT_FRAMES + deg - 1
+        # First every fit of the run, so that each body's scatter can be pooled over them all.
+        shown: list[tuple[int, dict[str, Any], dict[str, _Fit]]] = []
         for n, e in enumerate(events):
-            t_c = float(e["time"])
-            names = (tracked.get(e["i"], f"fixed body {e['i']}"),
-                     tracked.get(e["j"], f"fixed body {e['j']}"))
+            t_c = times[n]
             if not (t_first < t_c < t_last):
                 continue  # not within the shown motion
-            k_exp, frac, dt = _frame_of(frames, t_c)
             lo = times[n - 1] if n > 0 else -math.inf
             hi = times[n + 1] if n + 1 < len(times) else math.inf
-            need = MIN_FIT_FRAMES + deg - 1
             fits = {}
             for col in (e["i"], e["j"]):
                 name = tracked.get(col)
@@ -217,6 +255,13 @@ def collision_checks(track: Track, obs: Sequence[Observation],
                 if len(pre) < need or len(post) < need:
                     continue
                 fits[name] = _split_fit([*pre, *post], deg, need)
+            shown.append((n, e, fits))
+        pooled = _pooled_scatter([fits for _, _, fits in shown])
+        for n, e, fits in shown:
+            t_c = times[n]
+            names = (tracked.get(e["i"], f"fixed body {e['i']}"),
+                     tracked.get(e["j"], f"fixed body {e['j']}"))
+            k_exp, frac, dt = _frame_of(frames, t_c)
             base = (run, n, names, t_c, k_exp)
             if not fits:
                 out.append(_untimed(base, f"fewer than {need} seen frames on a side"))
@@ -226,35 +271,95 @@ def collision_checks(track: Track, obs: Sequence[Observation],
             if fit.t_meet is None:
                 out.append(_untimed(base, "the fits before and after do not meet"))
                 continue
-            sigma = fit.sigma_t / dt
-            if not 3 * sigma < MAX_THREE_SIGMA_FRAMES:
-                out.append(_untimed(base, f"too little motion to time (3 sigma = {3 * sigma:.2f} "
-                                   "frames)"))
+            scatter = max(fit.scatter, pooled.get(name, 0.0), NOISE_FLOOR_PX)
+            sigma = fit.sigma_t(scatter) / dt
+            spread = fit.spread(scatter) / dt
+            if not 3 * sigma + spread < MAX_UNCERTAINTY_FRAMES:
+                out.append(_untimed(base, "too little motion to time (3 sigma + split spread = "
+                                          f"{3 * sigma:.2f} + {spread:.2f} frames)"))
                 continue
             k_seen, _, _ = _frame_of(frames, fit.t_meet)
             offset = (fit.t_meet - t_c) / dt
             edge = 0.5 - frac if offset >= 0 else 0.5 + frac
             gap = _contact_gap(run, e, tracked, fits, fit.t_meet, faces)
             out.append(CollisionCheck(run, n, names, t_c, k_exp, fit.t_meet, k_seen, offset,
-                                      sigma, gap, "", edge))
+                                      sigma, gap, "", edge, spread))
     return out
+
+
+def _pooled_scatter(all_fits: Sequence[dict[str, _Fit]]) -> dict[str, float]:
+    """Per body, ``sqrt(sum SSE / sum dof)`` of its best splits over every collision."""
+    sse: dict[str, float] = defaultdict(float)
+    dof: dict[str, int] = defaultdict(int)
+    for fits in all_fits:
+        for name, fit in fits.items():
+            if fit.dof > 0:
+                sse[name] += fit.sse
+                dof[name] += fit.dof
+    return {name: math.sqrt(sse[name] / dof[name]) for name in sse if dof[name] > 0}
 
 
 @dataclass(frozen=True)
 class _Fit:
-    """Fits of one body's seen positions (px along its axis) before and after a collision,
-    polynomials in ``t - t0`` (physical time, centred for conditioning)."""
+    """Fits of one body's seen positions ``y`` (px along its axis) at times ``t`` before and
+    after a collision: polynomials in ``t - t0`` (physical time, centred for conditioning) for
+    the best split of the frames (the first ``split`` before); ``splits`` holds every split's
+    ``(sum of squares, meeting time or None)``."""
 
     pre: np.ndarray
     post: np.ndarray
     t0: float
     t_meet: float | None
     slope_change: float
-    sigma_t: float
+    sse: float
+    dof: int
+    t: np.ndarray
+    y: np.ndarray
+    split: int
+    splits: tuple[tuple[float, float | None], ...]
     pre_obs: list[Observation]
 
     def before(self, t: float) -> float:
         return float(np.polyval(self.pre, t - self.t0))
+
+    @property
+    def deg(self) -> int:
+        return len(self.pre) - 1
+
+    @property
+    def scatter(self) -> float:
+        """This fit's own residual scatter, px (inf without degrees of freedom)."""
+        return math.sqrt(self.sse / self.dof) if self.dof > 0 else math.inf
+
+    def sigma_t(self, scatter: float) -> float:
+        """Standard deviation of the meeting time (s) for seen positions of scatter ``scatter``
+        px, and at least ``NOISE_CONTACT_PX`` within ``CONTACT_ZONE_PX`` of the contact."""
+        if self.t_meet is None or not self.slope_change > 0:
+            return math.inf
+        at = self.t_meet - self.t0
+        y_contact = self.before(self.t_meet)
+        sd = np.where(np.abs(self.y - y_contact) < CONTACT_ZONE_PX,
+                      max(scatter, NOISE_CONTACT_PX), scatter)
+        x = _design(np.array([at]), self.deg)[0]
+        variance = 0.0
+        for part in (slice(0, self.split), slice(self.split, None)):
+            design = _design(self.t[part] - self.t0, self.deg)
+            # Least squares maps the seen positions to coefficients by this matrix; with
+            # independent errors of standard deviation sd the prediction's variance follows.
+            gain = x @ np.linalg.pinv(design)
+            variance += float(np.sum((gain * sd[part]) ** 2))
+        return math.sqrt(variance) / self.slope_change
+
+    def spread(self, scatter: float) -> float:
+        """Largest distance from the meeting time to that of a split that fits about as well
+        (within ``SPLIT_CHI2 scatter^2``), s; inf if such a split's fits do not meet."""
+        if self.t_meet is None:
+            return math.inf
+        worst = 0.0
+        for sse, meet in self.splits:
+            if sse - self.sse <= SPLIT_CHI2 * scatter**2:
+                worst = max(worst, math.inf if meet is None else abs(meet - self.t_meet))
+        return worst
 
 
 def _design(t: np.ndarray, deg: int) -> np.ndarray:
@@ -262,32 +367,27 @@ def _design(t: np.ndarray, deg: int) -> np.ndarray:
 
 
 def _split_fit(win: list[Observation], deg: int, need: int) -> _Fit:
-    """The split of ``win`` into before and after that the seen positions fit best, where the
-    fits meet, and the standard deviation of that time (see the module docstring)."""
+    """Every split of ``win`` into before and after; the one that the seen positions fit best,
+    where its fits meet, and what the uncertainty of that time is made of (module docstring)."""
     t = np.array([o.t_phys for o in win])
     y = np.array([o.seen_along for o in win])
     t0 = float(t.mean())
     tc = t - t0
     best = None
+    splits = []
     for s in range(need, len(win) - need + 1):
         a, sa = _polyfit(tc[:s], y[:s], deg)
         b, sb = _polyfit(tc[s:], y[s:], deg)
+        meet_s = _meet(a, b, tc[s - 1], tc[s])
+        splits.append((sa + sb, None if meet_s is None else meet_s + t0))
         if best is None or sa + sb < best[0]:
-            best = (sa + sb, s, a, b)
+            best = (sa + sb, s, a, b, meet_s)
     assert best is not None
-    sse, s, a, b = best
-    meet = _meet(a, b, tc[s - 1], tc[s])
+    sse, s, a, b, meet = best
     at = meet if meet is not None else tc[s - 1]
     slope_change = abs(np.polyval(np.polyder(a), at) - np.polyval(np.polyder(b), at))
-    dof = len(win) - 2 * (deg + 1)
-    scatter = max(math.sqrt(sse / dof) if dof > 0 else math.inf, NOISE_FLOOR_PX)
-    x = _design(np.array([at]), deg)[0]
-    variance = sum(float(x @ np.linalg.inv(_design(part, deg).T @ _design(part, deg)) @ x)
-                   for part in (tc[:s], tc[s:]))
-    sigma_t = (scatter * math.sqrt(variance) / float(slope_change) if slope_change > 0
-               else math.inf)
-    return _Fit(a, b, t0, None if meet is None else meet + t0, float(slope_change), sigma_t,
-                win[:s])
+    return _Fit(a, b, t0, None if meet is None else meet + t0, float(slope_change), float(sse),
+                len(win) - 2 * (deg + 1), t, y, s, tuple(splits), win[:s])
 
 
 def _contact_gap(run: str, event: dict[str, object], tracked: dict[int, str],

@@ -151,7 +151,8 @@ def format_result(r: LessonResult) -> str:
                 f"  collision {c.run}/{c.event} {c.bodies[0]}-{c.bodies[1]}: exact t = "
                 f"{c.t_exact:.6f} s in frame {c.frame_expected}; seen in frame "
                 f"{c.frame_seen} (offset {_f(c.offset_frames, '+.3f')} ± "
-                f"{_f(c.sigma_frames, '.3f')} frames); "
+                f"{_f(c.sigma_frames, '.3f')} frames, split spread "
+                f"{_f(c.spread_frames, '.3f')}); "
                 f"{'gap' if (c.gap_px or 0) >= 0 else 'overlap'} at contact "
                 f"{_f(None if c.gap_px is None else abs(c.gap_px), '.3f')} px"
                 + (f" [bound {b.contact_px:.3f} px]" if b else ""))

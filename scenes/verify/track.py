@@ -92,12 +92,9 @@ def _run_record(run: Any) -> dict[str, Any]:
     events = [{"time": float(e.time), "i": int(e.i), "j": int(e.j), "u_i": float(e.u_i),
                "u_j": float(e.u_j), "v_i": float(e.v_i), "v_j": float(e.v_j)}
               for e in run.events]
-    record: dict[str, Any] = {"bodies": bodies, "events": events}
-    for name in ("restitution", "gravity", "t_end", "t_final"):
-        value = getattr(run, name, None)
-        if value is not None:
-            record[name] = _num(value)
-    return record
+    return {"bodies": bodies, "restitution": [float(e) for e in run.restitution],
+            "gravity": float(run.gravity), "t_end": None if run.t_end is None else float(run.t_end),
+            "t_final": float(run.t_final), "events": events}
 
 
 def _faces(scene: Any, key: str) -> list[dict[str, Any]]:

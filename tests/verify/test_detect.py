@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from hypothesis_examples import examples
 from verify_synth import BACKGROUND, FLOOR_RGB, FPS, Box, Disc, draw, write_mp4
 
 from scenes.verify.detect import DiscSpec, detect_discs, iter_frames
@@ -36,7 +37,7 @@ FIRST_BALL_PX = 0.05
 TOUCHING_BALL_PX = 0.06
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(dx=st.floats(-8, 8), dy=st.floats(-8, 8), r=st.floats(9.0, 40.0))
 @example(dx=-1.25, dy=0.0, r=28.4375)  # 0.0514 px for the second ball: found by hypothesis
 def test_a_ball_is_found_to_a_few_hundredths_of_a_pixel_wherever_it_is(dx, dy, r):
