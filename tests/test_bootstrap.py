@@ -14,7 +14,14 @@ BOOTSTRAP = ROOT / "tools" / "bootstrap.sh"
 ABSENT = "collision-lessons-no-such-package"
 
 
-def _bootstrap(*, as_nobody: bool, path: str) -> subprocess.CompletedProcess[str]:
+def _bootstrap(folder: Path, *, as_nobody: bool, path: str) -> subprocess.CompletedProcess[str]:
+    """Run a copy of the script from ``folder`` (readable by everyone): the user nobody may not
+    enter the clone itself, which may sit in a home folder of mode 0700."""
+    tools = folder / "tools"
+    tools.mkdir()
+    script = tools / BOOTSTRAP.name
+    shutil.copy(BOOTSTRAP, script)
+    script.chmod(0o755)
     env = {
         "PATH": path,
         "BOOTSTRAP_PACKAGES": f"pkg-config {ABSENT}",
@@ -23,7 +30,7 @@ def _bootstrap(*, as_nobody: bool, path: str) -> subprocess.CompletedProcess[str
     setpriv = shutil.which("setpriv") or "setpriv"
     prefix = [setpriv, "--reuid=nobody", "--regid=nogroup", "--clear-groups"] if as_nobody else []
     return subprocess.run(
-        [*prefix, "bash", str(BOOTSTRAP), "--system-only"],
+        [*prefix, "bash", str(script), "--system-only"],
         env=env,
         capture_output=True,
         text=True,
@@ -48,7 +55,8 @@ def test_without_root_or_sudo_it_stops_with_the_exact_command() -> None:
     with tempfile.TemporaryDirectory(dir="/tmp") as folder:
         os.chmod(folder, 0o755)
         # As root (CI) drop to the user nobody; as anyone else the test already is not root.
-        result = _bootstrap(as_nobody=os.geteuid() == 0, path=_path_without_sudo(Path(folder)))
+        result = _bootstrap(Path(folder), as_nobody=os.geteuid() == 0,
+                            path=_path_without_sudo(Path(folder)))
     assert result.returncode == 1
     assert "not root and no sudo" in result.stderr
     assert f"apt-get install -y --no-install-recommends {ABSENT}" in result.stderr
@@ -62,7 +70,7 @@ def test_with_sudo_it_installs_only_what_is_missing_through_sudo() -> None:
         fake_sudo = Path(folder) / "bin" / "sudo"
         fake_sudo.write_text('#!/bin/bash\nprintf "sudo %s\\n" "$*"\n')
         fake_sudo.chmod(0o755)
-        result = _bootstrap(as_nobody=os.geteuid() == 0, path=path)
+        result = _bootstrap(Path(folder), as_nobody=os.geteuid() == 0, path=path)
     assert result.returncode == 0, result.stderr
     assert (
         f"sudo DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends {ABSENT}"

@@ -9,6 +9,7 @@ import pytest
 import srt  # what Manim writes its subcaptions with
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from hypothesis_examples import examples
 
 from scenes.pipeline.captions import CaptionError, Cue, parse_srt, parse_vtt, srt_to_vtt, to_vtt
 
@@ -74,7 +75,7 @@ _text_line = st.text(
 ).filter(lambda s: s.strip() != "")
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 10_000_000), st.integers(0, 100_000),
                           st.lists(_text_line, min_size=1, max_size=3)),
                 min_size=0, max_size=8))

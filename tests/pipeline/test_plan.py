@@ -9,6 +9,7 @@ from typing import Any
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis_examples import examples
 from pipeline_helpers import FIXTURE, copy_tree
 
 from scenes.pipeline import plan as plan_module
@@ -71,7 +72,7 @@ _scalars = (st.booleans() | st.integers(-(2**63), 2**63 - 1)
                 blacklist_categories=("Cs",)), max_size=30))
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=examples(80), deadline=None)
 @given(st.dictionaries(_keys, _scalars | st.lists(_scalars, max_size=3)
                        | st.dictionaries(_keys, _scalars, max_size=3), max_size=6))
 def test_a_lesson_written_back_as_toml_reads_the_same(table: dict[str, Any]) -> None:

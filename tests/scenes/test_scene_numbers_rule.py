@@ -7,6 +7,7 @@ import math
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis_examples import examples
 
 from scenes import theme
 from scenes.numbers import MINUS, THIN_SPACE, fmt, numbers_in, quantity
@@ -56,7 +57,7 @@ def test_a_non_finite_number_is_never_shown(bad: float) -> None:
         fmt(bad)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.floats(allow_nan=False, allow_infinity=False, min_value=-1e300, max_value=1e300),
        st.booleans())
 def test_every_formatted_number_reads_back_as_one_number_within_half_a_last_digit(
