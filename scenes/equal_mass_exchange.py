@@ -9,17 +9,49 @@ Render: ``manim -ql scenes/equal_mass_exchange.py EqualMassExchange``.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from manim import RIGHT, FadeIn, FadeOut
 
-from scenes import theme
-from scenes.numbers import quantity
-from scenes.two_ball import TwoBallScene, plan_collision, slowed_text
+from scenes.kit import theme
+from scenes.kit.numbers import quantity
+from scenes.kit.params import ExpectedRun, LessonParams, param
+from scenes.kit.two_ball import TwoBallScene, plan_collision, slowed_text
 
-__all__ = ["EqualMassExchange"]
+__all__ = ["EqualMassExchange", "EqualMassExchangeParams"]
+
+
+@dataclass(frozen=True)
+class EqualMassExchangeParams(LessonParams):
+    """Two identical balls, elastic: first with ball 2 at rest, then with both moving."""
+
+    m: float = param("kg", "mass of each ball")
+    u1: float = param("m/s", "velocity of ball 1 before the first collision")
+    u2: float = param("m/s", "velocity of ball 2 before the first collision")
+    second_u1: float = param("m/s", "velocity of ball 1 before the second collision")
+    second_u2: float = param("m/s", "velocity of ball 2 before the second collision")
+
+    def __post_init__(self) -> None:
+        self.require_positive("m")
+        for first, second in (("u1", "u2"), ("second_u1", "second_u2")):
+            u1, u2 = self.require_number(first), self.require_number(second)
+            if not u1 > u2:
+                raise self.fail(
+                    first,
+                    f"greater than {second} = {u2!r} m/s (ball 1 starts on the left; "
+                    "otherwise the balls never meet)",
+                )
+
+    def expected_runs(self) -> list[ExpectedRun]:
+        return [ExpectedRun("the first collision", (self.m, self.m), (self.u1, self.u2)),
+                ExpectedRun("the second collision", (self.m, self.m),
+                            (self.second_u1, self.second_u2))]
 
 
 class EqualMassExchange(TwoBallScene):
     """1 kg and 1 kg (lessons.toml): u2 = 0, then both moving."""
+
+    Params = EqualMassExchangeParams
 
     def prepare(self) -> None:
         p = self.params
@@ -41,7 +73,7 @@ class EqualMassExchange(TwoBallScene):
         s1, s2 = first.closing_scale, second.closing_scale
         title = self.title_card()
         slowed = theme.text(slowed_text(first.slowdown), theme.SMALL, theme.MUTED)
-        slowed.move_to([theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0], aligned_edge=RIGHT)
+        slowed.move_to((theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0.0), aligned_edge=RIGHT)
         track = theme.track()
         self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
         self.say(f"Two identical balls, each of mass {quantity(self.m, 'kg')}, collide "
@@ -58,7 +90,7 @@ class EqualMassExchange(TwoBallScene):
             agree="Momentum and kinetic energy are the same before and after.",
         )
         swap1 = theme.text(self._swap("first"), theme.BODY, theme.HIGHLIGHT)
-        swap1.move_to([0, theme.TAKEAWAY_Y, 0])
+        swap1.move_to((0, theme.TAKEAWAY_Y, 0.0))
         self.play(FadeIn(swap1), run_time=0.8)
         self.wait(1.5)
 
@@ -81,13 +113,13 @@ class EqualMassExchange(TwoBallScene):
             agree="Momentum and kinetic energy are again the same before and after.",
         )
         swap2 = theme.text(self._swap("second"), theme.BODY, theme.HIGHLIGHT)
-        swap2.move_to([0, theme.TAKEAWAY_Y + 0.05, 0])
+        swap2.move_to((0, theme.TAKEAWAY_Y + 0.05, 0.0))
         takeaway = theme.text("Equal masses, elastic collision: v₁ = u₂ and v₂ = u₁. "
                               "They swap velocities.", theme.BODY)
         theme.fit_width(takeaway)
         self.play(FadeIn(swap2), run_time=0.8)
         self.wait(1.5)
-        takeaway.move_to([0, theme.TAKEAWAY_Y, 0])
+        takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
         self.play(FadeOut(swap2), FadeIn(takeaway), run_time=0.8,
                   subcaption="Whatever their velocities, two equal balls in an elastic "
                              "collision swap velocities.")

@@ -9,19 +9,34 @@ Render: ``manim -ql scenes/heavy_on_light_twice_u.py HeavyOnLightTwiceU``.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from manim import RIGHT, UP, FadeIn, FadeOut, VGroup
 
 from collision_core import collide
-from scenes import theme
-from scenes.numbers import fmt, quantity
-from scenes.two_ball import TwoBallScene, grid, plan_collision, slowed_text
+from scenes.kit import theme
+from scenes.kit.numbers import fmt, quantity
+from scenes.kit.params import OneBallOnAnotherParams
+from scenes.kit.two_ball import TwoBallScene, grid, plan_collision, slowed_text
 
-__all__ = ["HeavyOnLightTwiceU"]
+__all__ = ["HeavyOnLightTwiceU", "HeavyOnLightTwiceUParams"]
+
+
+@dataclass(frozen=True)
+class HeavyOnLightTwiceUParams(OneBallOnAnotherParams):
+    """A heavy ball on a light one at rest."""
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.m1 > self.m2:
+            raise self.fail("m1", f"greater than m2 = {self.m2!r} kg (a heavy ball on a "
+                                  "light one)")
 
 
 class HeavyOnLightTwiceU(TwoBallScene):
     """10 kg on 0.1 kg (lessons.toml): exact v1, v2 beside the limits u1 and 2 u1."""
+
+    Params = HeavyOnLightTwiceUParams
 
     def prepare(self) -> None:
         p = self.params
@@ -35,7 +50,7 @@ class HeavyOnLightTwiceU(TwoBallScene):
         s = hit.closing_scale
         title = self.title_card()
         slowed = theme.text(slowed_text(hit.slowdown), theme.SMALL, theme.MUTED)
-        slowed.move_to([theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0], aligned_edge=RIGHT)
+        slowed.move_to((theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0.0), aligned_edge=RIGHT)
         track = theme.track()
         self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
         shown = self.collision_part(
@@ -63,7 +78,8 @@ class HeavyOnLightTwiceU(TwoBallScene):
              t(f"v₂ → 2u₁ = {quantity(lim2, 'm/s', signed=True, scale=s)}", theme.SMALL)],
         ], equations=False)
         theme.fit_width(panel)
-        panel.move_to([0, theme.READOUT_Y, 0], aligned_edge=UP)
+        panel.move_to((0, theme.READOUT_Y, 0.0), aligned_edge=UP)
+        assert shown.table is not None  # collision_part drew the readouts
         self.play(FadeOut(shown.table), run_time=0.6)
         self.play(FadeIn(panel[0]), FadeIn(panel[1]), run_time=0.8,
                   subcaption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁ and v₂ = "
@@ -78,7 +94,7 @@ class HeavyOnLightTwiceU(TwoBallScene):
         takeaway = theme.text("Heavy on light: the heavy ball keeps almost u₁; the light one "
                               "leaves at almost 2u₁.", theme.BODY)
         theme.fit_width(takeaway)
-        takeaway.move_to([0, theme.TAKEAWAY_Y, 0])
+        takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
         self.play(FadeIn(takeaway), run_time=0.8,
                   subcaption="The heavy ball hardly notices the light one, which leaves at "
                              "almost twice the heavy ball's speed.")

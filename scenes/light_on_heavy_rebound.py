@@ -10,19 +10,37 @@ Render: ``manim -ql scenes/light_on_heavy_rebound.py LightOnHeavyRebound``.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from manim import RIGHT, UP, FadeIn, FadeOut, VGroup
 
 from collision_core import collide, kinetic_energy
-from scenes import theme
-from scenes.numbers import fmt, quantity
-from scenes.two_ball import TwoBallScene, grid, plan_collision, slowed_text
+from scenes.kit import theme
+from scenes.kit.numbers import fmt, quantity
+from scenes.kit.params import ExpectedRun, OneBallOnAnotherParams
+from scenes.kit.two_ball import TwoBallScene, grid, plan_collision, slowed_text
 
-__all__ = ["LightOnHeavyRebound"]
+__all__ = ["LightOnHeavyRebound", "LightOnHeavyReboundParams"]
+
+
+@dataclass(frozen=True)
+class LightOnHeavyReboundParams(OneBallOnAnotherParams):
+    """A light ball on a heavy one at rest; then a wall, the limit of infinite mass."""
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.m1 < self.m2:
+            raise self.fail("m1", f"less than m2 = {self.m2!r} kg (a light ball on a heavy one)")
+
+    def expected_runs(self) -> list[ExpectedRun]:
+        return [*super().expected_runs(),
+                ExpectedRun("the ball against the wall", (self.m1, math.inf), (self.u1, 0.0))]
 
 
 class LightOnHeavyRebound(TwoBallScene):
     """0.1 kg on 10 kg (lessons.toml): exact values beside the limit, then the wall."""
+
+    Params = LightOnHeavyReboundParams
 
     def prepare(self) -> None:
         p = self.params
@@ -64,7 +82,7 @@ class LightOnHeavyRebound(TwoBallScene):
         s = hit.closing_scale
         title = self.title_card()
         slowed = theme.text(slowed_text(hit.slowdown), theme.SMALL, theme.MUTED)
-        slowed.move_to([theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0], aligned_edge=RIGHT)
+        slowed.move_to((theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0.0), aligned_edge=RIGHT)
         track = theme.track()
         self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
 
@@ -80,7 +98,8 @@ class LightOnHeavyRebound(TwoBallScene):
         )
 
         panel = theme.fit_width(self._panel())
-        panel.move_to([0, theme.READOUT_Y, 0], aligned_edge=UP)
+        panel.move_to((0, theme.READOUT_Y, 0.0), aligned_edge=UP)
+        assert shown.table is not None  # collision_part drew the readouts
         self.play(FadeOut(shown.table), run_time=0.5)
         self.play(FadeIn(panel[0]), FadeIn(panel[1]), FadeIn(panel[2]), run_time=0.8,
                   subcaption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁: close to −u₁, but not "
@@ -104,7 +123,7 @@ class LightOnHeavyRebound(TwoBallScene):
         takeaway = theme.text("Light on heavy: the light ball comes back at almost −u₁. "
                               "A wall (m₂ → ∞) is the limit.", theme.BODY)
         theme.fit_width(takeaway)
-        takeaway.move_to([0, theme.TAKEAWAY_Y, 0])
+        takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
         self.play(FadeIn(takeaway), run_time=0.8,
                   subcaption="A light ball hitting a much heavier one bounces back with almost "
                              "its own speed.")

@@ -14,6 +14,7 @@ Render: ``manim -ql scenes/rebound_height_derivation.py ReboundHeightDerivation`
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from manim import (
     DOWN,
@@ -31,12 +32,44 @@ from manim import (
 
 from collision_core import Body, bounce_schedule, bounce_totals, restitution_from_heights, simulate
 from collision_core.derivations import derivation, rebound_height_substitution
-from scenes import theme
-from scenes.base import LessonScene, TrackBody
-from scenes.numbers import SIG_FIGS, fmt, quantity
-from scenes.two_ball import slowed_text
+from scenes.kit import theme
+from scenes.kit.motion import LessonScene, TrackBody
+from scenes.kit.numbers import SIG_FIGS, fmt, quantity
+from scenes.kit.params import Apexes, ExpectedRun, LessonParams, param
+from scenes.kit.two_ball import slowed_text
 
-__all__ = ["ReboundHeightDerivation"]
+__all__ = ["ReboundHeightDerivation", "ReboundHeightDerivationParams"]
+
+#: Most bounces a lesson may mark (their labels must fit beside the axis).
+MAX_BOUNCES = 6
+
+
+@dataclass(frozen=True)
+class ReboundHeightDerivationParams(LessonParams):
+    """A ball dropped from h onto a floor rebounds to h_rebound; e = sqrt(h_rebound / h)."""
+
+    h: float = param("m", "height the ball is dropped from")
+    h_rebound: float = param("m", "height of the first rebound")
+    g: float = param("m/s²", "gravitational acceleration")
+    bounces: int = param("", "number of bounces shown")
+
+    def __post_init__(self) -> None:
+        self.require_positive("h")
+        self.require_positive("g")
+        h_rebound = self.require_number("h_rebound")
+        if not 0 < h_rebound <= self.h:
+            raise self.fail("h_rebound", f"in (0, h] = (0, {self.h!r}] m, so that "
+                                         "e = √(h_rebound/h) is in (0, 1] (a ball cannot "
+                                         "rebound higher than it fell)")
+        self.require_count("bounces", 1, MAX_BOUNCES)
+
+    def expected_runs(self) -> list[ExpectedRun]:
+        return [ExpectedRun("the ball dropped on the floor", (math.inf, None), (0.0, 0.0),
+                            e=math.sqrt(self.h_rebound / self.h), gravity=self.g,
+                            drop_height=self.h)]
+
+    def apexes(self) -> Apexes:
+        return Apexes(float(self.h), float(self.h_rebound) / float(self.h), int(self.bounces))
 
 BALL_MASS = 0.057  # kg, a tennis ball; e and h' do not depend on it
 SLOWDOWN = 2.0
@@ -77,11 +110,13 @@ def nice_step(top: float) -> float:
     base = 10 ** math.floor(math.log10(top / 5))
     for k in (1, 2, 2.5, 5, 10):
         if top / (k * base) <= 5:
-            return k * base
-    return 10 * base
+            return float(k * base)
+    return float(10 * base)
 
 class ReboundHeightDerivation(LessonScene):
     """Dropped from h = 1.00 m, rebounding to 0.600 m (lessons.toml): e = √0.6."""
+
+    Params = ReboundHeightDerivationParams
 
     def prepare(self) -> None:
         p = self.params
@@ -116,13 +151,13 @@ class ReboundHeightDerivation(LessonScene):
 
     def _axis(self) -> VGroup:
         top = FLOOR_Y + AXIS_HEIGHT + 0.25
-        axis = Line([AXIS_X, FLOOR_Y, 0], [AXIS_X, top, 0], color=theme.MUTED, stroke_width=3)
+        axis = Line((AXIS_X, FLOOR_Y, 0.0), (AXIS_X, top, 0.0), color=theme.MUTED, stroke_width=3)
         step = nice_step(self.h)
         ticks = VGroup()
         k = 0
         while k * step <= self.h * (1 + 1e-9):
             y = FLOOR_Y + self.scale * k * step
-            tick = Line([AXIS_X - 0.1, y, 0], [AXIS_X, y, 0], color=theme.MUTED, stroke_width=3)
+            tick = Line((AXIS_X - 0.1, y, 0.0), (AXIS_X, y, 0.0), color=theme.MUTED, stroke_width=3)
             label = theme.text(fmt(k * step), theme.SMALL, theme.MUTED)
             label.next_to(tick, LEFT, buff=0.08)
             ticks.add(tick, label)
@@ -145,10 +180,10 @@ class ReboundHeightDerivation(LessonScene):
             label = theme.text(f"{name} = {quantity(height, 'm')}", theme.SMALL)
             label_y = min(y, label_y - LABEL_GAP)
             x0 = BALL_X + self.body.radius_scene + 0.15
-            label.move_to([x0 + 0.55, label_y, 0], aligned_edge=LEFT)
-            line = DashedLine([AXIS_X, y, 0], [x0 + 0.4, y, 0], color=theme.MUTED,
+            label.move_to((x0 + 0.55, label_y, 0.0), aligned_edge=LEFT)
+            line = DashedLine((AXIS_X, y, 0.0), (x0 + 0.4, y, 0.0), color=theme.MUTED,
                               stroke_width=2, dash_length=0.08)
-            leader = Line([x0 + 0.4, y, 0], [x0 + 0.5, label_y, 0], color=theme.MUTED,
+            leader = Line((x0 + 0.4, y, 0.0), (x0 + 0.5, label_y, 0.0), color=theme.MUTED,
                           stroke_width=2)
             marks.append(VGroup(line, leader, label))
         return marks
@@ -159,16 +194,14 @@ class ReboundHeightDerivation(LessonScene):
         floor = theme.floor(FLOOR_Y, AXIS_X, PANEL_LEFT - 1.0)
         given = theme.text(f"g = {quantity(self.g, 'acceleration')}    {slowed_text(SLOWDOWN)}",
                            theme.SMALL, theme.MUTED)
-        given.move_to([theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0], aligned_edge=RIGHT)
+        given.move_to((theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0.0), aligned_edge=RIGHT)
         marks = self._apex_marks()
         # Marks go behind the ball: a dashed line never covers it.
         self.play(FadeIn(self._axis()), FadeIn(floor), FadeIn(marks[0]), FadeIn(ball),
                   FadeIn(given), run_time=1.0)
-        self.bodies_at_rest("bounce")
         self.say(f"A ball dropped from h = {quantity(self.h, 'm')} bounces back up to "
                  f"h′ = {quantity(self.h_rebound, 'm')}.")
         self.finish_caption()
-        self.bodies_at_rest(None)
         apex_times = self.schedule.apex_times[: self.n]
         for n, t_apex in enumerate(apex_times, start=1):
             self.advance("bounce", float(t_apex),
@@ -177,7 +210,6 @@ class ReboundHeightDerivation(LessonScene):
             self.add(marks[n])
             self.bring_to_back(marks[n])
         self.advance("bounce", self.t_show)
-        self.bodies_at_rest("bounce")
         self.finish_caption()
         ratios = ", ".join(quantity(x, "m") for x in self.schedule.apex_heights[: min(self.n, 3)])
         self.say(f"The tops: {ratios}. Each is the same fraction of the one before. Why?")
@@ -192,7 +224,7 @@ class ReboundHeightDerivation(LessonScene):
 
     def _page(self, rows: list[VGroup]) -> VGroup:
         page = VGroup(*rows).arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
-        page.move_to([PANEL_LEFT, PANEL_TOP, 0], aligned_edge=UP + LEFT)
+        page.move_to((PANEL_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
         return page
 
     def _derive(self) -> None:
@@ -228,7 +260,7 @@ class ReboundHeightDerivation(LessonScene):
         takeaway = theme.text("Each bounce rises to e² of the height before: h′ = e²h, "
                               "so e = √(h′/h).", theme.BODY)
         theme.fit_width(takeaway)
-        takeaway.move_to([0, theme.TAKEAWAY_Y - 0.2, 0])
+        takeaway.move_to((0, theme.TAKEAWAY_Y - 0.2, 0.0))
         self.play(FadeIn(takeaway), run_time=0.8,
                   subcaption="So a rebound height tells us e, and e tells us every rebound.")
         self.finish_caption(extra=1.0)

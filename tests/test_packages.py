@@ -17,4 +17,4 @@ def test_console_script_is_declared() -> None:
     from importlib.metadata import entry_points
 
     scripts = {ep.name: ep.value for ep in entry_points(group="console_scripts")}
-    assert scripts.get("collision-lessons") == "scenes.cli:main"
+    assert scripts.get("collision-lessons") == "collision_lessons.cli:main"

@@ -99,7 +99,7 @@ SYMBOL_LATEX: Mapping[sympy.Symbol, str] = {
 
 class _LessonLatexPrinter(LatexPrinter):  # type: ignore[misc]  # sympy ships no stubs
     """sympy's LaTeX printer with the lesson's symbol names, the expression's own term order,
-    and numbers written by the scenes' rule (scenes/numbers.py): every significant figure a
+    and numbers written by the scenes' rule (scenes/kit/numbers.py): every significant figure a
     Float carries (its precision is the number of figures shown), plain decimals for
     1e-3 <= |x| < 1e4, else ``1.23 \\times 10^{4}``, and zero as ``0``."""
 

@@ -46,7 +46,7 @@ __all__ = [
 ]
 
 #: Significant figures of e in the substituted step, and of the heights written into it: the
-#: scenes' one number rule (scenes/numbers.py, three figures). The lesson quotes e = 0.7746:
+#: scenes' one number rule (scenes/kit/numbers.py, three figures). The lesson quotes e = 0.7746:
 #: ``digits=4`` gives that.
 DEFAULT_DIGITS = 3
 DEFAULT_HEIGHT_DIGITS = 3

@@ -14,20 +14,20 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from scenes.benchmarks import bounce_methods as B
-from scenes.benchmarks import harness
-from scenes.benchmarks import methods as M
-from scenes.benchmarks.clacks import clacks_count, clacks_loop
-from scenes.benchmarks.config import PRESETS, preset
-from scenes.benchmarks.harness import Timing, measure
-from scenes.benchmarks.machine import describe_machine
-from scenes.benchmarks.problems import (
+from benchmarks import bounce_methods as B
+from benchmarks import harness
+from benchmarks import methods as M
+from benchmarks.clacks import clacks_count, clacks_loop
+from benchmarks.config import PRESETS, preset
+from benchmarks.harness import Timing, measure
+from benchmarks.machine import describe_machine
+from benchmarks.problems import (
     bounce_exact,
     exact_velocities,
     two_body_cases,
     velocity_errors,
 )
-from scenes.benchmarks.proposals import collide_blocked
+from benchmarks.proposals import collide_blocked
 
 U = 2.0**-53
 

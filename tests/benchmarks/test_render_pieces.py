@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
-from scenes.benchmarks.encode_bound import conversion_cost, encode_only
-from scenes.benchmarks.render_experiments import _frames_differ
-from scenes.benchmarks.render_runs import ROOT, ProjectCopy
+from benchmarks.encode_bound import conversion_cost, encode_only
+from benchmarks.render_experiments import _frames_differ
+from benchmarks.render_runs import ROOT, ProjectCopy
 
 
 def test_the_encode_only_bound_writes_the_requested_frames(tmp_path: Path) -> None:

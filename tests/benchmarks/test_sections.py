@@ -12,14 +12,13 @@ from pathlib import Path
 
 import pytest
 
-from scenes.benchmarks.cli import run_bench
-from scenes.benchmarks.config import PRESETS, preset
-from scenes.benchmarks.core_bench import run_core_section
-from scenes.benchmarks.machine import describe_machine
-from scenes.benchmarks.options import PRESET_NAMES, SECTIONS
-from scenes.benchmarks.report import render_markdown
-from scenes.benchmarks.report_model import Section, Table, Target, fmt_err, fmt_time
-from scenes.benchmarks.stress_bench import run_stress_section
+from benchmarks.cli import PRESET_NAMES, SECTIONS, run_bench
+from benchmarks.config import PRESETS, preset
+from benchmarks.core_bench import run_core_section
+from benchmarks.machine import describe_machine
+from benchmarks.report import render_markdown
+from benchmarks.report_model import Section, Table, Target, fmt_err, fmt_time
+from benchmarks.stress_bench import run_stress_section
 
 
 @pytest.fixture(scope="module")
@@ -102,7 +101,7 @@ def test_a_run_writes_the_page_and_the_results_with_unselected_sections_marked(
 
 def test_a_failing_section_is_written_as_not_measured_with_its_error(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import scenes.benchmarks.stress_bench as stress
+    import benchmarks.stress_bench as stress
 
     def broken(cfg, figures):
         raise RuntimeError("the stress run broke")
@@ -133,11 +132,27 @@ def test_numbers_are_formatted_with_units_and_edge_cases() -> None:
     assert fmt_err(0.0) == "0" and fmt_err(math.inf) == "inf" and fmt_err(3.1e-16) == "3.1e-16"
 
 
-def test_bench_is_a_subcommand_of_collision_lessons() -> None:
-    from scenes.cli import build_parser
+def test_the_bench_command_takes_its_presets_and_sections() -> None:
+    import argparse
 
-    args = build_parser().parse_args(["bench", "--quick", "--sections", "1,3"])
+    from benchmarks.cli import add_arguments
+
+    parser = argparse.ArgumentParser()
+    add_arguments(parser)
+    args = parser.parse_args(["--quick", "--sections", "1,3"])
     assert args.sections == [1, 3] and args.quick
     assert set(PRESET_NAMES) == set(PRESETS) and sorted(SECTIONS) == [1, 2, 3]
     with pytest.raises(SystemExit):
-        build_parser().parse_args(["bench", "--sections", "4"])
+        parser.parse_args(["--sections", "4"])
+
+
+def test_the_benchmarks_are_not_shipped_and_not_a_command_of_the_tool() -> None:
+    import tomllib
+
+    from collision_lessons.cli import build_parser
+
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["bench"])
+    root = Path(__file__).resolve().parents[2]
+    found = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]
+    assert not any(p.startswith("benchmarks") for p in found["packages"]["find"]["include"])

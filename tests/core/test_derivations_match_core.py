@@ -223,7 +223,7 @@ def test_changed_heights_change_the_shown_step() -> None:
 
 def rounded(x: float, figures: int) -> str:
     """x (here 0 <= x <= 1) to *figures* significant figures, half to even on its binary
-    value, zero as 0: the scenes' rule (scenes/numbers.py)."""
+    value, zero as 0: the scenes' rule (scenes/kit/numbers.py)."""
     if x == 0:
         return "0"
     return format(x, f"#.{figures}g")

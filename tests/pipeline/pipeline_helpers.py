@@ -10,7 +10,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from scenes.cli import main
+from collision_lessons.cli import main
 
 __all__ = ["CLI", "FIXTURE", "REPO", "Outcome", "copy_rendered", "copy_tree", "run_cli",
            "run_cli_process"]

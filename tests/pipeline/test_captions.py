@@ -11,7 +11,14 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from hypothesis_examples import examples
 
-from scenes.pipeline.captions import CaptionError, Cue, parse_srt, parse_vtt, srt_to_vtt, to_vtt
+from collision_lessons.pipeline.captions import (
+    CaptionError,
+    Cue,
+    parse_srt,
+    parse_vtt,
+    srt_to_vtt,
+    to_vtt,
+)
 
 MANIM_SRT = """1
 00:00:00,000 --> 00:00:02,500

@@ -5,8 +5,8 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
-from scenes.pipeline.deps import MISSING, Closure, ModuleGraph
-from scenes.pipeline.project import load_project
+from collision_lessons.pipeline.deps import MISSING, Closure, ModuleGraph
+from collision_lessons.pipeline.project import load_project
 
 EMPTY = "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"  # sha256 of nothing
 
@@ -242,6 +242,6 @@ def test_excluded_packages_are_not_dependencies(tmp_path: Path) -> None:
 def test_the_real_scenes_depend_on_the_core_functions_they_call() -> None:
     repo = Path(__file__).resolve().parents[2]
     graph = ModuleGraph(load_project(repo))
-    deps = graph.closure([("scenes.base", "LessonScene")])
-    assert "scenes.theme" in deps.digests
-    assert deps.names["scenes.base"]  # the machinery every lesson shares
+    deps = graph.closure([("scenes.kit.motion", "LessonScene")])
+    assert "scenes.kit.theme" in deps.digests
+    assert deps.names["scenes.kit.motion"]  # the machinery every lesson shares

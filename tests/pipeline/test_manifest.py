@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from scenes.pipeline import manifest as manifest_module
-from scenes.pipeline.manifest import empty_manifest, read_manifest, write_json_atomic
+from collision_lessons.pipeline import manifest as manifest_module
+from collision_lessons.pipeline.manifest import empty_manifest, read_manifest, write_json_atomic
 
 
 def test_a_written_manifest_reads_back_the_same(tmp_path: Path) -> None:

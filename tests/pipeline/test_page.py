@@ -7,9 +7,9 @@ import re
 from html.parser import HTMLParser
 from typing import Any
 
-from scenes.pipeline.manifest import empty_manifest
-from scenes.pipeline.page import page_html
-from scenes.pipeline.project import RawLesson
+from collision_lessons.pipeline.manifest import empty_manifest
+from collision_lessons.pipeline.page import page_html
+from collision_lessons.pipeline.project import RawLesson
 
 EVIL = '<script>alert("x")</script> & "quotes"'
 

@@ -12,10 +12,10 @@ from hypothesis import strategies as st
 from hypothesis_examples import examples
 from pipeline_helpers import FIXTURE, copy_tree
 
-from scenes.pipeline import plan as plan_module
-from scenes.pipeline.manifest import empty_manifest
-from scenes.pipeline.plan import LessonPlan, Plan, make_plan, new_inputs
-from scenes.pipeline.project import (
+from collision_lessons.pipeline import plan as plan_module
+from collision_lessons.pipeline.manifest import empty_manifest
+from collision_lessons.pipeline.plan import LessonPlan, Plan, make_plan, new_inputs
+from collision_lessons.pipeline.project import (
     Project,
     ProjectError,
     check_name,

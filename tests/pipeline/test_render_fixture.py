@@ -22,11 +22,11 @@ import pytest
 from PIL import Image
 from pipeline_helpers import CLI, run_cli, run_cli_process
 
-from scenes.pipeline.captions import parse_srt, parse_vtt
-from scenes.pipeline.lock import MediaLock
-from scenes.pipeline.poster import frame_at, ink
-from scenes.pipeline.project import load_project
-from scenes.pipeline.webready import top_level_boxes
+from collision_lessons.pipeline.captions import parse_srt, parse_vtt
+from collision_lessons.pipeline.lock import MediaLock
+from collision_lessons.pipeline.poster import frame_at, ink
+from collision_lessons.pipeline.project import load_project
+from collision_lessons.pipeline.webready import top_level_boxes
 
 pytestmark = pytest.mark.render
 
@@ -144,7 +144,8 @@ def test_nothing_changed_renders_nothing_in_under_two_seconds_without_importing_
     assert elapsed < 2.0 and cpu < 1.0, (elapsed, cpu)
     imported = [line.rsplit("|", 1)[-1].strip() for line in result.stderr.splitlines()
                 if line.startswith("import time:")]
-    assert "scenes.cli" in imported and not any(m.split(".")[0] == "manim" for m in imported)
+    assert "collision_lessons.cli" in imported
+    assert not any(m.split(".")[0] == "manim" for m in imported)
     assert snapshot(fixture_copy) == before
 
 

@@ -21,12 +21,12 @@ from typing import Any
 import pytest
 from pipeline_helpers import REPO, copy_rendered, run_cli, run_cli_process
 
-from scenes.pipeline.captions import parse_srt, parse_vtt
-from scenes.pipeline.deps import ModuleGraph
-from scenes.pipeline.manifest import read_manifest
-from scenes.pipeline.plan import make_plan
-from scenes.pipeline.project import load_project, read_lessons
-from scenes.pipeline.webready import probe, problems
+from collision_lessons.pipeline.captions import parse_srt, parse_vtt
+from collision_lessons.pipeline.deps import ModuleGraph
+from collision_lessons.pipeline.manifest import read_manifest
+from collision_lessons.pipeline.plan import make_plan
+from collision_lessons.pipeline.project import load_project, read_lessons
+from collision_lessons.pipeline.webready import probe, problems
 
 pytestmark = pytest.mark.render
 
@@ -75,7 +75,7 @@ def test_every_lesson_is_encoded_with_the_pipelines_x264_preset(
     import av
     import numpy as np
 
-    from scenes.pipeline.worker import ENCODER_PRESET
+    from collision_lessons.pipeline.worker import ENCODER_PRESET
 
     reference = tmp_path / "reference.mp4"  # one frame from x264 at that preset, crf 23
     with av.open(str(reference), mode="w") as container:
@@ -300,7 +300,8 @@ def test_editing_one_lessons_parameters_re_renders_that_lesson_alone(rendered_re
 def test_comments_in_the_core_and_the_theme_re_render_nothing(rendered_repo: Path,
                                                               tmp_path: Path) -> None:
     root = copy_rendered(rendered_repo, tmp_path / "repo")
-    for path in [*sorted((root / "collision_core").glob("*.py")), root / "scenes" / "theme.py"]:
+    theme = root / "scenes" / "kit" / "theme.py"
+    for path in [*sorted((root / "collision_core").glob("*.py")), theme]:
         text = path.read_text(encoding="utf-8")
         path.write_text("# A comment changes no video.\n" + text.replace(
             "\n\n\ndef ", "\n\n\n# Nor does this one.\ndef "), encoding="utf-8")

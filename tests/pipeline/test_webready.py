@@ -9,8 +9,8 @@ from pathlib import Path
 import av
 import numpy as np
 
-from scenes.pipeline.poster import frame_at, ink
-from scenes.pipeline.webready import faststart, probe, problems, top_level_boxes
+from collision_lessons.pipeline.poster import frame_at, ink
+from collision_lessons.pipeline.webready import faststart, probe, problems, top_level_boxes
 
 W, H, FPS, N = 64, 48, 15, 12
 

@@ -28,18 +28,23 @@ def module_of(root: Path, filename: str) -> str:
 def main(root: Path, out: Path) -> None:
     from manim import tempconfig
 
-    from scenes.pipeline.project import lesson_toml, load_project, read_lessons
-    from scenes.pipeline.worker import resolve
+    from collision_lessons.pipeline.project import (
+        lesson_toml,
+        load_lessons_with,
+        load_project,
+        read_lessons,
+        scene_modules,
+    )
 
     project = load_project(root)
-    loader, scenes = resolve(project.loader), resolve(project.scenes)
+    scenes = scene_modules(project)
     prefix = str(project.root) + os.sep
     calls: dict[str, dict[str, list[list[str]]]] = {}
     with tempfile.TemporaryDirectory() as tmp:
         for name, raw in read_lessons(project).items():
             lesson_file = Path(tmp) / f"{name}.toml"
             lesson_file.write_text(lesson_toml(name, raw.table), encoding="utf-8")
-            lesson = loader(lesson_file)[name]
+            lesson = load_lessons_with(project, lesson_file)[name]
             cls = getattr(importlib.import_module(scenes[lesson.scene]), lesson.scene)
             seen: dict[tuple[str, str], set[str]] = {}
 

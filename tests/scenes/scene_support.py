@@ -24,35 +24,32 @@ import manim.mobject.text.tex_mobject as tex_mobject
 import numpy as np
 import pytest
 from manim import tempconfig
+from oracles import oracle_for
 
-from scenes.base import LessonScene
-from scenes.params import SCENES, Lesson, load_lessons
+from scenes.kit.lessons import Lesson, load_lessons, scene_modules
+from scenes.kit.motion import LessonScene
 
 QUIET = {"progress_bar": "none", "verbosity": "ERROR", "disable_caching": True}
 LOW = {"quality": "low_quality", **QUIET}
 
-#: A second parameter set per scene ("one changed parameter set" of the issue).
-CHANGED = {
-    "equal-mass-exchange": {"m": 2.5, "u1": 3.0, "u2": 0.5, "second_u1": 1.5, "second_u2": -2.5},
-    "light-on-heavy-rebound": {"m1": 0.5, "m2": 4.0, "u1": 1.5},
-    "heavy-on-light-twice-u": {"m1": 3.0, "m2": 0.2, "u1": 1.2},
-    "rebound-height-derivation": {"h": 2.0, "h_rebound": 0.9, "g": 10.0, "bounces": 3},
-}
-
-
 def scene_class(name: str) -> type[LessonScene]:
-    cls: type[LessonScene] = getattr(importlib.import_module(SCENES[name]), name)
+    cls: type[LessonScene] = getattr(importlib.import_module(scene_modules()[name]), name)
     return cls
 
 
+def changed_params(lesson: Lesson) -> dict[str, Any]:
+    """The second parameter set of the lesson's scene (its oracle's ``CHANGED``)."""
+    return dict(oracle_for(lesson.scene).CHANGED)
+
+
 def changed_lessons_file(tmp_path: Path) -> Path:
-    """A copy of lessons.toml with every lesson's parameters set to CHANGED."""
+    """A copy of lessons.toml with every lesson's parameters set to its scene's CHANGED."""
     out = []
     for name, lesson in load_lessons().items():
         out += [f"[lessons.{name}]", f"scene = {json.dumps(lesson.scene)}",
                 f"title = {json.dumps(lesson.title)}",
                 f"description = {json.dumps(lesson.description)}", f"[lessons.{name}.params]"]
-        out += [f"{k} = {v!r}" for k, v in CHANGED[name].items()]
+        out += [f"{k} = {v!r}" for k, v in changed_params(lesson).items()]
     path = tmp_path / "lessons.toml"
     path.write_text("\n".join(out) + "\n", encoding="utf-8")
     return path

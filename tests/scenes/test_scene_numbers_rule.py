@@ -1,4 +1,4 @@
-"""The one number rule (scenes/numbers.py) and the shared theme (scenes/theme.py)."""
+"""The one number rule (scenes/kit/numbers.py) and the shared theme (scenes/kit/theme.py)."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis_examples import examples
 
-from scenes import theme
-from scenes.numbers import MINUS, THIN_SPACE, fmt, numbers_in, quantity
+from scenes.kit import theme
+from scenes.kit.numbers import MINUS, THIN_SPACE, fmt, numbers_in, quantity
 
 
 @pytest.mark.parametrize(

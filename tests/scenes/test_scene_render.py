@@ -16,7 +16,7 @@ import pytest
 import srt
 from scene_support import Rendered, changed_lessons_file
 
-from scenes.params import LESSON_ENV, LESSONS_FILE_ENV, load_lessons
+from scenes.kit.lessons import LESSON_ENV, LESSONS_FILE_ENV, load_lessons
 
 pytestmark = pytest.mark.render
 

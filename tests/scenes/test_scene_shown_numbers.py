@@ -9,12 +9,12 @@ from pathlib import Path
 
 import pytest
 from manim import MathTex
-from scene_oracle import expected, shown, slowdowns
-from scene_support import CHANGED, changed_lessons_file
+from oracles import expected, shown, slowdowns
+from scene_support import changed_lessons_file
 
-from scenes.base import LessonScene
-from scenes.numbers import numbers_in
-from scenes.params import Lesson, load_lessons
+from scenes.kit.lessons import Lesson, load_lessons
+from scenes.kit.motion import LessonScene
+from scenes.kit.numbers import fmt, numbers_in
 
 LESSONS = list(load_lessons())
 TWO_BALL = ["equal-mass-exchange", "light-on-heavy-rebound", "heavy-on-light-twice-u"]
@@ -53,9 +53,9 @@ def test_a_changed_lessons_file_changes_what_every_scene_shows(
         after = set(shown(built(changed[name])).numbers)
         assert before != after, name
         # The changed parameters themselves are on screen.
-        if name != "rebound-height-derivation":
-            assert any(n in after for n in ("2.50", "0.500", "3.00")), (name, sorted(after))
-    assert set(CHANGED) == set(changed)
+        for value in changed[name].values.values():
+            if isinstance(value, float) and name != "rebound-height-derivation":
+                assert fmt(abs(value)) in {n.lstrip("+−") for n in after}, (name, value)
 
 
 @pytest.mark.parametrize("changed", [False, True], ids=["defaults", "changed"])
@@ -72,7 +72,7 @@ def test_the_derivation_shows_the_cores_latex_step_by_step_then_the_numbers(
     decimals = re.findall(r"\d+\.\d+", numeric[0])
     p = lesson.params
     from collision_core import restitution_from_heights
-    from scenes.numbers import fmt
+    from scenes.kit.numbers import fmt
     assert decimals == [fmt(p.h_rebound), fmt(p.h), fmt(restitution_from_heights(p.h, p.h_rebound))]
 
 

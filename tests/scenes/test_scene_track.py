@@ -13,8 +13,8 @@ import pytest
 from manim import Dot, tempconfig
 from scene_support import LOW, changed_lessons_file, scene_class
 
-from scenes.base import LessonScene
-from scenes.params import Lesson, load_lessons
+from scenes.kit.lessons import Lesson, load_lessons
+from scenes.kit.motion import LessonScene
 
 LESSONS = list(load_lessons())
 
@@ -154,7 +154,7 @@ def test_a_wait_with_an_updater_attached_is_refused(media_dir: Path) -> None:
 
 
 def test_a_bad_lesson_fails_before_the_scene_exists(tmp_path: Path) -> None:
-    from scenes.params import LessonError
+    from scenes.kit.params import LessonError
 
     path = tmp_path / "lessons.toml"
     path.write_text('[lessons.bad]\nscene = "HeavyOnLightTwiceU"\ntitle = "T"\n'
@@ -165,7 +165,7 @@ def test_a_bad_lesson_fails_before_the_scene_exists(tmp_path: Path) -> None:
 
 
 def test_a_lesson_of_another_scene_is_refused(media_dir: Path) -> None:
-    from scenes.params import LessonError
+    from scenes.kit.params import LessonError
 
     with tempconfig({**LOW, "media_dir": str(media_dir), "dry_run": True}), \
             pytest.raises(LessonError, match="belongs to scene"):

@@ -23,11 +23,11 @@ import numpy as np
 import pytest
 from manim import tempconfig
 
-from scenes.base import TrackBody, _AdvancePhysicalTime
-from scenes.cli import main
-from scenes.params import SCENES, load_lessons
-from scenes.verify import format_result, verify_lesson
-from scenes.verify.track import write_track
+from collision_lessons.cli import main
+from collision_lessons.track import write_track
+from collision_lessons.verify import format_result, verify_lesson
+from scenes.kit.lessons import load_lessons, scene_modules
+from scenes.kit.motion import TrackBody, _AdvancePhysicalTime
 
 pytestmark = pytest.mark.render
 
@@ -72,7 +72,7 @@ def render(folder: Path, fault: contextlib.AbstractContextManager[None]) -> Path
     import importlib
 
     lesson = load_lessons()[LESSON]
-    cls = getattr(importlib.import_module(SCENES[lesson.scene]), lesson.scene)
+    cls = getattr(importlib.import_module(scene_modules()[lesson.scene]), lesson.scene)
     out = folder / "media" / "lessons" / LESSON / "preview"
     out.mkdir(parents=True)
     with tempconfig({**PREVIEW, "media_dir": str(folder / "manim"), "output_file": LESSON,

@@ -10,9 +10,9 @@ from __future__ import annotations
 import pytest
 from verify_synth import FAITHFUL, Breakage
 
-from scenes.verify import format_result, verify_lesson
-from scenes.verify.compare import CollisionCheck
-from scenes.verify.report import Bounds
+from collision_lessons.verify import format_result, verify_lesson
+from collision_lessons.verify.bounds import Bounds
+from collision_lessons.verify.compare import CollisionCheck
 
 
 def check(synthetic, kind: str, breakage: Breakage = FAITHFUL, scene: str | None = None):

@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 from hypothesis_examples import examples
 from verify_synth import BACKGROUND, FLOOR_RGB, FPS, Box, Disc, draw, write_mp4
 
-from scenes.verify.detect import DiscSpec, detect_discs, iter_frames
-from scenes.verify.measure import find_face
+from collision_lessons.verify.detect import DiscSpec, detect_discs, iter_frames
+from collision_lessons.verify.measure import find_face
 
 ORANGE, SKY_BLUE = (230, 159, 0), (86, 180, 233)
 TRACK_GREY, YELLOW, WHITE = (110, 118, 129), (240, 228, 66), (242, 242, 242)

@@ -14,7 +14,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from scenes.verify.compare import (
+from collision_lessons.verify.compare import (
     MAX_UNCERTAINTY_FRAMES,
     NOISE_FLOOR_PX,
     _split_fit,

@@ -2,18 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
 from manim import ValueTracker
 from verify_synth import FPS, FakeScene, bounce_lesson, two_ball_lesson, wall_lesson
 
-from scenes.base import TrackHold, TrackSegment, _AdvancePhysicalTime
-from scenes.verify.physics import check_physics
-from scenes.verify.track import Track, build_track, frame_times, read_track, write_track
+from collision_lessons.track import Track, build_track, frame_times, read_track, write_track
+from collision_lessons.verify.physics import check_physics
+from scenes.kit.motion import TrackHold, TrackSegment, _AdvancePhysicalTime
+from scenes.rebound_height_derivation import ReboundHeightDerivationParams
 
 
 def fake(run, tracked, n_move: int = 30, hold: int = 5) -> FakeScene:
@@ -82,12 +83,12 @@ def test_the_track_is_the_cores_trajectory_for_the_lessons_parameters():
 
 def test_a_run_that_is_not_the_lessons_is_reported():
     run, tracked, params = two_ball_lesson(u1=1.0)
-    other = SimpleNamespace(m1=params.m1, m2=params.m2, u1=1.25)
+    other = dataclasses.replace(params, u1=1.25)
     check = check_physics(Track(build_track(fake(run, tracked))), "HeavyOnLightTwiceU", other)
     assert not check.ok
     assert "body 0 starts at 1.0 m/s, the lesson says 1.25 m/s" in check.problems[0]
     run, tracked, _face, params = bounce_lesson(h_rebound=0.6)
-    wrong_e = SimpleNamespace(h=1.0, h_rebound=0.5, g=9.8, bounces=3)
+    wrong_e = ReboundHeightDerivationParams(h=1.0, h_rebound=0.5, g=9.8, bounces=3)
     check = check_physics(Track(build_track(fake(run, tracked))), "ReboundHeightDerivation",
                           wrong_e)
     assert any("e = 0.7745" in p for p in check.problems)

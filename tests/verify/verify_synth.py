@@ -12,14 +12,15 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
-from types import SimpleNamespace
 
 import av
 import numpy as np
 
 from collision_core import Body, simulate
-from scenes import theme
-from scenes.base import TrackBody
+from scenes.heavy_on_light_twice_u import HeavyOnLightTwiceUParams
+from scenes.kit import theme
+from scenes.kit.motion import TrackBody
+from scenes.rebound_height_derivation import ReboundHeightDerivationParams
 
 SUPERSAMPLE = 8
 
@@ -119,10 +120,10 @@ class FakeLesson:
 
 
 class FakeScene:
-    """What :func:`scenes.verify.track.build_track` reads from a ``LessonScene``, with the
+    """What :func:`collision_lessons.track.build_track` reads from a ``LessonScene``, with the
     scene's own mapping functions (so the track maps exactly as a real scene does)."""
 
-    from scenes.base import LessonScene as _LS
+    from scenes.kit.motion import LessonScene as _LS
 
     world_to_scene = _LS.world_to_scene
     scene_to_pixel = _LS.scene_to_pixel
@@ -161,8 +162,8 @@ def render_synthetic(folder: Path, name: str, run, bodies, *, slowdown: float = 
     ``hold_frames`` at rest again. ``face`` = ``(x0, y0, x1, y1)`` scene units of a wall or floor
     line drawn in the floor colour. The track is always the faithful one; ``breakage`` only
     changes the pixels."""
-    from scenes.base import TrackHold, TrackSegment
-    from scenes.verify.track import frame_times, write_track
+    from collision_lessons.track import frame_times, write_track
+    from scenes.kit.motion import TrackHold, TrackSegment
 
     n_move = round(run.t_final * slowdown * FPS)
     k0, k1 = hold_frames, hold_frames + n_move
@@ -230,7 +231,7 @@ def two_ball_lesson(m1: float = 1.0, m2: float = 0.5, u1: float = 1.0, t_c: floa
                          (1.0, 0.0, 0.0), SCALE),
                TrackBody("ball 2", m2, r2, theme.BALL_COLOURS[1], 1, (0.0, TRACK_Y, 0.0),
                          (1.0, 0.0, 0.0), SCALE)]
-    params = SimpleNamespace(m1=m1, m2=m2, u1=u1)
+    params = HeavyOnLightTwiceUParams(m1=m1, m2=m2, u1=u1)
     return run, tracked, params
 
 
@@ -254,7 +255,7 @@ def bounce_lesson(h: float = 1.0, h_rebound: float = 0.6, g: float = 9.8, t_end:
     tracked = [TrackBody("ball", 0.057, r, theme.BALL_COLOURS[0], 1, (BALL_X, FLOOR_Y, 0.0),
                          (0.0, 1.0, 0.0), BOUNCE_SCALE)]
     face = (BALL_X - 0.8, FLOOR_Y, BALL_X + 0.8, FLOOR_Y)
-    params = SimpleNamespace(h=h, h_rebound=h_rebound, g=g, bounces=3)
+    params = ReboundHeightDerivationParams(h=h, h_rebound=h_rebound, g=g, bounces=3)
     return run, tracked, face, params
 
 

@@ -1,0 +1,374 @@
+"""The main process of a render: plan, workers, commit, manifest, page.
+
+1. Take the lock on ``media/`` (:mod:`collision_lessons.pipeline.lock`), put back anything a
+   crashed run left half-moved, delete the outputs and manifest entries of lessons that are no
+   longer in the lessons file (saying so), and make the plan
+   (:mod:`collision_lessons.pipeline.plan`). A render with nothing to do stops here, without
+   starting a worker or importing Manim.
+2. Check the system pieces (:mod:`collision_lessons.pipeline.system`), then start
+   ``min(--jobs, lessons to render)`` workers (``python -m collision_lessons.pipeline.worker``: a
+   fresh interpreter each, with the project root first on ``sys.path``). Each worker renders lesson
+   after lesson, so Manim is imported once per worker, not once per lesson. Lessons are handed
+   out one at a time to whichever worker is free.
+3. Commit each finished lesson at once: its files were written to
+   ``media/.tmp/<run>/<lesson>.<quality>/out``; the old quality folder is renamed aside, the new
+   one renamed into place (same file system, so each rename is atomic), the old one deleted,
+   then the manifest is rewritten atomically. Ctrl-C and SIGTERM are held back during a commit.
+   A run that dies between the two renames is repaired by the next one (the aside folder is put
+   back), so the last good output is never lost.
+4. A lesson that fails is reported in one line (its traceback with ``--verbose``); its old
+   outputs stay; the others go on; the exit code is 1. On Ctrl-C the workers are stopped (they
+   ignore SIGINT; they get SIGTERM, then SIGKILL after
+   :data:`collision_lessons.pipeline.pool.STOP_GRACE_S`), unfinished work is deleted, lessons
+   already committed stay, and the exit code is 130.
+"""
+
+from __future__ import annotations
+
+import datetime
+import os
+import queue
+import shutil
+import time
+from collections import deque
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from collision_lessons.pipeline.deps import ModuleGraph
+from collision_lessons.pipeline.lock import MediaLock
+from collision_lessons.pipeline.manifest import read_manifest, write_json_atomic
+from collision_lessons.pipeline.page import write_page
+from collision_lessons.pipeline.plan import LessonPlan, Plan, make_plan, new_inputs
+from collision_lessons.pipeline.pool import Interrupts, WorkerProcess
+from collision_lessons.pipeline.progress import Reporter
+from collision_lessons.pipeline.project import (
+    DEFAULT_QUALITY,
+    OUTPUT_SUFFIXES,
+    Project,
+    ProjectError,
+    RawLesson,
+    check_name,
+    read_lessons,
+)
+from collision_lessons.pipeline.system import SystemPiecesMissing, missing_pieces
+
+__all__ = [
+    "EXIT_FAILED",
+    "EXIT_INTERRUPTED",
+    "EXIT_OK",
+    "EXIT_UNUSABLE",
+    "RenderOptions",
+    "RenderResult",
+    "SystemPiecesMissing",
+    "default_jobs",
+    "orphans",
+    "recover",
+    "remove_orphans",
+    "render",
+    "select",
+]
+
+EXIT_OK, EXIT_FAILED, EXIT_UNUSABLE, EXIT_INTERRUPTED = 0, 1, 2, 130
+#: Workers started again after one died, per run (then its lessons fail).
+MAX_RESTARTS = 2
+
+
+def default_jobs() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:
+        return max(1, os.cpu_count() or 1)
+
+
+@dataclass
+class RenderOptions:
+    lessons: list[str] = field(default_factory=list)
+    quality: str = DEFAULT_QUALITY
+    jobs: int | None = None
+    force: bool = False
+    dry_run: bool = False
+    verbose: bool = False
+    wait: bool = True
+
+
+@dataclass
+class RenderResult:
+    plan: Plan
+    rendered: list[str] = field(default_factory=list)
+    failed: dict[str, str] = field(default_factory=dict)
+    seconds: float = 0.0
+    interrupted: bool = False
+
+    @property
+    def exit_code(self) -> int:
+        if self.interrupted:
+            return EXIT_INTERRUPTED
+        return EXIT_FAILED if self.failed else EXIT_OK
+
+    def summary(self) -> str:
+        parts = [f"rendered {len(self.rendered)}", f"up to date {len(self.plan.up_to_date)}",
+                 f"failed {len(self.failed)}"]
+        if self.interrupted:
+            parts.append("interrupted")
+        return ", ".join(parts) + f" in {self.seconds:.1f} s"
+
+
+def select(lessons: dict[str, RawLesson], names: list[str]) -> list[str]:
+    """``names`` in the order given (all lessons, in file order, when empty)."""
+    if not names:
+        return list(lessons)
+    unknown = [name for name in names if name not in lessons]
+    if unknown:
+        raise ProjectError(f"unknown lesson(s) {', '.join(map(repr, unknown))}; lessons: "
+                           f"{', '.join(lessons)}")
+    return list(dict.fromkeys(names))
+
+
+def recover(project: Project) -> None:
+    """Undo what a crashed run left (only ever called with the lock held)."""
+    if project.lessons_dir.is_dir():
+        for aside in project.lessons_dir.glob("*/.*.old"):
+            final = aside.with_name(aside.name[1:].removesuffix(".old"))
+            if final.exists():
+                shutil.rmtree(aside, ignore_errors=True)
+            else:
+                os.rename(aside, final)
+    shutil.rmtree(project.tmp_dir, ignore_errors=True)
+
+
+def orphans(project: Project, lessons: dict[str, RawLesson], manifest: dict[str, Any]
+            ) -> list[str]:
+    """Lessons rendered into ``media/`` (a manifest entry or a folder under
+    ``media/lessons/``) that the lessons file no longer has, in name order."""
+    found = set(manifest.get("lessons", {}))
+    if project.lessons_dir.is_dir():
+        found.update(p.name for p in project.lessons_dir.iterdir()
+                     if p.is_dir() and check_name(p.name) is None)
+    return sorted(found - set(lessons))
+
+
+def remove_orphans(project: Project, names: list[str], manifest: dict[str, Any],
+                   reporter: Reporter) -> None:
+    """Delete the outputs and manifest entries of lessons gone from the lessons file (with the
+    lock held), saying so; the page is rewritten afterwards by the caller."""
+    for name in names:
+        folder = project.lessons_dir / name
+        shutil.rmtree(folder, ignore_errors=True)
+        manifest["lessons"].pop(name, None)
+        reporter.line(f"removed {name}: it is no longer in {project.lessons_file.name} "
+                      f"(deleted {project.relative(folder)}/ and its manifest entry)")
+    if names:
+        write_json_atomic(project.manifest_path, manifest)
+
+
+def report_plan(plan: Plan, reporter: Reporter, *, detailed: bool) -> None:
+    reporter.line(f"{plan.summary()} (quality {plan.quality})")
+    for item in plan.items:
+        if item.action == "render" and detailed:
+            reporter.line(f"  render      {item.lesson}: {', '.join(item.reasons)}")
+        elif item.action == "up to date" and detailed:
+            reporter.line(f"  up to date  {item.lesson}")
+        elif item.action == "invalid":
+            reporter.line(f"  invalid     {item.lesson}: {item.error}")
+
+
+class _Run:
+    """Renders the plan's lessons with a pool of workers and commits each as it finishes."""
+
+    def __init__(self, project: Project, lessons: dict[str, RawLesson], plan: Plan,
+                 manifest: dict[str, Any], graph: ModuleGraph, options: RenderOptions,
+                 reporter: Reporter, interrupts: Interrupts, result: RenderResult) -> None:
+        self.project, self.lessons, self.plan = project, lessons, plan
+        self.manifest, self.graph, self.options = manifest, graph, options
+        self.reporter, self.interrupts, self.result = reporter, interrupts, result
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        self.run_dir = project.tmp_dir / f"run-{stamp}-{os.getpid()}"
+        self.events: queue.Queue[Any] = queue.Queue()
+        self.pending: deque[LessonPlan] = deque(plan.to_render)
+        self.workers: list[WorkerProcess] = []
+        self.restarts = 0
+
+    def _spawn(self) -> None:
+        slot = len(self.workers)
+        self.workers.append(WorkerProcess(self.project, slot, self.run_dir, self.events,
+                                           self.options.verbose))
+
+    def _next(self, worker: WorkerProcess) -> None:
+        if not self.pending:
+            worker.task = None
+            worker.send({"type": "stop"})
+            return
+        item = self.pending.popleft()
+        worker.task = item
+        workdir = self.run_dir / f"{item.lesson}.{item.quality}"
+        sent = worker.send({"type": "render", "lesson": item.lesson, "quality": item.quality,
+                            "table": self.lessons[item.lesson].table, "workdir": str(workdir)})
+        if not sent:
+            self.pending.appendleft(item)
+            worker.task = None
+
+    def execute(self) -> None:
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        jobs = self.options.jobs or default_jobs()
+        count = min(jobs, len(self.pending))
+        self.reporter.begin(len(self.pending), count)
+        try:
+            for _ in range(count):
+                self._spawn()
+            self._loop()
+        except KeyboardInterrupt:
+            self.result.interrupted = True
+        finally:
+            for worker in self.workers:
+                worker.stop()
+            self.reporter.end()
+            shutil.rmtree(self.run_dir, ignore_errors=True)
+
+    def _alive(self) -> int:
+        return sum(1 for w in self.workers if w.process.poll() is None or w.task is not None)
+
+    def _loop(self) -> None:
+        running = len(self.workers)
+        while running:
+            worker, event = self.events.get()
+            kind = event["type"]
+            if kind == "ready":
+                worker.ready = True
+                self._next(worker)
+            elif kind == "started":
+                expected = worker.task.expected_duration if worker.task else None
+                self.reporter.started(event["lesson"], event["quality"], expected)
+            elif kind == "progress":
+                self.reporter.progress(event["lesson"], event["video_s"])
+            elif kind == "done":
+                with self.interrupts.held():
+                    self._commit(event["lesson"], event["quality"], event["result"])
+                self.reporter.done(event["lesson"], event["result"]["render_seconds"],
+                                   event["result"]["duration"])
+                self._next(worker)
+            elif kind == "failed":
+                self._fail(event["lesson"], event["error"], event.get("traceback"))
+                self._next(worker)
+            elif kind == "exit":
+                running -= 1
+                self._worker_exited(worker, event["code"])
+                if self.pending and not self._alive():
+                    if worker.ready and self.restarts < MAX_RESTARTS:
+                        self.restarts += 1
+                        self._spawn()
+                        running += 1
+                    else:
+                        why = worker.last_words() or f"exit code {event['code']}"
+                        while self.pending:
+                            item = self.pending.popleft()
+                            self._fail(item.lesson, f"no worker could render it ({why})")
+
+    def _worker_exited(self, worker: WorkerProcess, code: int) -> None:
+        if worker.task is None:
+            return
+        item, worker.task = worker.task, None
+        words = worker.last_words()
+        started = "" if worker.ready else " while starting"
+        self._fail(item.lesson, f"the worker stopped{started} (exit code {code})"
+                   + (f": {words}" if words else ""))
+
+    def _fail(self, lesson: str, error: str, details: str | None = None) -> None:
+        self.result.failed[lesson] = error
+        self.reporter.failed(lesson, error, details)
+
+    def _commit(self, lesson: str, quality: str, result: dict[str, Any]) -> None:
+        out = self.run_dir / f"{lesson}.{quality}" / "out"
+        final = self.project.lesson_dir(lesson, quality)
+        aside = final.with_name(f".{quality}.old")
+        final.parent.mkdir(parents=True, exist_ok=True)
+        shutil.rmtree(aside, ignore_errors=True)
+        if final.exists():
+            os.rename(final, aside)
+        os.rename(out, final)
+        shutil.rmtree(aside, ignore_errors=True)
+        self.manifest["lessons"].setdefault(lesson, {})[quality] = self._entry(
+            lesson, quality, result)
+        write_json_atomic(self.project.manifest_path, self.manifest)
+        self.result.rendered.append(lesson)
+
+    def _entry(self, lesson: str, quality: str, result: dict[str, Any]) -> dict[str, Any]:
+        raw = self.lessons[lesson]
+        folder = self.project.lesson_dir(lesson, quality)
+        files = {kind: self.project.relative(folder / f"{lesson}{suffix}")
+                 for kind, suffix in OUTPUT_SUFFIXES.items()}
+        standard = {Path(path).name for path in files.values()}
+        for name in result["files"]:
+            if name not in standard:
+                files[name.removeprefix(f"{lesson}.")] = self.project.relative(folder / name)
+        return {
+            "lesson": lesson,
+            "scene": result["scene"],
+            "title": raw.title,
+            "description": raw.description,
+            "parameters": raw.params,
+            "quality": quality,
+            "width": result["width"],
+            "height": result["height"],
+            "fps": result["fps"],
+            "duration": result["duration"],
+            "frames": result["frames"],
+            "files": files,
+            "bytes": result["bytes"],
+            "sha256": result["sha256"],
+            "video": result["video"],
+            "poster_time": result["poster_time"],
+            "inputs": new_inputs(self.project, raw, quality, result["deps"], self.graph),
+            "deps": result["deps"],
+            "manim_version": result["manim_version"],
+            "rendered_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+            "render_seconds": result["render_seconds"],
+        }
+
+
+def render(project: Project, options: RenderOptions, reporter: Reporter) -> RenderResult:
+    """Render what is out of date among ``options.lessons`` (see the module docstring)."""
+    started = time.perf_counter()
+    lessons = read_lessons(project)
+    names = select(lessons, options.lessons)
+    if options.dry_run:
+        manifest, warning = read_manifest(project.manifest_path)
+        if warning:
+            reporter.line(f"warning: {warning}")
+        plan = make_plan(project, lessons, names, options.quality, manifest,
+                         force=options.force)
+        report_plan(plan, reporter, detailed=True)
+        for name in orphans(project, lessons, manifest):
+            reporter.line(f"  remove      {name}: no longer in {project.lessons_file.name}")
+        result = RenderResult(plan)
+        result.failed = {item.lesson: item.error or "" for item in plan.invalid}
+        result.seconds = time.perf_counter() - started
+        return result
+    with Interrupts() as interrupts:
+        lock = MediaLock(project).acquire(wait=options.wait, on_wait=reporter.line)
+        with lock:
+            recover(project)
+            manifest, warning = read_manifest(project.manifest_path)
+            if warning:
+                reporter.line(f"warning: {warning}")
+            remove_orphans(project, orphans(project, lessons, manifest), manifest, reporter)
+            graph = ModuleGraph(project)
+            graph.freeze()
+            plan = make_plan(project, lessons, names, options.quality, manifest,
+                             force=options.force, graph=graph)
+            report_plan(plan, reporter, detailed=options.verbose)
+            result = RenderResult(plan)
+            result.failed = {item.lesson: item.error or "" for item in plan.invalid}
+            if plan.to_render:
+                families = {family for lesson in manifest["lessons"].values()
+                            for item in lesson.values()
+                            for family in item.get("deps", {}).get("font_families", [])}
+                problems = missing_pieces(project, fonts=families)
+                if problems:
+                    raise SystemPiecesMissing("\n".join(problems))
+                _Run(project, lessons, plan, manifest, graph, options, reporter, interrupts,
+                     result).execute()
+            # Kept in step with the manifest, also after an interrupt.
+            write_page(project, lessons, manifest)
+    result.seconds = time.perf_counter() - started
+    return result

@@ -1,0 +1,256 @@
+"""A module as top-level units: what each binds, refers to and imports, and its side effects.
+
+The unit of :mod:`collision_lessons.pipeline.deps` is one top-level statement (one name, for an
+import of several): a ``def``, a ``class``, an assignment, an import. :func:`analyse` parses a
+module and returns its units, which names they bind, the references each makes (loaded names and
+attribute chains rooted at one, anywhere inside it), the imports it does (at import time, or
+when the function it is in runs), and whether it is a *root*: a statement with a side effect,
+run whenever the module is imported. Side effects: expressions other than docstrings,
+assignments to attributes or items or ``_``, top-level ``if``/``for``/``while``/``with``/
+``try``/``match`` (except ``if TYPE_CHECKING`` and ``if __name__ == "__main__"``), ``del``,
+``assert``, ``raise``, and definitions with a decorator not known to be pure. A unit's hash is
+``ast.dump`` of its statement: comments and formatting do not count. A module that does not
+parse is one root unit hashed by its text.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Protocol
+
+__all__ = ["PURE_DECORATORS", "Import", "Module", "Resolver", "Unit", "analyse"]
+
+
+class Resolver(Protocol):
+    """What the analysis asks about the project's other modules."""
+
+    def is_project(self, module: str) -> bool: ...
+
+    def exists(self, module: str) -> bool: ...
+
+    def absolute(self, module: str, name: str | None, level: int) -> str | None: ...
+
+
+#: Decorators that only wrap or describe the function or class they decorate (no registration).
+PURE_DECORATORS = frozenset({
+    "dataclass", "lru_cache", "cache", "cached_property", "wraps", "total_ordering",
+    "overload", "final", "runtime_checkable", "singledispatch", "property", "staticmethod",
+    "classmethod", "contextmanager", "abstractmethod", "override",
+})
+_COMPOUND = (ast.If, ast.For, ast.AsyncFor, ast.While, ast.With, ast.AsyncWith, ast.Try,
+             ast.TryStar, ast.Match)
+_DEFS = (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)
+
+@dataclass(frozen=True)
+class Import:
+    """What an import binds: module ``target`` itself, or attribute ``attr`` of it."""
+
+    target: str
+    attr: str | None = None
+
+
+@dataclass
+class Unit:
+    node: ast.AST
+    binds: frozenset[str]
+    chains: frozenset[tuple[str, ...]]
+    imports: dict[str, list[Import]]
+    on_import: tuple[str, ...]
+    when_run: tuple[str, ...]
+    root: bool
+    dump: str = ""
+
+    def digest_text(self) -> str:
+        if not self.dump:
+            self.dump = ast.dump(self.node)
+        return self.dump
+
+
+@dataclass
+class Module:
+    name: str
+    units: list[Unit]
+    bindings: dict[str, list[int]]
+    stars: list[str]
+    roots: list[int]
+    checks: dict[str, bool] = field(default_factory=dict)
+
+
+def _decorator_name(node: ast.expr) -> str:
+    while isinstance(node, ast.Call):
+        node = node.func
+    if isinstance(node, ast.Attribute):
+        return node.attr
+    return node.id if isinstance(node, ast.Name) else ""
+
+
+def _is_docstring(stmt: ast.stmt) -> bool:
+    return isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Constant)
+
+
+def _is_exempt_if(stmt: ast.If) -> bool:
+    test = stmt.test
+    if isinstance(test, ast.Name | ast.Attribute) and _decorator_name(test) == "TYPE_CHECKING":
+        return True
+    return (isinstance(test, ast.Compare) and isinstance(test.left, ast.Name)
+            and test.left.id == "__name__")
+
+
+class _Scan(ast.NodeVisitor):
+    """Names bound, references made and imports done by one top-level statement."""
+
+    def __init__(self, graph: Resolver, module: str) -> None:
+        self.graph, self.module = graph, module
+        self.binds: set[str] = set()
+        self.chains: set[tuple[str, ...]] = set()
+        self.imports: dict[str, list[Import]] = {}
+        self.on_import: list[str] = []
+        self.when_run: list[str] = []
+        self.depth = 0  # > 0 inside a function body: imports there run only when it is called
+        self.side_effect = False
+
+    def _bind(self, name: str) -> None:
+        if self.depth == 0:
+            self.binds.add(name)
+
+    def _executes(self, modules: Iterable[str]) -> None:
+        (self.when_run if self.depth else self.on_import).extend(modules)
+
+    def visit_Name(self, node: ast.Name) -> None:
+        if isinstance(node.ctx, ast.Store):
+            self._bind(node.id)
+        else:
+            self.chains.add((node.id,))
+
+    def visit_Attribute(self, node: ast.Attribute) -> None:
+        parts: list[str] = []
+        base: ast.expr = node
+        while isinstance(base, ast.Attribute):
+            parts.append(base.attr)
+            base = base.value
+        if isinstance(base, ast.Name) and not isinstance(node.ctx, ast.Store):
+            self.chains.add((base.id, *reversed(parts)))
+        else:
+            if isinstance(node.ctx, ast.Store) and self.depth == 0:
+                self.side_effect = True
+            self.visit(base)
+
+    def visit_Subscript(self, node: ast.Subscript) -> None:
+        if isinstance(node.ctx, ast.Store) and self.depth == 0:
+            self.side_effect = True
+        self.generic_visit(node)
+
+    def _function(self, node: ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda) -> None:
+        if not isinstance(node, ast.Lambda):
+            self._bind(node.name)
+            for decorator in node.decorator_list:
+                self.visit(decorator)
+            if node.returns is not None:
+                self.visit(node.returns)
+        self.visit(node.args)
+        self.depth += 1
+        body = node.body if isinstance(node.body, list) else [node.body]
+        for stmt in body:
+            self.visit(stmt)
+        self.depth -= 1
+
+    visit_FunctionDef = visit_AsyncFunctionDef = visit_Lambda = _function
+
+    def visit_ClassDef(self, node: ast.ClassDef) -> None:
+        self._bind(node.name)
+        for expr in (*node.decorator_list, *node.bases, *node.keywords):
+            self.visit(expr)
+        # A class body runs when the class statement does; its names are not module names.
+        self.depth += 1
+        for stmt in node.body:
+            self.visit(stmt)
+        self.depth -= 1
+
+    def visit_Import(self, node: ast.Import) -> None:
+        for alias in node.names:
+            if not self.graph.is_project(alias.name):
+                continue
+            parts = alias.name.split(".")
+            self._executes([alias.name])
+            bound = alias.asname or parts[0]
+            target = alias.name if alias.asname else parts[0]
+            self.imports.setdefault(bound, []).append(Import(target))
+            self._bind(bound)
+
+    def visit_ImportFrom(self, node: ast.ImportFrom) -> None:
+        target = self.graph.absolute(self.module, node.module, node.level)
+        if target is None or not self.graph.is_project(target):
+            for alias in node.names:
+                self._bind(alias.asname or alias.name)
+            return
+        executed = [target]
+        for alias in node.names:
+            if alias.name == "*":
+                self.imports.setdefault("*", []).append(Import(target))
+                continue
+            if self.graph.exists(f"{target}.{alias.name}"):
+                executed.append(f"{target}.{alias.name}")
+            bound = alias.asname or alias.name
+            self.imports.setdefault(bound, []).append(Import(target, alias.name))
+            self._bind(bound)
+        self._executes(executed)
+
+
+def analyse(graph: Resolver, name: str, path: Path, source: bytes) -> Module:
+    """The units of module ``name`` (its file ``path`` holds ``source``)."""
+    try:
+        tree = ast.parse(source, filename=str(path))
+    except (SyntaxError, ValueError):
+        # Counts as a whole, by its text: the render will fail and report the error.
+        whole = Unit(ast.Constant(None), frozenset(), frozenset(), {}, (), (), True,
+                     dump="unparsable " + hashlib.sha256(source).hexdigest())
+        return Module(name, [whole], {}, [], [0])
+    units: list[Unit] = []
+    for stmt in tree.body:
+        units.extend(_units(graph, name, stmt))
+    bindings: dict[str, list[int]] = {}
+    stars: list[str] = []
+    for index, unit in enumerate(units):
+        for bound in unit.binds:
+            bindings.setdefault(bound, []).append(index)
+        stars.extend(imp.target for imp in unit.imports.get("*", []))
+    roots = [i for i, unit in enumerate(units) if unit.root]
+    return Module(name, units, bindings, stars, roots)
+
+
+def _units(graph: Resolver, module: str, stmt: ast.stmt) -> Iterator[Unit]:
+    if isinstance(stmt, ast.Import | ast.ImportFrom) and len(stmt.names) > 1:
+        # One unit per imported name, so that using one name does not depend on the others.
+        for alias in stmt.names:
+            single = (ast.Import(names=[alias]) if isinstance(stmt, ast.Import) else
+                      ast.ImportFrom(module=stmt.module, names=[alias], level=stmt.level))
+            yield from _units(graph, module, single)
+        return
+    scan = _Scan(graph, module)
+    scan.visit(stmt)
+    root = scan.side_effect
+    if isinstance(stmt, ast.Expr):
+        root = not _is_docstring(stmt)
+    elif isinstance(stmt, ast.If) and _is_exempt_if(stmt):
+        root = False
+    elif isinstance(stmt, _COMPOUND):
+        root = True
+    elif isinstance(stmt, _DEFS):
+        root = any(_decorator_name(d) not in PURE_DECORATORS for d in stmt.decorator_list)
+    elif isinstance(stmt, ast.Assign | ast.AnnAssign | ast.AugAssign):
+        root = root or "_" in scan.binds
+    elif not isinstance(stmt, ast.Import | ast.ImportFrom | ast.Pass):
+        root = True  # del, assert, raise, ...: run on import, so count them
+    yield Unit(
+        node=stmt,
+        binds=frozenset(scan.binds),
+        chains=frozenset(scan.chains),
+        imports=scan.imports,
+        on_import=tuple(scan.on_import),
+        when_run=tuple(scan.when_run),
+        root=root,
+    )

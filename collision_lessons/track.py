@@ -1,0 +1,257 @@
+"""The frame track: for every frame of a render, what the physics says it shows.
+
+:func:`build_track` reads what a :class:`scenes.kit.motion.LessonScene` recorded while it rendered
+(``track_segments``, ``track_holds``, ``track_runs``, ``track_bodies`` and its world-to-pixel
+mapping) and evaluates the very ``Run`` the scene sampled at each frame's physical time, so the
+track costs no extra physics and no stepping. :func:`write_track` writes it as
+``<lesson>.track.json`` beside the MP4; :func:`read_track` loads it back.
+
+Which physical time a frame shows
+---------------------------------
+Video frame ``k`` is shown at video time ``k / fps``. In a segment ``(video_t0, video_t1, phys_t0,
+phys_t1)`` with ``k0 = video_t0 fps`` and ``k1 = video_t1 fps`` (whole numbers: the scene counts
+frames), frame ``k0 <= k <= k1`` shows ``phys_t0 + (phys_t1 - phys_t0) (k - k0) / (k1 - k0)``; the
+frame ``k1`` is the first one after the play, showing the state the play ended in. In a hold
+``(video_t0, video_t1, phys_t)`` frames ``k0 <= k < k1`` show ``phys_t`` at rest. Other frames
+have no tracked body (titles, derivations, fades).
+
+Format (``FORMAT``)
+-------------------
+``{"format", "lesson", "scene", "width", "height", "fps", "n_frames", "background",
+"runs": {key: {"bodies": [{name, mass, x, v, radius}], "restitution", "gravity", "t_end",
+"events": [{time, i, j, u_i, u_j, v_i, v_j}]}},
+"bodies": {key: [{name, mass, radius, colour, index, origin, axis, scale, radius_px}]},
+"faces": {key: [{index, neighbour, x, colour, px, py}]}, "pixels_per_unit", "frame_center",
+"segments": [...], "holds": [...],
+"frames": [{"frame", "t_video", "run", "kind", "t_phys", "bodies":
+[{name, mass, radius, colour, x, v, px, py}]}]}``. Lengths in metres, times in seconds, ``px,
+py`` in pixels (device coordinates, see :mod:`collision_lessons.verify.detect`); an infinite mass (a
+wall or floor) is written as the string ``"inf"``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "FORMAT",
+    "Track",
+    "build_track",
+    "frame_times",
+    "read_track",
+    "track_path",
+    "write_artefact",
+    "write_track",
+]
+
+FORMAT = "collision-lessons-track/1"
+
+
+def _num(x: float) -> float | str:
+    """JSON has no infinity: a wall's mass is written ``"inf"``."""
+    x = float(x)
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    return x
+
+
+def unnum(x: float | str) -> float:
+    return float(x)
+
+
+def frame_times(segment: Any, holds: bool, fps: float, n_frames: int
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Frames covered by a segment (``holds=False``) or a hold, and the physical time each shows.
+
+    Returns ``(frames, t_phys)``; see the module docstring for the rule.
+    """
+    k0 = round(segment[0] * fps)
+    k1 = round(segment[1] * fps)
+    if holds:
+        frames = np.arange(k0, min(k1, n_frames))
+        return frames, np.full(len(frames), float(segment[2]))
+    frames = np.arange(k0, min(k1 + 1, n_frames))
+    t0, t1 = float(segment[2]), float(segment[3])
+    # The same expression as the scene's time tracker, so the floats agree bit for bit; the
+    # frame after the play shows the state the play ended in, exactly t1.
+    return frames, np.array([t1 if k == k1 else t0 + (t1 - t0) * int(k - k0) / (k1 - k0)
+                             for k in frames])
+
+
+def _run_record(run: Any) -> dict[str, Any]:
+    bodies = [{"name": b.name, "mass": _num(b.mass), "x": float(b.x), "v": float(b.v),
+               "radius": float(b.radius)} for b in run.bodies]
+    events = [{"time": float(e.time), "i": int(e.i), "j": int(e.j), "u_i": float(e.u_i),
+               "u_j": float(e.u_j), "v_i": float(e.v_i), "v_j": float(e.v_j)}
+              for e in run.events]
+    return {"bodies": bodies, "restitution": [float(e) for e in run.restitution],
+            "gravity": float(run.gravity), "t_end": None if run.t_end is None else float(run.t_end),
+            "t_final": float(run.t_final), "events": events}
+
+
+def _faces(scene: Any, key: str) -> list[dict[str, Any]]:
+    """The fixed bodies (walls, floors) of a run: where their contact face is drawn.
+
+    A fixed body touches its neighbour ``n`` with the face at ``x_fixed -+ radius``; that world
+    point is mapped with the neighbour's mapping (every body of a run is on one line). The face
+    is drawn in the theme's floor colour (``theme.wall`` / ``theme.floor``).
+    """
+    from scenes.kit import theme
+
+    run = scene.track_runs[key]
+    tracked = {b.index: (pos, b) for pos, b in enumerate(scene.track_bodies[key])}
+    out = []
+    for col, body in enumerate(run.bodies):
+        if not math.isinf(body.mass):
+            continue
+        for neighbour, side in ((col - 1, -1.0), (col + 1, 1.0)):
+            if neighbour not in tracked:
+                continue
+            pos, tb = tracked[neighbour]
+            face_x = float(body.x) + side * float(body.radius)
+            point = np.asarray(scene.world_to_pixel(key, pos, face_x), dtype=float)
+            out.append({"index": col, "neighbour": tb.name, "x": face_x,
+                        "colour": theme.FLOOR, "px": float(point[0]), "py": float(point[1])})
+    return out
+
+
+def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
+    """The frame track of a rendered ``LessonScene`` (call after ``construct``/``render``)."""
+    camera = scene.camera
+    fps = float(scene.frame_rate)
+    n_frames = int(scene.frames)
+    per_frame: dict[int, dict[str, Any]] = {}
+
+    def add(frames: np.ndarray, times: np.ndarray, key: str, kind: str) -> None:
+        # Segments are added first; a hold's frame already claimed (a segment's last frame is
+        # also the next hold's first, showing the same state) keeps its segment entry.
+        free = np.array([int(k) not in per_frame for k in frames], dtype=bool)
+        frames, times = frames[free], times[free]
+        if len(frames) == 0:
+            return
+        run = scene.track_runs[key]
+        x = run.positions(times)
+        v = run.velocities(times)
+        entries: list[dict[str, Any]] = [
+            {"frame": int(k), "t_video": int(k) / fps, "run": key, "kind": kind,
+             "t_phys": float(t), "bodies": []} for k, t in zip(frames, times, strict=True)]
+        for position, body in enumerate(scene.track_bodies[key]):
+            pix = np.atleast_2d(scene.world_to_pixel(key, position, x[:, body.index]))
+            for row, entry in enumerate(entries):
+                entry["bodies"].append({
+                    "name": body.name, "mass": _num(body.mass), "radius": float(body.radius),
+                    "colour": body.colour, "x": float(x[row, body.index]),
+                    "v": float(v[row, body.index]), "px": float(pix[row, 0]),
+                    "py": float(pix[row, 1]),
+                })
+        for entry in entries:
+            per_frame[entry["frame"]] = entry
+
+    for seg in scene.track_segments:
+        frames, times = frame_times(seg, False, fps, n_frames)
+        add(frames, times, seg.run_key, "moving")
+    for hold in scene.track_holds:
+        frames, times = frame_times(hold, True, fps, n_frames)
+        add(frames, times, hold.run_key, "hold")
+
+    px_per_unit = camera.pixel_width / camera.frame_width
+    faces = {key: _faces(scene, key) for key in scene.track_runs}
+    frames_out = [per_frame.get(k, {"frame": k, "t_video": k / fps, "run": None, "kind": None,
+                                    "t_phys": None, "bodies": []}) for k in range(n_frames)]
+    return {
+        "format": FORMAT,
+        "lesson": lesson if lesson is not None else scene.lesson.name,
+        "scene": type(scene).__name__,
+        "width": int(camera.pixel_width),
+        "height": int(camera.pixel_height),
+        "fps": fps,
+        "n_frames": n_frames,
+        "background": str(getattr(camera, "background_color", "")),
+        "runs": {key: _run_record(run) for key, run in scene.track_runs.items()},
+        "bodies": {key: [{"name": b.name, "mass": _num(b.mass), "radius": float(b.radius),
+                          "colour": b.colour, "index": int(b.index),
+                          "origin": [float(c) for c in b.origin],
+                          "axis": [float(c) for c in b.axis], "scale": float(b.scale),
+                          "radius_px": float(b.radius * b.scale * px_per_unit)}
+                         for b in bodies]
+                   for key, bodies in scene.track_bodies.items()},
+        "pixels_per_unit": float(px_per_unit),
+        "frame_center": [float(c) for c in camera.frame_center],
+        "faces": {key: value for key, value in faces.items() if value},
+        "segments": [list(s) for s in scene.track_segments],
+        "holds": [list(h) for h in scene.track_holds],
+        "frames": frames_out,
+    }
+
+
+def write_track(scene: Any, path: str | os.PathLike[str], *, lesson: str | None = None) -> Path:
+    """Write the scene's frame track to ``path`` atomically (temporary file, then rename)."""
+    path = Path(path)
+    data = build_track(scene, lesson=lesson)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(data, f, separators=(",", ":"))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def track_path(folder: str | os.PathLike[str], stem: str) -> Path:
+    """``<folder>/<stem>.track.json``: the track beside ``<stem>.mp4``."""
+    return Path(folder) / f"{stem}.track.json"
+
+
+def write_artefact(scene: Any, out_dir: str | os.PathLike[str], stem: str) -> Path | None:
+    """The pipeline's artefact writer (the ``artefacts`` setting of the project): the
+    track of the scene just rendered, beside its video. A scene that keeps no frame track (not
+    a ``LessonScene``) gets none."""
+    if not hasattr(scene, "track_segments"):
+        return None
+    return write_track(scene, track_path(out_dir, stem), lesson=stem)
+
+
+@dataclass(frozen=True)
+class Track:
+    """A loaded frame track (the JSON document, see the module docstring)."""
+
+    data: dict[str, Any]
+
+    @property
+    def width(self) -> int:
+        return int(self.data["width"])
+
+    @property
+    def height(self) -> int:
+        return int(self.data["height"])
+
+    @property
+    def fps(self) -> float:
+        return float(self.data["fps"])
+
+    @property
+    def frames(self) -> list[dict[str, Any]]:
+        return list(self.data["frames"])
+
+    def tracked_frames(self) -> list[dict[str, Any]]:
+        return [f for f in self.data["frames"] if f["bodies"]]
+
+
+def read_track(path: str | os.PathLike[str]) -> Track:
+    """Load a track written by :func:`write_track`, refusing another format."""
+    data = json.loads(Path(path).read_text(encoding="utf-8"))
+    if data.get("format") != FORMAT:
+        raise ValueError(f"{path} is not a frame track of format {FORMAT!r} "
+                         f"(got {data.get('format')!r}); render the lesson again")
+    return Track(data)

@@ -1,0 +1,195 @@
+"""Read a rendered MP4 against its frame track: where each tracked body is seen in each frame.
+
+Only the frames the track lists with bodies are measured; each tracked body is looked for by its
+drawn colour with :func:`collision_lessons.verify.detect.detect_discs`, and the fixed faces (a wall,
+the floor) by their colour with :func:`find_face`. Nothing of the track's pixel positions is used
+to find a body: the track only says which colours to look for and how big the balls are.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy import ndimage
+
+from collision_lessons.track import Track
+from collision_lessons.verify.detect import (
+    DiscSpec,
+    Sighting,
+    detect_discs,
+    hex_to_rgb,
+    iter_frames,
+    sample_rgb,
+)
+
+__all__ = ["FACE_SEARCH_PX", "FaceSighting", "Observation", "find_face", "observe"]
+
+#: How far from the track's face position the drawn face line is looked for, in pixels.
+FACE_SEARCH_PX = 12.0
+#: A sample within this RGB distance of the face colour belongs to the face line.
+FACE_TOLERANCE = 45.0
+#: How far beyond each edge of the face stroke its neighbour's colour is read, in pixels.
+FACE_OUTER_PX = 2.5
+FACE_MIN_CONTRAST = 40.0
+
+
+@dataclass(frozen=True)
+class Observation:
+    """One tracked body in one frame: what the track says and what the video shows."""
+
+    frame: int
+    run: str
+    kind: str
+    t_phys: float
+    name: str
+    x: float
+    v: float
+    track_px: float
+    track_py: float
+    seen: Sighting
+    #: Unit vector of the body's world +x direction in pixel coordinates (y down).
+    axis_px: tuple[float, float]
+    #: Pixels per metre along the track.
+    px_per_m: float
+
+    @property
+    def error_px(self) -> float:
+        return math.hypot(self.seen.x - self.track_px, self.seen.y - self.track_py)
+
+    @property
+    def seen_along(self) -> float:
+        """Seen centre projected on the motion axis (pixels, from the frame origin)."""
+        return self.seen.x * self.axis_px[0] + self.seen.y * self.axis_px[1]
+
+
+def _axis_px(body: dict[str, Any]) -> tuple[float, float]:
+    ax, ay = float(body["axis"][0]), float(body["axis"][1])
+    return ax, -ay  # scene y is up, pixel y is down
+
+
+@dataclass(frozen=True)
+class FaceSighting:
+    """Where a fixed face (wall, floor) is seen in one frame: ``along`` is the face's position
+    on its neighbour's motion axis (pixels, as :attr:`Observation.seen_along`), None if not
+    found."""
+
+    frame: int
+    run: str
+    index: int
+    along: float | None
+    track_along: float
+
+
+def observe(video: Path, track: Track, *, frames: Iterable[int] | None = None
+            ) -> tuple[list[Observation], list[FaceSighting]]:
+    """Every tracked body (and fixed face) in every tracked frame (or in ``frames`` only)."""
+    by_frame = {f["frame"]: f for f in track.tracked_frames()}
+    wanted = set(by_frame) if frames is None else set(frames) & set(by_frame)
+    meta = {key: {b["name"]: b for b in bodies} for key, bodies in track.data["bodies"].items()}
+    faces = track.data.get("faces", {})
+    ppu = float(track.data["pixels_per_unit"])
+    out: list[Observation] = []
+    seen_faces: list[FaceSighting] = []
+    if not wanted:
+        return out, seen_faces
+    last: tuple[np.ndarray, str, list[Sighting]] | None = None
+    for index, _pts, img in iter_frames(video, wanted):
+        entry = by_frame[index]
+        run = entry["run"]
+        specs = [DiscSpec(b["name"], hex_to_rgb(b["colour"]), meta[run][b["name"]]["radius_px"])
+                 for b in entry["bodies"]]
+        # A held frame decodes to the same pixels as the one before it: same measurement.
+        if last is not None and last[1] == run and np.array_equal(last[0], img):
+            sightings = last[2]
+        else:
+            sightings = detect_discs(img, specs)
+            last = (img, run, sightings)
+        for b, seen in zip(entry["bodies"], sightings, strict=True):
+            m = meta[run][b["name"]]
+            out.append(Observation(
+                frame=index, run=run, kind=entry["kind"], t_phys=float(entry["t_phys"]),
+                name=b["name"], x=float(b["x"]), v=float(b["v"]), track_px=float(b["px"]),
+                track_py=float(b["py"]), seen=seen, axis_px=_axis_px(m),
+                px_per_m=float(m["scale"]) * ppu,
+            ))
+        for face in faces.get(run, ()):
+            m = meta[run][face["neighbour"]]
+            axis = _axis_px(m)
+            r = float(m["radius_px"])
+            offsets = [sign * (r + 3.0 + 3.0 * k) for k in range(4) for sign in (-1.0, 1.0)]
+            point = (float(face["px"]), float(face["py"]))
+            shift = find_face(img, face["colour"], point, axis, offsets)
+            track_along = point[0] * axis[0] + point[1] * axis[1]
+            seen_faces.append(FaceSighting(index, run, int(face["index"]),
+                                           None if shift is None else track_along + shift,
+                                           track_along))
+    return out, seen_faces
+
+
+def _crossing(prof: np.ndarray, s: np.ndarray, inner: np.ndarray, outer: np.ndarray
+              ) -> float | None:
+    """Where the coverage of ``inner`` against ``outer`` crosses 1/2 along ``prof`` (which runs
+    from outer to inner)."""
+    d = inner - outer
+    dd = float(d @ d)
+    if dd < FACE_MIN_CONTRAST**2:
+        return None
+    alpha = (prof - outer) @ d / dd
+    above = np.nonzero(alpha >= 0.5)[0]
+    if len(above) == 0 or above[0] == 0:
+        return None
+    i = int(above[0])
+    a0, a1 = alpha[i - 1], alpha[i]
+    return float(s[i - 1] + (s[i] - s[i - 1]) * (0.5 - a0) / (a1 - a0))
+
+
+def find_face(img: np.ndarray, colour: str, point: tuple[float, float],
+              normal: tuple[float, float], offsets: Iterable[float]) -> float | None:
+    """Where a straight face line (a wall's face, the floor's surface) is drawn, from pixels.
+
+    The face is expected near ``point`` (pixels) and perpendicular to ``normal``; it is sampled
+    along ``normal`` on lines shifted by each of ``offsets`` pixels along the face (beside the
+    ball, which may cover the face where it touches). On each line the stroke of the face colour
+    nearest ``point`` is found, each of its two edges located where the coverage crosses 1/2
+    (against whatever lies beyond that edge, as for the balls), and the face is the midpoint of
+    the two edges: the centre line of the stroke, which is where Manim puts the line. Returns
+    the median signed shift of the face from ``point`` along ``normal`` in pixels, or None when
+    no line shows the face.
+    """
+    c = np.asarray(hex_to_rgb(colour), dtype=float)
+    nx, ny = normal
+    tx, ty = -ny, nx
+    step = 0.25
+    s = np.arange(-FACE_SEARCH_PX, FACE_SEARCH_PX + 1e-9, step)
+    beyond = round(FACE_OUTER_PX / step)
+    shifts = []
+    h, w = img.shape[:2]
+    for off in offsets:
+        xs = point[0] + tx * off + nx * s
+        ys = point[1] + ty * off + ny * s
+        if xs.min() < 0 or ys.min() < 0 or xs.max() > w or ys.max() > h:
+            continue
+        prof = sample_rgb(img, xs, ys)
+        inside = np.sqrt(np.sum((prof - c) ** 2, axis=1)) < FACE_TOLERANCE
+        runs, n = ndimage.label(inside)
+        if n == 0:
+            continue
+        centres = [float(s[runs == k].mean()) for k in range(1, n + 1)]
+        k = int(np.argmin(np.abs(centres))) + 1
+        idx = np.nonzero(runs == k)[0]
+        a, b = int(idx[0]), int(idx[-1])
+        if a - beyond < 0 or b + beyond >= len(s):
+            continue
+        inner = prof[(a + b) // 2]
+        left = _crossing(prof[a - beyond: a + 1], s[a - beyond: a + 1], inner, prof[a - beyond])
+        right = _crossing(prof[b: b + beyond + 1][::-1], s[b: b + beyond + 1][::-1], inner,
+                          prof[b + beyond])
+        if left is None or right is None:
+            continue
+        shifts.append((left + right) / 2)
+    return float(np.median(shifts)) if shifts else None

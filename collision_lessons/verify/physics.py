@@ -1,0 +1,168 @@
+"""Does the track hold the core's trajectory for the lesson's parameters?
+
+Two checks, both independent of the scene's code:
+
+1. **The runs' inputs are the lesson's parameters.** The collisions the lesson describes
+   (its parameters' ``expected_runs()``: masses, velocities before, coefficient of restitution,
+   gravity, drop height, computed from ``scenes/lessons.toml`` alone) must each be one of the
+   track's runs: masses and velocities exactly (they are passed through, never computed), ``e``
+   (the run's recorded restitution, and the one its collisions show,
+   ``e = (v_j - v_i) / (u_i - u_j)``) and the drop height to ``PARAM_RTOL``.
+2. **The track's positions are ``collision_core``'s.** Each run is simulated again with
+   :func:`collision_core.simulate` from the bodies and restitution recorded in the track, and
+   the positions and velocities at every tracked frame's physical time are compared with the
+   track's: they must agree to ``POSITION_TOL_M`` (1e-9 m).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from collision_core import Body, simulate
+from collision_lessons.track import Track
+from collision_lessons.verify.bounds import POSITION_TOL_M
+
+__all__ = [
+    "PARAM_RTOL",
+    "POSITION_TOL_M",
+    "ExpectedRun",
+    "PhysicsCheck",
+    "check_physics",
+]
+
+PARAM_RTOL = 1e-12
+
+
+class ExpectedRun(Protocol):
+    """A collision a lesson describes (``scenes.kit.params.ExpectedRun`` has this shape):
+    masses (``inf`` a wall or floor, None any finite mass) and velocities in body order."""
+
+    what: str
+    masses: tuple[float | None, ...]
+    velocities: tuple[float, ...]
+    e: float
+    gravity: float
+    drop_height: float | None
+
+
+@dataclass(frozen=True)
+class PhysicsCheck:
+    max_dx_m: float
+    max_dv_mps: float
+    n_compared: int
+    problems: list[str] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems and self.max_dx_m <= POSITION_TOL_M
+
+
+def _inf(x: float | str) -> float:
+    return float(x)
+
+
+def _bodies(record: dict[str, Any]) -> list[Body]:
+    return [Body(_inf(b["mass"]), float(b["x"]), float(b["v"]), radius=float(b["radius"]),
+                 name=b["name"]) for b in record["bodies"]]
+
+
+def _recorded_e(record: dict[str, Any]) -> dict[tuple[int, int], float]:
+    """The restitution the run was simulated with, per neighbour pair."""
+    return {(k, k + 1): float(e) for k, e in enumerate(record["restitution"])}
+
+
+def _pair_e(record: dict[str, Any]) -> dict[tuple[int, int], float]:
+    """The restitution each pair's first collision shows (1 for a pair that never collides)."""
+    n = len(record["bodies"])
+    e = {(i, i + 1): 1.0 for i in range(n - 1)}
+    seen: set[tuple[int, int]] = set()
+    for ev in record["events"]:
+        pair = (int(ev["i"]), int(ev["j"]))
+        closing = float(ev["u_i"]) - float(ev["u_j"])
+        if pair in seen or closing == 0:
+            continue
+        e[pair] = min(max((float(ev["v_j"]) - float(ev["v_i"])) / closing, 0.0), 1.0)
+        seen.add(pair)
+    return e
+
+
+def _matches(want: ExpectedRun, record: dict[str, Any]) -> str | None:
+    """None when ``record`` is the run ``want`` describes, else what differs."""
+    bodies = record["bodies"]
+    masses = tuple(_inf(b["mass"]) for b in bodies)
+    finite = [i for i, m in enumerate(masses) if not math.isinf(m)]
+    if len(masses) != len(want.masses):
+        return f"{len(masses)} bodies, not {len(want.masses)}"
+    for i, (m, w) in enumerate(zip(masses, want.masses, strict=True)):
+        if (math.isinf(m) if w is None else m != w):
+            return f"body {i} has mass {m} kg, the lesson says {w or 'a finite mass'} kg"
+    for i, (b, w) in enumerate(zip(bodies, want.velocities, strict=True)):
+        if float(b["v"]) != w:
+            return f"body {i} starts at {b['v']} m/s, the lesson says {w} m/s"
+    if not math.isclose(float(record.get("gravity", 0.0)), want.gravity, rel_tol=PARAM_RTOL):
+        return f"g = {record.get('gravity')} m/s², the lesson says {want.gravity}"
+    shown = _pair_e(record)
+    for pair, e in _recorded_e(record).items():
+        if not math.isclose(e, want.e, rel_tol=PARAM_RTOL, abs_tol=1e-15):
+            return f"e = {e} for bodies {pair}, the lesson says {want.e}"
+        collided = any((int(ev["i"]), int(ev["j"])) == pair for ev in record["events"])
+        if collided and not math.isclose(shown[pair], e, rel_tol=PARAM_RTOL, abs_tol=1e-15):
+            return (f"the collisions of bodies {pair} show e = {shown[pair]}, the run records "
+                    f"{e}")
+    if want.drop_height is not None:
+        ball = finite[0]
+        floor = ball - 1
+        x_contact = (float(bodies[floor]["x"]) + float(bodies[floor]["radius"])
+                     + float(bodies[ball]["radius"]))
+        h = float(bodies[ball]["x"]) - x_contact
+        if not math.isclose(h, want.drop_height, rel_tol=PARAM_RTOL):
+            return f"drop height {h} m, the lesson says {want.drop_height} m"
+    return None
+
+
+def check_physics(track: Track, scene: str, params: Any) -> PhysicsCheck:
+    """Both checks of the module docstring for one lesson's track."""
+    problems: list[str] = []
+    runs = track.data["runs"]
+    wanted: list[ExpectedRun] = list(params.expected_runs())
+    if not wanted and runs:
+        problems.append(f"scene {scene}'s parameters describe no run (expected_runs()), but its "
+                        "track has runs: say what the lesson shows")
+    else:
+        for want in wanted:
+            reasons = [_matches(want, r) for r in runs.values()]
+            if all(why is not None for why in reasons):
+                problems.append(f"{want.what}: no run of the track matches the lesson "
+                                f"({'; '.join(str(r) for r in reasons)})")
+    max_dx = max_dv = 0.0
+    n = 0
+    for key, record in runs.items():
+        frames = [f for f in track.data["frames"] if f["run"] == key]
+        if not frames:
+            continue
+        t_end = record.get("t_end")
+        run = simulate(_bodies(record), restitution=_recorded_e(record),
+                       gravity=float(record.get("gravity", 0.0)),
+                       t_end=None if t_end is None else float(t_end))
+        times = np.array([f["t_phys"] for f in frames], dtype=float)
+        x, v = run.positions(times), run.velocities(times)
+        for row, f in enumerate(frames):
+            for b in f["bodies"]:
+                col = next(tb["index"] for tb in track.data["bodies"][key]
+                           if tb["name"] == b["name"])
+                max_dx = max(max_dx, abs(float(b["x"]) - float(x[row, col])))
+                max_dv = max(max_dv, abs(float(b["v"]) - float(v[row, col])))
+                n += 1
+        core_times = [e.time for e in run.events]
+        track_times = [float(e["time"]) for e in record["events"]]
+        if len(core_times) != len(track_times) or any(
+                abs(a - b) > 1e-12 for a, b in zip(core_times, track_times, strict=False)):
+            problems.append(f"run {key}: collision times differ from the core's")
+    if max_dx > POSITION_TOL_M:
+        problems.append(f"track positions differ from the core's by {max_dx:.3g} m "
+                        f"(allowed {POSITION_TOL_M:g} m)")
+    return PhysicsCheck(max_dx, max_dv, n, problems)

@@ -1,0 +1,516 @@
+"""The lessons file and the scenes it names, read without importing Manim.
+
+``scenes/lessons.toml`` holds one table per lesson::
+
+    [lessons.<name>]          # name: letters, digits, '-', '_'
+    scene = "EqualMassExchange"
+    title = "..."
+    description = "..."
+    [lessons.<name>.params]
+    m = 1.0
+
+``scene`` names a scene class defined in a scene file (``scenes/*.py``, beside the lessons
+file).
+That class is the one registration point: its ``Params`` attribute (its own or inherited) names
+its parameter dataclass, and the parameter dataclass says what ``verify`` must find
+(:mod:`scenes.kit.params`). Nothing else lists scenes: a new lesson is a scene file and a table.
+
+How the scenes are found without importing them
+-----------------------------------------------
+Scene files import Manim, which costs a second and is not needed to check numbers. So the
+files are read as source (:mod:`ast`): every top-level class, its bases (followed through the
+file's imports to other scene files of the folder) and a ``Params = Name`` in its body. A class
+whose own or inherited ``Params`` is found is a scene; a class whose name starts with ``_`` is
+not. The parameter class is then *loaded from its file alone*: the top-level statements it
+needs (its definition, the definitions and constants it refers to, and their imports) are
+executed, nothing else. The imports a parameter class may need are the standard library,
+NumPy, :mod:`collision_core`, the Manim-free kit modules (:data:`MANIM_FREE`) and other scene
+files of the folder (read the same way); anything else is an error that says so. The scene's
+own code, when the worker imports the scene file to render it, uses the same definitions.
+"""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import difflib
+import os
+import re
+import sys
+import tomllib
+import types
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from scenes.kit.params import LessonError, LessonParams
+
+__all__ = [
+    "DEFAULT_LESSONS_FILE",
+    "LESSONS_FILE_ENV",
+    "LESSON_ENV",
+    "MANIM_FREE",
+    "Lesson",
+    "SceneInfo",
+    "find_scenes",
+    "lesson_for_scene",
+    "load_lessons",
+    "make_params",
+    "scene_modules",
+]
+
+DEFAULT_LESSONS_FILE = Path(__file__).resolve().parents[1] / "lessons.toml"
+#: Names the lesson a plain ``manim`` render of a scene file uses.
+LESSON_ENV = "COLLISION_LESSON"
+#: Optional other lessons file for a plain ``manim`` render (tests, trying out numbers).
+LESSONS_FILE_ENV = "COLLISION_LESSONS_FILE"
+#: Modules (and packages) a parameter class may import besides the standard library.
+MANIM_FREE = ("numpy", "collision_core", "scenes.kit.params", "scenes.kit.numbers")
+
+_NAME = re.compile(r"^[A-Za-z0-9_-]+$")
+_LESSON_KEYS = ("scene", "title", "description", "params")
+#: The package the scene files form (the lessons file's folder).
+_PACKAGE = "scenes"
+
+
+@dataclass(frozen=True)
+class Lesson:
+    """One lesson of ``lessons.toml``; ``params`` is its scene's checked parameter dataclass
+    and ``values`` the table's parameters as written."""
+
+    name: str
+    scene: str
+    title: str
+    description: str
+    params: Any
+    values: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not _NAME.match(self.name):
+            raise LessonError(
+                f"lesson name {self.name!r} is not allowed: use letters, digits, '-' and '_'",
+                lesson=self.name,
+            )
+        if not isinstance(self.params, LessonParams):
+            raise LessonError(f"params must be a scene's parameters (a LessonParams), got "
+                              f"{type(self.params).__name__}", lesson=self.name, scene=self.scene)
+
+
+# -- finding the scenes ---------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SceneInfo:
+    """A scene class found in a scene file: its module, and where its parameter class is."""
+
+    name: str
+    module: str
+    path: Path
+    params_module: str
+    params_path: Path
+    params_class: str
+
+
+@dataclass
+class _Class:
+    name: str
+    bases: list[tuple[str, str] | None]  # (module, class) of each base; None if not followed
+    params: str | None  # the name bound by ``Params = <name>`` in the body
+
+
+@dataclass
+class _File:
+    module: str
+    path: Path
+    tree: ast.Module
+    classes: dict[str, _Class]
+    imported: dict[str, tuple[str, str | None]]  # local name -> (module, attribute or None)
+
+
+def _imports(tree: ast.Module, module: str) -> dict[str, tuple[str, str | None]]:
+    package = module.rpartition(".")[0]
+    out: dict[str, tuple[str, str | None]] = {}
+    for node in tree.body:
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                out[alias.asname or alias.name.split(".")[0]] = (
+                    alias.name if alias.asname else alias.name.split(".")[0], None)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parts = package.split(".")
+                parts = parts[: len(parts) - (node.level - 1)]
+                base = ".".join([*parts, *([node.module] if node.module else [])])
+            for alias in node.names:
+                out[alias.asname or alias.name] = (base, alias.name)
+    return out
+
+
+def _dotted(node: ast.expr) -> list[str] | None:
+    if isinstance(node, ast.Name):
+        return [node.id]
+    if isinstance(node, ast.Attribute):
+        head = _dotted(node.value)
+        return None if head is None else [*head, node.attr]
+    return None
+
+
+_READ: dict[tuple[str, str, int, int], _File] = {}
+
+
+def _read_file(module: str, path: Path) -> _File:
+    """The file parsed (once per content: keyed by its path, size and modification time)."""
+    stat = path.stat()
+    key = (module, str(path), stat.st_size, stat.st_mtime_ns)
+    if key not in _READ:
+        _READ[key] = _parse_file(module, path)
+    return _READ[key]
+
+
+def _parse_file(module: str, path: Path) -> _File:
+    source = path.read_text(encoding="utf-8")
+    try:
+        tree = ast.parse(source, filename=str(path))
+    except SyntaxError as error:
+        raise LessonError(f"scene file {path} does not parse: {error}") from None
+    imported = _imports(tree, module)
+    classes: dict[str, _Class] = {}
+    for node in tree.body:
+        if not isinstance(node, ast.ClassDef):
+            continue
+        bases: list[tuple[str, str] | None] = []
+        for base in node.bases:
+            parts = _dotted(base)
+            if parts is None:
+                bases.append(None)
+            elif len(parts) == 1 and parts[0] in imported and imported[parts[0]][1]:
+                where, attr = imported[parts[0]]
+                bases.append((where, attr or ""))
+            elif len(parts) == 1:
+                bases.append((module, parts[0]))
+            elif parts[0] in imported and imported[parts[0]][1] is None:
+                bases.append((".".join([imported[parts[0]][0], *parts[1:-1]]), parts[-1]))
+            else:
+                bases.append(None)
+        params = None
+        for stmt in node.body:
+            if (isinstance(stmt, ast.Assign) and len(stmt.targets) == 1
+                    and isinstance(stmt.targets[0], ast.Name) and stmt.targets[0].id == "Params"
+                    and isinstance(stmt.value, ast.Name)):
+                params = stmt.value.id
+        classes[node.name] = _Class(node.name, bases, params)
+    return _File(module, path, tree, classes, imported)
+
+
+class _Folder:
+    """The scene files of one folder, read on demand."""
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
+        self.files: dict[str, _File] = {}
+
+    def module_path(self, module: str) -> Path | None:
+        if not module.startswith(_PACKAGE + "."):
+            return None
+        rest = module[len(_PACKAGE) + 1:]
+        if "." in rest:
+            return None  # scene files are the folder's own modules, not the kit's
+        path = self.folder / f"{rest}.py"
+        return path if path.is_file() else None
+
+    def file(self, module: str) -> _File | None:
+        if module not in self.files:
+            path = self.module_path(module)
+            if path is None:
+                return None
+            self.files[module] = _read_file(module, path)
+        return self.files[module]
+
+    def params_of(self, module: str, name: str, seen: frozenset[tuple[str, str]] = frozenset()
+                  ) -> tuple[str, str] | None:
+        """``(module, name)`` of the parameter class declared by class ``name`` of ``module``
+        or its nearest base that declares one; None if none does."""
+        if (module, name) in seen:
+            return None
+        found = self.file(module)
+        if found is None or name not in found.classes:
+            return None
+        cls = found.classes[name]
+        if cls.params is not None:
+            where = found.imported.get(cls.params)
+            if where is not None and where[1] is not None:
+                return where[0], where[1]
+            return module, cls.params
+        for base in cls.bases:
+            if base is not None:
+                hit = self.params_of(*base, seen | {(module, name)})
+                if hit is not None:
+                    return hit
+        return None
+
+
+def find_scenes(scenes_dir: str | os.PathLike[str] | None = None) -> dict[str, SceneInfo]:
+    """Every scene class of the scene files in ``scenes_dir`` (default: the folder of
+    ``scenes/lessons.toml``), by class name, read from source (see the module docstring)."""
+    folder = Path(scenes_dir).resolve() if scenes_dir else DEFAULT_LESSONS_FILE.parent
+    scenes = _Folder(folder)
+    found: dict[str, SceneInfo] = {}
+    for path in sorted(folder.glob("*.py")):
+        if path.name == "__init__.py":
+            continue
+        module = f"{_PACKAGE}.{path.stem}"
+        info = scenes.file(module)
+        assert info is not None
+        for name in info.classes:
+            if name.startswith("_"):
+                continue
+            where = scenes.params_of(module, name)
+            if where is None:
+                continue
+            params_path = scenes.module_path(where[0])
+            if params_path is None:
+                raise LessonError(f"scene {name} ({path}) takes its parameters {where[1]} from "
+                                  f"{where[0]}: a parameter class must be defined in a scene "
+                                  f"file of {folder}", scene=name)
+            if name in found:
+                raise LessonError(f"scene {name} is defined twice, in {found[name].path.name} "
+                                  f"and {path.name}: scene class names must be unique",
+                                  scene=name)
+            found[name] = SceneInfo(name, module, path, where[0], params_path, where[1])
+    return found
+
+
+def scene_modules(scenes_dir: str | os.PathLike[str] | None = None) -> dict[str, str]:
+    """Scene class name -> the module defining it (what the render pipeline imports)."""
+    return {name: info.module for name, info in find_scenes(scenes_dir).items()}
+
+
+# -- loading a parameter class from its file alone ------------------------------------------
+
+def _allowed(module: str) -> bool:
+    top = module.split(".")[0]
+    return (top in sys.stdlib_module_names or top == "__future__"
+            or any(module == m or module.startswith(m + ".") for m in MANIM_FREE))
+
+
+def _loaded_names(node: ast.AST) -> set[str]:
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+
+
+def _binds(stmt: ast.stmt) -> set[str]:
+    if isinstance(stmt, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+        return {stmt.name}
+    if isinstance(stmt, ast.Import | ast.ImportFrom):
+        return {a.asname or a.name.split(".")[0] for a in stmt.names}
+    if isinstance(stmt, ast.Assign):
+        return {n.id for t in stmt.targets for n in ast.walk(t) if isinstance(n, ast.Name)}
+    if isinstance(stmt, ast.AnnAssign | ast.AugAssign) and isinstance(stmt.target, ast.Name):
+        return {stmt.target.id}
+    return set()
+
+
+_LOADED: dict[tuple[str, str, int], type] = {}
+
+
+def _load_params_class(folder: _Folder, module: str, name: str) -> type:
+    """The parameter class ``name`` of scene file ``module``, executed from its file alone."""
+    found = folder.file(module)
+    if found is None:
+        raise LessonError(f"no scene file for module {module} in {folder.folder}")
+    key = (str(found.path), name, found.path.stat().st_mtime_ns)
+    if key in _LOADED:
+        return _LOADED[key]
+    by_name: dict[str, ast.stmt] = {}
+    for stmt in found.tree.body:
+        for bound in _binds(stmt):
+            by_name[bound] = stmt
+    if name not in by_name or not isinstance(by_name[name], ast.ClassDef):
+        raise LessonError(f"{found.path.name} defines no class {name}")
+    needed: list[ast.stmt] = []
+    work = [name]
+    seen: set[str] = set()
+    sibling_imports: dict[str, tuple[str, str]] = {}
+    while work:
+        wanted = work.pop()
+        if wanted in seen or wanted not in by_name:
+            continue  # a builtin, or a name bound in an inner scope
+        seen.add(wanted)
+        stmt = by_name[wanted]
+        if isinstance(stmt, ast.Import | ast.ImportFrom):
+            where = found.imported[wanted]
+            if folder.module_path(where[0]) is not None and where[1] is not None:
+                sibling_imports[wanted] = (where[0], where[1])  # another scene file: read it too
+                continue
+            if not _allowed(where[0]):
+                raise LessonError(
+                    f"parameter class {name} in {found.path.name} needs {wanted!r} from "
+                    f"{where[0]}, which is not Manim-free: a parameter class may use only the "
+                    f"standard library and {', '.join(MANIM_FREE)} (so that lessons are checked "
+                    "without Manim)")
+        if stmt not in needed:
+            needed.append(stmt)
+        work.extend(_loaded_names(stmt))
+    future = [s for s in found.tree.body if isinstance(s, ast.ImportFrom)
+              and s.module == "__future__"]
+    body = future + [s for s in found.tree.body if s in needed and s not in future]
+    namespace = types.ModuleType(f"_collision_lesson_params.{module}")
+    namespace.__file__ = str(found.path)
+    for local, (other, attr) in sibling_imports.items():
+        setattr(namespace, local, _load_params_class(folder, other, attr))
+    # Registered while it runs: dataclasses resolves string annotations (ClassVar) through it.
+    sys.modules[namespace.__name__] = namespace
+    code = compile(ast.Module(body=body, type_ignores=[]), str(found.path), "exec")
+    exec(code, namespace.__dict__)
+    cls = getattr(namespace, name)
+    if not (isinstance(cls, type) and issubclass(cls, LessonParams)
+            and dataclasses.is_dataclass(cls)):
+        raise LessonError(f"{name} in {found.path.name} must be a dataclass deriving from "
+                          "scenes.kit.params.LessonParams")
+    _LOADED[key] = cls
+    return cls
+
+
+def params_class(scene: str, scenes_dir: str | os.PathLike[str] | None = None,
+                 scenes: Mapping[str, SceneInfo] | None = None) -> type:
+    """The parameter dataclass of ``scene``, loaded without Manim."""
+    found = scenes if scenes is not None else find_scenes(scenes_dir)
+    info = found.get(scene)
+    if info is None:
+        close = difflib.get_close_matches(scene, list(found), n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise LessonError(f"unknown scene {scene!r}{hint}; the scenes are "
+                          f"{', '.join(found) or 'none'} (classes with a Params attribute in "
+                          f"the scene files beside the lessons file)")
+    return _load_params_class(_Folder(info.path.parent), info.params_module, info.params_class)
+
+
+# -- the lessons file -----------------------------------------------------------------------
+
+def _did_you_mean(key: str, allowed: list[str]) -> str:
+    close = difflib.get_close_matches(key, allowed, n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def make_params(cls: type, values: Mapping[str, Any], *, lesson: str | None = None,
+                scene: str | None = None) -> Any:
+    """Build parameter dataclass ``cls`` from ``values``; unknown or missing keys are errors,
+    and so is any value outside its range."""
+    allowed = [f.name for f in dataclasses.fields(cls)]
+    for key in values:
+        if key not in allowed:
+            raise LessonError(
+                f"unknown parameter {key!r}{_did_you_mean(key, allowed)}; "
+                f"allowed parameters: {', '.join(allowed)}",
+                lesson=lesson, scene=scene, parameter=key,
+            )
+    missing = [name for name in allowed if name not in values]
+    if missing:
+        raise LessonError(
+            f"missing parameter(s) {', '.join(missing)}; every parameter of {scene or cls.__name__}"
+            f" must be given: {', '.join(allowed)}",
+            lesson=lesson, scene=scene, parameter=missing[0],
+        )
+    try:
+        return cls(**values)
+    except LessonError as error:
+        raise error.within(lesson=lesson, scene=scene) from None
+
+
+def _lesson(name: str, table: Any, scenes: Mapping[str, SceneInfo]) -> Lesson:
+    if not _NAME.match(name):
+        raise LessonError(
+            f"lesson name {name!r} is not allowed: use letters, digits, '-' and '_'", lesson=name
+        )
+    if not isinstance(table, dict):
+        raise LessonError("must be a table with scene, title, description and params",
+                          lesson=name)
+    for key in table:
+        if key not in _LESSON_KEYS:
+            raise LessonError(
+                f"unknown key {key!r}{_did_you_mean(key, list(_LESSON_KEYS))}; "
+                f"allowed keys: {', '.join(_LESSON_KEYS)}",
+                lesson=name,
+            )
+    for key in ("scene", "title", "description"):
+        if not isinstance(table.get(key), str) or not table[key].strip():
+            raise LessonError(f"{key} must be a non-empty string", lesson=name)
+    params = table.get("params")
+    if not isinstance(params, dict):
+        raise LessonError("[params] table is missing", lesson=name, scene=table["scene"])
+    try:
+        cls = params_class(table["scene"], scenes=scenes)
+    except LessonError as error:
+        raise error.within(lesson=name) from None
+    return Lesson(
+        name=name,
+        scene=table["scene"],
+        title=table["title"],
+        description=table["description"],
+        params=make_params(cls, params, lesson=name, scene=table["scene"]),
+        values=dict(params),
+    )
+
+
+def load_lessons(path: str | os.PathLike[str] | None = None,
+                 scenes_dir: str | os.PathLike[str] | None = None) -> dict[str, Lesson]:
+    """Every lesson of the lessons file (default ``scenes/lessons.toml``), in file order, its
+    parameters checked (without importing Manim) by the scene files in ``scenes_dir`` (default:
+    the folder of this ``scenes`` package; the render pipeline passes its project's).
+
+    Raises
+    ------
+    LessonError
+        If the file cannot be read or parsed, or any lesson is invalid (the first one found).
+    """
+    file = Path(path) if path is not None else DEFAULT_LESSONS_FILE
+    try:
+        data = tomllib.loads(file.read_text(encoding="utf-8"))
+    except OSError as error:
+        raise LessonError(f"cannot read lessons file {file}: {error}") from error
+    except tomllib.TOMLDecodeError as error:
+        raise LessonError(f"lessons file {file} is not valid TOML: {error}") from error
+    for key in data:
+        if key != "lessons":
+            raise LessonError(f"{file}: unknown top-level key {key!r}; only [lessons.<name>] "
+                              "tables are allowed")
+    lessons = data.get("lessons")
+    if not isinstance(lessons, dict) or not lessons:
+        raise LessonError(f"{file}: no [lessons.<name>] tables")
+    scenes = find_scenes(scenes_dir)
+    return {name: _lesson(name, table, scenes) for name, table in lessons.items()}
+
+
+def lesson_for_scene(
+    scene: str,
+    *,
+    env: Mapping[str, str] | None = None,
+    path: str | os.PathLike[str] | None = None,
+) -> Lesson:
+    """The lesson a plain ``manim`` render of ``scene`` uses.
+
+    The lesson named by ``$COLLISION_LESSON`` if set (it must use this scene), else the first
+    lesson in the file whose scene is ``scene``. The file is ``path``, else
+    ``$COLLISION_LESSONS_FILE``, else ``scenes/lessons.toml``.
+    """
+    env = os.environ if env is None else env
+    if path is None and env.get(LESSONS_FILE_ENV):
+        path = env[LESSONS_FILE_ENV]
+    lessons = load_lessons(path)
+    wanted = env.get(LESSON_ENV)
+    if wanted:
+        lesson = lessons.get(wanted)
+        if lesson is None:
+            raise LessonError(
+                f"${LESSON_ENV} names no lesson; lessons: {', '.join(lessons)}",
+                lesson=wanted, scene=scene,
+            )
+        if lesson.scene != scene:
+            raise LessonError(
+                f"${LESSON_ENV} names a lesson of scene {lesson.scene}, not of {scene}",
+                lesson=wanted, scene=scene,
+            )
+        return lesson
+    for lesson in lessons.values():
+        if lesson.scene == scene:
+            return lesson
+    raise LessonError("no lesson in the lessons file uses this scene", scene=scene)

@@ -1,0 +1,199 @@
+"""``TimelineScene``: a lesson's scene with a frame-exact timeline and captions.
+
+* The lesson: given explicitly (``Scene(lesson=...)``, as the pipeline does), else chosen by
+  :func:`scenes.kit.lessons.lesson_for_scene` (``$COLLISION_LESSON``, else the first lesson of
+  this scene). The scene builds its own parameter dataclass (``type(self).Params``) from the
+  lesson's values, so a bad value fails with the loader's message, before the first frame; the
+  scene's physics is computed in :meth:`TimelineScene.prepare`, also before the first frame.
+* Time: every ``play`` and ``wait`` lasts a whole number of frames, counted in ``self.frames``,
+  so the video's length is known exactly from the scene's own timeline
+  (``self.video_duration``). These are the two places where Manim's own semantics are changed.
+* Captions: :meth:`TimelineScene.say` adds a subcaption paced for reading and never lets two
+  captions overlap; Manim writes them as an ``.srt`` beside the MP4.
+
+Motion and the frame track are added by :class:`scenes.kit.motion.LessonScene`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any, ClassVar, cast
+
+from manim import Animation, FadeOut, ManimColor, Mobject, Scene, Text, Wait, config
+from manim.camera.camera import Camera
+from manim.mobject.opengl.opengl_mobject import OpenGLMobject
+from manim.mobject.text.tex_mobject import SingleStringMathTex
+
+from scenes.kit import theme
+from scenes.kit.lessons import Lesson, lesson_for_scene, make_params
+from scenes.kit.params import LessonError
+
+__all__ = [
+    "CAPTION_LEAD_S",
+    "CAPTION_MIN_S",
+    "READING_WORDS_PER_SECOND",
+    "TimelineScene",
+]
+
+#: Reading pace of the captions: Class XI learners, often in their second language.
+READING_WORDS_PER_SECOND = 2.8
+#: Time to find the caption before reading it.
+CAPTION_LEAD_S = 0.5
+#: A caption stays at least this long.
+CAPTION_MIN_S = 2.0
+
+
+class TimelineScene(Scene):
+    """Base of the lesson scenes; subclasses set ``Params`` and implement :meth:`prepare` and
+    :meth:`construct`."""
+
+    #: The scene's parameter dataclass (a :class:`scenes.kit.params.LessonParams`), defined in
+    #: the scene's file; ``scenes.kit.lessons`` finds the scene through this attribute.
+    Params: ClassVar[type]
+
+    def __init__(self, *args: Any, lesson: Lesson | None = None, **kwargs: Any) -> None:
+        name = type(self).__name__
+        self.lesson = lesson if lesson is not None else lesson_for_scene(name)
+        # A subclass may draw its base scene's lessons (tests break a scene that way).
+        if self.lesson.scene not in {k.__name__ for k in type(self).__mro__}:
+            raise LessonError(f"this lesson belongs to scene {self.lesson.scene}, not {name}",
+                              lesson=self.lesson.name, scene=name)
+        self.params = make_params(type(self).Params, self.lesson.values,
+                                  lesson=self.lesson.name, scene=name)
+        self.frames = 0
+        self.shown_texts: list[Mobject] = []
+        self._caption_end_frame = 0
+        self._fps = float(config.frame_rate)
+        #: Seconds into the video of a telling frame for the poster (read by the pipeline).
+        self.poster_time: float | None = None
+        super().__init__(*args, **kwargs)
+
+    # -- set-up ----------------------------------------------------------------------------
+
+    def setup(self) -> None:
+        camera = cast(Camera, self.camera)  # the Cairo camera: the renderer this kit uses
+        camera.background_color = ManimColor(theme.BACKGROUND)
+        camera.init_background()
+        try:
+            self.prepare()
+        except LessonError:
+            raise
+        except ValueError as error:
+            # The core refused a value: say which lesson it came from.
+            raise LessonError(str(error), lesson=self.lesson.name,
+                              scene=type(self).__name__) from error
+
+    def prepare(self) -> None:
+        """Compute the scene's physics from ``self.params`` (no drawing)."""
+
+    # -- time --------------------------------------------------------------------------------
+
+    @property
+    def frame_rate(self) -> float:
+        """Frames per second of this render (read when the scene was created)."""
+        return self._fps
+
+    @property
+    def video_duration(self) -> float:
+        """Length of the video so far, from the scene's own frame count (seconds)."""
+        return self.frames / self.frame_rate
+
+    def _n_frames(self, seconds: float) -> int:
+        if not (math.isfinite(seconds) and seconds > 0):
+            raise ValueError(f"duration must be > 0 s, got {seconds!r}")
+        return max(1, round(seconds * self.frame_rate))
+
+    def play(self, *args: Any, run_time: float = 1.0, subcaption: str | None = None,
+             **kwargs: Any) -> None:
+        """``Scene.play`` lasting a whole number of frames (``run_time`` rounded to frames)."""
+        if len(args) == 1 and isinstance(args[0], Wait):
+            raise TypeError("use wait() for waits")
+        for anim in args:
+            # FadeOut adds its mobject back for the fade, so fading out what is already gone
+            # makes it flash back on screen for the length of the fade.
+            if isinstance(anim, FadeOut) and not self.shows(cast(Mobject, anim.mobject)):
+                raise RuntimeError(f"FadeOut of {anim.mobject!r}, which is not on screen")
+        n = self._n_frames(run_time)
+        frame0 = self.frames
+        # Manim draws the frames t in arange(0, run_time, 1/fps): n - 1/2 frames give exactly n.
+        super().play(*args, run_time=(n - 0.5) / self.frame_rate, **kwargs)
+        self.frames = frame0 + n
+        self.after_frames(frame0, [a for a in args if isinstance(a, Animation)])
+        if subcaption:
+            self.say(subcaption, at_frame=frame0)
+
+    def shows(self, mobject: Mobject) -> bool:
+        """Whether any part of ``mobject`` is on screen (a group may be shown part by part)."""
+        on_screen = set(self.get_mobject_family_members())
+        return any(m in on_screen for m in mobject.get_family())
+
+    def wait(self, duration: float = 1.0, stop_condition: Callable[[], bool] | None = None,
+             frozen_frame: bool | None = None) -> None:
+        """A frozen frame held ``duration`` seconds (rounded to frames); refuses updaters."""
+        moving = [m for m in self.get_mobject_family_members() if m.updaters]
+        if moving or self.updaters or stop_condition is not None:
+            raise RuntimeError(
+                f"wait with an updater attached ({moving[:3]}): remove updaters before waiting "
+                "so the frame is frozen"
+            )
+        n = self._n_frames(duration)
+        frame0 = self.frames
+        # A frozen wait writes int(run_time * fps) frames: n + 1/2 frames gives exactly n.
+        Scene.play(self, Wait(run_time=(n + 0.5) / self.frame_rate, frozen_frame=True))
+        self.frames = frame0 + n
+        self.after_frames(frame0, [])
+
+    def after_frames(self, frame0: int, animations: Sequence[Animation]) -> None:
+        """Called after each ``play`` or ``wait`` drew frames ``frame0 .. self.frames - 1``, with
+        the animations it played (none for a wait). The motion kit records rest holds here."""
+
+    # -- what is shown ---------------------------------------------------------------------
+
+    def add(self, *mobjects: Mobject | OpenGLMobject) -> TimelineScene:
+        for mobject in mobjects:
+            for member in mobject.get_family():
+                if isinstance(member, Text | SingleStringMathTex) and \
+                        not any(member is seen for seen in self.shown_texts):
+                    self.shown_texts.append(member)
+        super().add(*mobjects)
+        return self
+
+    def say(self, content: str, *, at_frame: int | None = None) -> float:
+        """Add a caption starting now (after the previous one ends), sized for reading.
+
+        Returns its duration in seconds. Waits first if the previous caption is still showing.
+        """
+        if at_frame is None:
+            if self.frames < self._caption_end_frame:
+                self.wait((self._caption_end_frame - self.frames) / self.frame_rate)
+            at_frame = self.frames
+        elif at_frame < self._caption_end_frame:
+            raise RuntimeError(f"caption {content!r} would start while the previous one is "
+                               "still showing; call finish_caption() first")
+        words = len(content.split())
+        duration = max(CAPTION_MIN_S, CAPTION_LEAD_S + words / READING_WORDS_PER_SECOND)
+        n = self._n_frames(duration)
+        offset = at_frame / self.frame_rate - self.time
+        self.add_subcaption(content, duration=n / self.frame_rate, offset=offset)
+        self._caption_end_frame = at_frame + n
+        return n / self.frame_rate
+
+    def mark_poster(self) -> None:
+        """Make the frame shown now the poster (the first call wins)."""
+        if self.poster_time is None:
+            self.poster_time = self.video_duration
+
+    def finish_caption(self, extra: float = 0.0) -> None:
+        """Hold the frame until the current caption has been read (plus ``extra`` seconds)."""
+        remaining = self._caption_end_frame - self.frames + round(extra * self.frame_rate)
+        if remaining > 0:
+            self.wait(remaining / self.frame_rate)
+
+    def title_card(self, subtitle: str | None = None) -> Mobject:
+        """The lesson title at the top (scaled down only if it would not fit)."""
+        title = theme.text(self.lesson.title, theme.TITLE)
+        if title.width > config.frame_width - 1.0:
+            title.scale_to_fit_width(config.frame_width - 1.0)
+        title.move_to((0, theme.TITLE_Y, 0.0))
+        return title

@@ -1,0 +1,368 @@
+"""What the three two-ball scenes share: a collision laid out on the track, velocity arrows and
+the momentum / kinetic-energy readouts.
+
+Layout of a collision
+---------------------
+The scene chooses where the balls start so that they touch ``APPROACH_VIDEO_S`` seconds of video
+after the start, then shows ``AFTER_VIDEO_S`` more; ``collision_core.simulate`` computes the
+motion (and the contact time, which the scene checks against the one it planned). The video is
+slowed by the smallest factor in ``SLOWDOWNS`` that keeps the fastest ball below
+``MAX_SCREEN_SPEED`` scene units per video second, and says so on screen. If the motion would
+leave the track, both phases are shortened until it fits.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, cast
+
+import numpy as np
+from manim import LEFT, RIGHT, UP, Arrow, FadeIn, FadeOut, Mobject, VGroup, VMobject
+
+from collision_core import Body, collide, kinetic_energy, momentum, simulate
+from scenes.kit import theme
+from scenes.kit.motion import LessonScene, TrackBody
+from scenes.kit.numbers import MINUS, fmt, quantity
+
+__all__ = [
+    "AFTER_VIDEO_S",
+    "APPROACH_VIDEO_S",
+    "MAX_SCREEN_SPEED",
+    "SCALE",
+    "SLOWDOWNS",
+    "Collision",
+    "Shown",
+    "TwoBallScene",
+    "slowed_text",
+]
+
+#: Scene units per metre on the track.
+SCALE = 2.5
+APPROACH_VIDEO_S = 2.4
+AFTER_VIDEO_S = 2.6
+SLOWDOWNS = (1, 2, 4, 5, 10, 20, 50, 100, 1000)
+MAX_SCREEN_SPEED = 2.6
+#: Arrow length per m/s (shrunk for fast balls so the longest arrow is at most ARROW_MAX).
+ARROW_PER_MPS = 0.5
+ARROW_MAX = 2.0
+#: Free track kept at each end (scene units).
+TRACK_MARGIN = 0.3
+#: Half the width of a velocity label such as "v₂ = +3.96 m/s", and of the usable frame.
+LABEL_HALF_WIDTH = 1.5
+FRAME_HALF_WIDTH = 7.0
+_FIT_ATTEMPTS = 8
+_CONTACT_TIME_RTOL = 1e-9
+_SUBSCRIPTS = "₁₂"
+
+
+def symbol_of(letter: str, index: int) -> str:
+    """``u₁``, ``v₂``, ``m₁``: the symbol of body ``index`` (0 or 1)."""
+    return letter + _SUBSCRIPTS[index]
+
+
+def terms(values: Sequence[float], *, signed: bool, scale: float) -> str:
+    """``−0.196 + 0.396``: a sum written with one operator between terms."""
+    out = fmt(values[0], signed=signed, scale=scale)
+    for x in values[1:]:
+        written = fmt(x, scale=scale)
+        if written.startswith(MINUS):
+            out += f" {MINUS} {written[1:]}"
+        else:
+            out += f" + {written}"
+    return out
+
+
+def slowed_text(slowdown: float) -> str:
+    """What the screen says about the video's pace: "real time" or "slowed 4×"."""
+    if slowdown == 1:
+        return "real time"
+    return f"slowed {fmt(slowdown) if slowdown % 1 else int(slowdown)}×"
+
+
+@dataclass(frozen=True)
+class Collision:
+    """One planned collision: its run, its layout and the core's before/after values."""
+
+    key: str
+    run: Any
+    e: float
+    masses: tuple[float, float]
+    u: tuple[float, float]
+    v: tuple[float, float]
+    t_contact: float
+    t_end: float
+    slowdown: float
+    origin_x: float
+    bodies: tuple[TrackBody, ...]
+    wall_x: float | None
+
+    @property
+    def closing_scale(self) -> float:
+        """Size of the velocities, the reference for showing a rounding residue as zero."""
+        return max(abs(x) for x in (*self.u, *self.v))
+
+
+def arrow_scale(*speeds: float) -> float:
+    """Arrow length (scene units) per m/s: ``ARROW_PER_MPS``, less if the fastest would be
+    longer than ``ARROW_MAX``."""
+    fastest = max(abs(s) for s in speeds)
+    return min(ARROW_PER_MPS, ARROW_MAX / fastest) if fastest > 0 else ARROW_PER_MPS
+
+
+def choose_slowdown(speed: float) -> float:
+    for s in SLOWDOWNS:
+        if speed * SCALE / s <= MAX_SCREEN_SPEED:
+            return float(s)
+    raise ValueError(f"a speed of {speed} m/s is too fast to show; it must be at most "
+                     f"{MAX_SCREEN_SPEED * SLOWDOWNS[-1] / SCALE} m/s")
+
+
+def plan_collision(
+    key: str,
+    m1: float,
+    m2: float,
+    u1: float,
+    u2: float,
+    *,
+    e: float = 1.0,
+    wall: bool = False,
+    contact_x: float | None = None,
+    slowdown: float | None = None,
+) -> Collision:
+    """Lay out a collision of ball 1 (left) with ball 2 or, with ``wall``, a fixed wall, with
+    coefficient of restitution ``e`` (1 elastic, 0 the balls move on together).
+
+    ``contact_x`` is the scene x of the contact point (default: centre the motion on the track).
+    """
+    r1 = theme.ball_radius(m1) / SCALE
+    r2 = 0.0 if wall else theme.ball_radius(m2) / SCALE
+    m2_eff = math.inf if wall else m2
+    v1, v2 = collide(m1, m2_eff, u1, u2, e)
+    if slowdown is None:
+        slowdown = choose_slowdown(max(abs(u1), abs(u2), abs(v1), abs(v2)))
+    t_c, t_after = APPROACH_VIDEO_S / slowdown, AFTER_VIDEO_S / slowdown
+    per_mps = arrow_scale(u1, u2, v1, v2)
+    half = theme.TRACK_HALF_WIDTH - TRACK_MARGIN
+    finite = 1 if wall else 2
+    for _ in range(_FIT_ATTEMPTS):
+        # World x = 0 is the contact point; the balls start where they reach it at t_c.
+        bodies = [Body(m1, -r1 - u1 * t_c, u1, radius=r1, name="ball 1"),
+                  Body(m2_eff, r2 - u2 * t_c, u2, radius=r2, name="wall" if wall else "ball 2")]
+        run = simulate(bodies, restitution=e, t_end=t_c + t_after)
+        times = np.linspace(0.0, t_c + t_after, 241)
+        x = run.positions(times)
+        radii = np.array([r1, r2])
+        lo = float(np.min(x - radii))
+        hi = float(np.max(x + radii)) + (theme.WALL_THICKNESS / SCALE if wall else 0.0)
+        # The arrows and their labels at the start and the end must stay in the frame too.
+        ends = run.positions(np.array([0.0, t_c + t_after]))[:, :finite]
+        vel = np.array([[u1, u2][:finite], [v1, v2][:finite]])
+        tips = ends + vel * per_mps / SCALE
+        mids = (ends + tips) / 2
+        label_lo = float(min(tips.min(), (mids - LABEL_HALF_WIDTH / SCALE).min()))
+        label_hi = float(max(tips.max(), (mids + LABEL_HALF_WIDTH / SCALE).max()))
+        origin_x = -SCALE * (lo + hi) / 2 if contact_x is None else contact_x
+        if (SCALE * lo + origin_x >= -half and SCALE * hi + origin_x <= half
+                and SCALE * label_lo + origin_x >= -FRAME_HALF_WIDTH
+                and SCALE * label_hi + origin_x <= FRAME_HALF_WIDTH):
+            break
+        t_c, t_after = t_c * 0.8, t_after * 0.8
+    else:
+        raise ValueError(f"collision {key!r} does not fit on the track")
+    events = run.events
+    if not events or not math.isclose(events[0].time, t_c, rel_tol=_CONTACT_TIME_RTOL):
+        raise RuntimeError(f"collision {key!r}: the core's contact time "
+                           f"{events[0].time if events else None} is not the planned {t_c}")
+    tracked = [TrackBody(name="ball 1", mass=m1, radius=r1, colour=theme.BALL_COLOURS[0],
+                         index=0, origin=(origin_x, theme.TRACK_Y, 0.0), axis=(1.0, 0.0, 0.0),
+                         scale=SCALE)]
+    if not wall:
+        tracked.append(TrackBody(name="ball 2", mass=m2, radius=r2,
+                                 colour=theme.BALL_COLOURS[1], index=1,
+                                 origin=(origin_x, theme.TRACK_Y, 0.0), axis=(1.0, 0.0, 0.0),
+                                 scale=SCALE))
+    after = run.velocities(np.array([t_c + t_after]))[0]
+    return Collision(
+        key=key, run=run, e=e, masses=(m1, m2_eff), u=(u1, u2),
+        v=(float(after[0]), float(after[1])), t_contact=float(events[0].time),
+        t_end=t_c + t_after, slowdown=slowdown, origin_x=origin_x, bodies=tuple(tracked),
+        wall_x=origin_x if wall else None,
+    )
+
+
+@dataclass
+class Shown:
+    """The mobjects of one collision on screen (so a scene can fade them out)."""
+
+    balls: list[Mobject]
+    masses: list[tuple[Mobject, np.ndarray]]
+    arrows: VGroup
+    table: VGroup | None
+
+    def all(self) -> list[Mobject]:
+        out: list[Mobject] = [*self.balls, *(m for m, _ in self.masses), self.arrows]
+        if self.table is not None:
+            out.append(self.table)
+        return out
+
+
+class TwoBallScene(LessonScene):
+    """Helpers for scenes that collide two balls (or a ball and a wall) on the track."""
+
+    def collision_part(
+        self,
+        c: Collision,
+        *,
+        intro: str,
+        motion: str,
+        after: str,
+        agree: str | None,
+        table: bool = True,
+        extra: Sequence[Mobject] = (),
+    ) -> Shown:
+        """The standard sequence: balls and 'before' arrows and readouts; the motion through the
+        collision; 'after' arrows and readouts. Captions: ``intro`` (before), ``motion``
+        (during), ``after`` (velocities after), ``agree`` (readouts after)."""
+        balls = self.balls_for(c)
+        masses = self.mass_labels(c, balls)
+        per_mps = arrow_scale(*c.u, *c.v)
+        finite = [v for m, v in zip(c.masses, c.u, strict=True) if math.isfinite(m)]
+        arrows = self.velocity_arrows(c, balls, finite, "u", per_mps)
+        # Extras (a wall) first, so that labels riding with a ball stay on top of them.
+        self.play(*[FadeIn(m) for m in (*extra, *balls, *(m for m, _ in masses))], run_time=1.0)
+        self.say(intro)
+        self.play(FadeIn(arrows), run_time=0.8)
+        rows = self.readout_table(c) if table else None
+        if rows is not None:
+            rows.move_to((0, theme.READOUT_Y, 0.0), aligned_edge=UP)
+            self.play(FadeIn(rows[0]), FadeIn(rows[1]), run_time=0.8)
+        self.finish_caption()
+        self.play(FadeOut(arrows), run_time=0.5)
+        self.advance(c.key, c.t_end,
+                     followers=[(m, i, off) for i, (m, off) in enumerate(masses)],
+                     subcaption=motion)
+        self.finish_caption()
+        finite_v = [v for m, v in zip(c.masses, c.v, strict=True) if math.isfinite(m)]
+        arrows = self.velocity_arrows(c, balls, finite_v, "v", per_mps)
+        self.play(FadeIn(arrows), run_time=0.8, subcaption=after)
+        self.finish_caption()
+        if rows is not None:
+            self.play(FadeIn(rows[2]), run_time=0.8, subcaption=agree)
+            self.mark_poster()
+            self.finish_caption(extra=0.5)
+        return Shown(balls, masses, arrows, rows)
+
+    def clear_part(self, shown: Shown, *extra: Mobject) -> None:
+        # FadeOut adds its mobject back for the fade: a part already faded out (the table a
+        # scene replaced by its limit panel) would flash back on screen.
+        on_screen = [m for m in (*shown.all(), *extra) if self.shows(m)]
+        self.play(*[FadeOut(m) for m in on_screen], run_time=0.8)
+
+    def balls_for(self, c: Collision) -> list[Mobject]:
+        balls: list[Mobject] = [theme.ball(b.radius_scene, b.colour) for b in c.bodies]
+        self.add_run(c.key, c.run, c.bodies, balls, slowdown=c.slowdown)
+        return balls
+
+    def mass_labels(self, c: Collision,
+                    balls: Sequence[Mobject]) -> list[tuple[Mobject, np.ndarray]]:
+        """Mass under each ball, in two rows so that neighbours never overlap; returns
+        ``(label, offset from the ball centre)``."""
+        lowest = theme.TRACK_Y - max(b.radius_scene for b in c.bodies)
+        out: list[tuple[Mobject, np.ndarray]] = []
+        for i, (b, ball) in enumerate(zip(c.bodies, balls, strict=True)):
+            label = theme.text(f"{symbol_of('m', i)} = {quantity(b.mass, 'mass')}", theme.SMALL)
+            y = lowest - 0.32 - 0.42 * i
+            offset = np.array([0.0, y - ball.get_center()[1], 0.0])
+            label.move_to(ball.get_center() + offset)
+            out.append((label, offset))
+        return out
+
+    def velocity_arrows(self, c: Collision, balls: Sequence[Mobject], velocities: Sequence[float],
+                        letter: str, per_mps: float) -> VGroup:
+        """An arrow (length per_mps × v) and a signed label above each ball."""
+        top = theme.TRACK_Y + max(b.radius_scene for b in c.bodies)
+        y_arrow = top + 0.32
+        groups = []
+        for i, (ball, v) in enumerate(zip(balls, velocities, strict=True)):
+            x = ball.get_center()[0]
+            name = symbol_of(letter, i)
+            value = quantity(v, "velocity", signed=True, scale=c.closing_scale)
+            label = theme.text(f"{name} = {value}", theme.LABEL)
+            if fmt(v, scale=c.closing_scale) == "0":
+                label.move_to((x, y_arrow + 0.1, 0.0))
+                groups.append(VGroup(label))
+                continue
+            length = per_mps * v
+            arrow = Arrow((x, y_arrow, 0.0), (x + length, y_arrow, 0.0), buff=0, color=theme.ARROW,
+                          stroke_width=theme.ARROW_STROKE, max_tip_length_to_length_ratio=0.35,
+                          max_stroke_width_to_length_ratio=12)
+            label.next_to(arrow, UP, buff=0.12)
+            groups.append(VGroup(arrow, label))
+        if len(groups) == 2:
+            a, b = groups[0][-1], groups[1][-1]
+            if a.get_right()[0] + 0.2 > b.get_left()[0]:
+                b.shift(UP * (a.get_top()[1] - b.get_bottom()[1] + 0.1))
+        return VGroup(*groups)
+
+    def readout_table(self, c: Collision, *, energy: bool = True) -> VGroup:
+        """Momentum (and kinetic energy) before and after, totals aligned under each other."""
+        cols = {}
+        for name, vel in (("before", c.u), ("after", c.v)):
+            cols[name] = (
+                [momentum(m, x) for m, x in zip(c.masses, vel, strict=True)],
+                [kinetic_energy(m, x) for m, x in zip(c.masses, vel, strict=True)],
+            )
+        # A term counts as zero when it is rounding residue next to the other terms.
+        scale_p = max(abs(x) for p, _ in cols.values() for x in p)
+        scale_k = max(x for _, k in cols.values() for x in k)
+        header: list[Mobject] = [
+            VGroup(),
+            theme.text("total momentum p", theme.SMALL, theme.MUTED),
+            VGroup(),
+        ]
+        if energy:
+            header += [theme.text("total kinetic energy K", theme.SMALL, theme.MUTED),
+                       VGroup()]
+        rows = [header]
+        for name, (p, k) in cols.items():
+            row: list[Mobject] = [
+                theme.text(name, theme.SMALL),
+                theme.text(f"{terms(p, signed=True, scale=scale_p)} =", theme.SMALL),
+                theme.text(quantity(p[0] + p[1], "momentum", signed=True, scale=scale_p),
+                           theme.SMALL, theme.HIGHLIGHT),
+            ]
+            if energy:
+                row += [
+                    theme.text(f"{terms(k, signed=False, scale=scale_k)} =", theme.SMALL),
+                    theme.text(quantity(k[0] + k[1], "energy", scale=scale_k), theme.SMALL,
+                               theme.HIGHLIGHT),
+                ]
+            rows.append(row)
+        return grid(rows)
+
+
+def grid(rows: list[list[Mobject]], row_gap: float = 0.42, col_gap: float = 0.22,
+         *, equations: bool = True) -> VGroup:
+    """Rows of cells; the first row is a header whose cells start where their column starts.
+
+    With ``equations``, odd columns (terms ending in '=') are right-aligned so the '=' signs
+    line up and even columns (totals) left-aligned after them; otherwise every column is
+    left-aligned."""
+    n_cols = len(rows[0])
+    widths = [max(r[c].width for r in rows[1:]) for c in range(n_cols)]
+    xs = [0.0]
+    for c in range(1, n_cols):
+        gap = col_gap if equations and c % 2 == 0 else 0.55
+        xs.append(xs[-1] + widths[c - 1] + gap)
+    for r, row in enumerate(rows):
+        y = -r * row_gap
+        for c, cell in enumerate(row):
+            if r == 0 or not equations:
+                cell.move_to((xs[c], y, 0.0), aligned_edge=LEFT)
+            elif c % 2 == 1:
+                cell.move_to((xs[c] + widths[c], y, 0.0), aligned_edge=RIGHT)
+            else:
+                cell.move_to((xs[c], y, 0.0), aligned_edge=LEFT)
+    return VGroup(*[VGroup(*cast(list[VMobject], row)) for row in rows])
