@@ -40,7 +40,13 @@ from itertools import pairwise, repeat
 import numpy as np
 import numpy.typing as npt
 
-from ._engine import ContactBeyondFloatRange, MaxEventsExceeded, run_free, run_gravity
+from ._engine import (
+    ContactBeyondFloatRange,
+    LoopState,
+    MaxEventsExceeded,
+    run_free,
+    run_gravity,
+)
 from ._trajectory import Trajectory, build_trajectory
 from ._validate import (
     FloatArray,
@@ -417,28 +423,29 @@ def simulate(
         rest = _check_real_scalar("rest_speed", rest_speed)
         check_positive("rest_speed", rest, what="a speed in m/s")
 
-    rs: list[float] = []
-    fi: list[float] = []
-    fj: list[float] = []
+    reach: list[float] = []
+    w_left: list[float] = []
+    w_right: list[float] = []
     for a, b in pairwise(chain):
-        rs.append(a.radius + b.radius)
+        reach.append(a.radius + b.radius)
         # collide's own weights (1 and 0 beside a fixed body), so the loop's law is its bits.
         w_a, w_b = _weights("float", a.mass, b.mass)
-        fi.append(w_a)
-        fj.append(w_b)
+        w_left.append(w_a)
+        w_right.append(w_b)
     tol = 2.0 * _TOUCH_ULPS * max(abs(b.x) + b.radius for b in chain)
-    hg = [0.0 if b.fixed else 0.5 * g for b in chain]
-    h0 = list(hg)
+    h_free = [0.0 if b.fixed else 0.5 * g for b in chain]
+    h0 = list(h_free)
     for k in range(1, len(chain)):
         # A body that starts at rest touching a still support rests on it.
-        if h0[k] and v[k] == 0.0 and h0[k - 1] == 0.0 and x[k] - x[k - 1] - rs[k - 1] <= tol:
+        if (h0[k] and v[k] == 0.0 and h0[k - 1] == 0.0
+                and x[k] - x[k - 1] - reach[k - 1] <= tol):
             h0[k] = 0.0
+    state = LoopState.start(x, v, mass, h0, h_free, reach, w_left, w_right, e, tol=tol,
+                            rest_speed=rest)
     if g == 0.0:
-        raw = run_free(x, v, mass, rs, fi, fj, e, tol=tol, t_end=t_end, max_events=max_events,
-                       rest_speed=rest)
+        raw = run_free(state, t_end=t_end, max_events=max_events)
     else:
-        raw = run_gravity(x, v, mass, h0, hg, rs, fi, fj, e, g=g, tol=tol, t_end=t_end,
-                          max_events=max_events, rest_speed=rest)
+        raw = run_gravity(state, g=g, t_end=t_end, max_events=max_events)
     if raw.beyond is not None:
         pair, gap, closing, t_at = raw.beyond
         raise ContactBeyondFloatRange(pair, (chain[pair].name, chain[pair + 1].name), gap,
@@ -448,4 +455,4 @@ def simulate(
     else:
         t_final = max(raw.times[-1] if raw.times else 0.0, raw.rest_time)
     return Run(bodies=chain, restitution=tuple(e), gravity=g, t_end=t_end, t_final=t_final,
-               n_events=len(raw.times), _build=partial(build_trajectory, raw, x, v, h0, hg))
+               n_events=len(raw.times), _build=partial(build_trajectory, raw, x, v, h0, h_free))

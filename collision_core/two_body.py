@@ -10,10 +10,12 @@ Every function computes on
 - :class:`fractions.Fraction` inputs (mixed with floats or ints) and returns exact Fractions,
 - numpy arrays or sequences, with broadcasting and without Python loops, in float64.
 
-The array path performs the same float operations in the same order as the scalar path, so it
-returns the same bits element by element (the stress tests check this). ``collide`` on large
-float64 arrays runs block by block in the cache (:mod:`collision_core._blocked`), with the
-same operations and so the same bits.
+Every path computes the collision law with :func:`collision_core._law.rebound`: the array path
+performs the same float operations in the same order as the scalar path, so it returns the same
+bits element by element (the stress tests check this). ``collide`` on large float64 arrays runs
+as one compiled pass of that same function (:mod:`collision_core._compiled`), with the same
+bits; a scalar call on plain floats takes a fast path that checks in a few comparisons and falls
+back to the full checks, with their messages, on anything unusual.
 """
 
 from __future__ import annotations
@@ -24,7 +26,8 @@ from typing import Any, overload
 
 import numpy as np
 
-from ._blocked import collide_blocked
+from ._compiled import collide_compiled
+from ._law import mass_fractions, rebound
 from ._scaled import ldexp, split, split_common
 from ._validate import (
     HALVE_ABOVE,
@@ -88,23 +91,20 @@ def _weights(kind: str, m1: Any, m2: Any) -> tuple[Any, Any]:
         scale = np.where(np.maximum(m1, m2) > HALVE_ABOVE, 0.5, 1.0)
         a1 = np.where(inf1, 1.0, np.where(inf2, 0.0, m1 * scale))
         a2 = np.where(inf2, 1.0, np.where(inf1, 0.0, m2 * scale))
-        total = a1 + a2
-        return a1 / total, a2 / total
+        return mass_fractions(a1, a2)
     if kind == "exact":
         if m1 == _INF:
             return Fraction(1), Fraction(0)
         if m2 == _INF:
             return Fraction(0), Fraction(1)
-        return m1 / (m1 + m2), m2 / (m1 + m2)
+        return mass_fractions(m1, m2)
     if m1 == _INF:
         return 1.0, 0.0
     if m2 == _INF:
         return 0.0, 1.0
-    scale_ = 0.5 if max(m1, m2) > HALVE_ABOVE else 1.0
-    b1 = m1 * scale_
-    b2 = m2 * scale_
-    total_ = b1 + b2
-    return b1 / total_, b2 / total_
+    if max(m1, m2) > HALVE_ABOVE:
+        return mass_fractions(m1 * 0.5, m2 * 0.5)
+    return mass_fractions(m1, m2)
 
 
 def _keep_wall(kind: str, m: Any, u: Any, v: Any) -> Any:
@@ -176,9 +176,17 @@ def collide(m1: Any, m2: Any, u1: Any, u2: Any, e: Any = 1.0) -> Any:
     ``((m1 - e m2) u1 + (1 + e) m2 u2)/(m1 + m2)``, 7.2 and 7.3; for ``u1 - (1 + e) w2 (u1 - u2)``,
     8.3 and 8.7. The classic form also overflows in ``m u`` and gives inf * 0 for a wall.
     """
-    blocked = collide_blocked(m1, m2, u1, u2, e, general=_collide_array, validate=_check_collide)
-    if blocked is not None:
-        return blocked
+    # The scalar fast path: plain floats in the common case, checked in a few comparisons
+    # (every one false for NaN; masses <= 2**1022 keep m1 + m2 finite). Anything else (an
+    # int, a wall, an array, a bad value) goes on to the full checks, which word the error.
+    if (type(m1) is type(m2) is type(u1) is type(u2) is type(e) is float
+            and 0.0 < m1 <= HALVE_ABOVE and 0.0 < m2 <= HALVE_ABOVE
+            and -_INF < u1 < _INF and -_INF < u2 < _INF and 0.0 <= e <= 1.0):
+        total = m1 + m2  # mass_fractions, inline: its call would cost an eighth of this path
+        return rebound(m1 / total, m2 / total, u1, u2, e, 1 + e)
+    compiled = collide_compiled(m1, m2, u1, u2, e)
+    if compiled is not None:
+        return compiled
     _check_collide(m1, m2, u1, u2, e)
     kind = arithmetic_kind(m1, m2, u1, u2, e)
     return _collide(kind, *_prepare(kind, m1, m2, u1, u2, e))
@@ -193,16 +201,10 @@ def _collide(kind: str, m1: Any, m2: Any, u1: Any, u2: Any, e: Any) -> tuple[Any
     """The centre-of-mass form on checked, prepared inputs of one arithmetic kind."""
     with _gradual_underflow():
         w1, w2 = _weights(kind, m1, m2)
-        vcm = w1 * u1 + w2 * u2
-        rebound = (1 + e) * vcm
-        v1 = _keep_wall(kind, m1, u1, rebound - e * u1)
-        v2 = _keep_wall(kind, m2, u2, rebound - e * u2)
+        v1, v2 = rebound(w1, w2, u1, u2, e, 1 + e)
+        v1 = _keep_wall(kind, m1, u1, v1)
+        v2 = _keep_wall(kind, m2, u2, v2)
     return v1, v2
-
-
-def _collide_array(m1: Any, m2: Any, u1: Any, u2: Any, e: Any) -> tuple[Any, Any]:
-    """:func:`_collide` on float64 arrays: what a block holding a wall or a huge mass needs."""
-    return _collide("array", m1, m2, u1, u2, e)
 
 
 @overload

@@ -26,9 +26,8 @@ from collision_core import (
     fractional_energy_loss,
     kinetic_energy_lost,
     perfectly_inelastic,
-    two_body,
 )
-from collision_core._blocked import collide_blocked
+from collision_core._compiled import collide_compiled
 
 STRESS = settings.get_profile("collision_core.stress")
 
@@ -362,19 +361,18 @@ def test_the_array_path_returns_the_scalar_path_bits(cases: list[Case]) -> None:
 
 
 @STRESS
-@given(cases=st.lists(collisions(walls=True) | collisions(), min_size=1, max_size=30),
-       block=st.integers(1, 8))
-@example(cases=EDGE_CASES + WALL_CASES, block=3)
-def test_the_blocked_array_path_returns_the_scalar_path_bits(cases: list[Case], block: int) -> None:
-    """Blocks of any size, with walls and huge masses among the cases, change no bit."""
+@given(cases=st.lists(collisions(), min_size=1, max_size=30))
+@example(cases=EDGE_CASES)
+def test_the_compiled_array_path_returns_the_scalar_path_bits(cases: list[Case]) -> None:
+    """The compiled loop (run on arrays of any size here) changes no bit; an array it does not
+    take (a wall, a huge mass) is left to the general path."""
     columns = [np.array(column) for column in zip(*cases, strict=True)]
-    blocked = collide_blocked(
-        *columns, block=block, min_size=1,
-        general=two_body._collide_array, validate=two_body._check_collide,
-    )
-    assert blocked is not None
+    compiled = collide_compiled(*columns, min_size=1)
+    if compiled is None:  # a case outside the compiled loop's common case
+        assert any(max(c[0], c[1]) > 2.0**1022 for c in cases), cases
+        return
     for i, case in enumerate(cases):
-        got = [float(column[i]).hex() for column in blocked]
+        got = [float(column[i]).hex() for column in compiled]
         assert got == [value.hex() for value in collide(*case)], case
 
 
