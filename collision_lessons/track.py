@@ -15,18 +15,30 @@ frame ``k1`` is the first one after the play, showing the state the play ended i
 ``(video_t0, video_t1, phys_t)`` frames ``k0 <= k < k1`` show ``phys_t`` at rest. Other frames
 have no tracked body (titles, derivations, fades).
 
-Format (``FORMAT``)
--------------------
-``{"format", "lesson", "scene", "width", "height", "fps", "n_frames", "background",
-"runs": {key: {"bodies": [{name, mass, x, v, radius}], "restitution", "gravity", "t_end",
-"events": [{time, i, j, u_i, u_j, v_i, v_j}]}},
-"bodies": {key: [{name, mass, radius, colour, index, origin, axis, scale, radius_px}]},
-"faces": {key: [{index, neighbour, x, colour, px, py}]}, "pixels_per_unit", "frame_center",
-"segments": [...], "holds": [...],
-"frames": [{"frame", "t_video", "run", "kind", "t_phys", "bodies":
-[{name, mass, radius, colour, x, v, px, py}]}]}``. Lengths in metres, times in seconds, ``px,
-py`` in pixels (device coordinates, see :mod:`collision_lessons.verify.detect`); an infinite mass (a
-wall or floor) is written as the string ``"inf"``.
+Format (``FORMAT``, checked by :func:`check_format` against :data:`SCHEMA`)
+--------------------------------------------------------------------------
+One JSON object::
+
+    format, lesson, scene            "collision-lessons-track/1", the lesson, the scene class
+    width, height, fps, n_frames     the render: pixels, frames per second, frames in all
+    background                       the background colour
+    runs: {key: {                    every Run the scene drew, by its key
+        bodies: [{name, mass, x, v, radius}]   the bodies at t = 0 (mass "inf": a wall)
+        restitution: [e, ...]        e of each neighbour pair (k, k + 1), in pair order
+        gravity, t_end, t_final      g (m/s^2), the stop time asked for (or null), the end
+        events: [{time, i, j, u_i, u_j, v_i, v_j}]}}   every collision
+    bodies: {key: [{name, mass, radius, colour, index, origin, axis, scale, radius_px}]}
+                                     every body drawn, and its world-to-scene mapping
+    faces: {key: [{index, neighbour, x, colour, px, py}]}   walls and floors as drawn
+    pixels_per_unit, frame_center    the scene-to-pixel mapping
+    segments: [[video_t0, video_t1, phys_t0, phys_t1, key]]   the pieces of motion
+    holds: [[video_t0, video_t1, phys_t, key]]                the rests
+    frames: [{frame, t_video, run, kind, t_phys,              per frame: its run ("moving",
+              bodies: [{name, mass, radius, colour, x, v, px, py}]}]   "hold", or null)
+
+Lengths in metres, times in seconds, ``px, py`` in pixels (device coordinates, see
+:mod:`collision_lessons.verify.detect`); an infinite mass (a wall or floor) is the string
+``"inf"``.
 """
 
 from __future__ import annotations
@@ -43,8 +55,10 @@ import numpy as np
 
 __all__ = [
     "FORMAT",
+    "SCHEMA",
     "Track",
     "build_track",
+    "check_format",
     "frame_times",
     "read_track",
     "track_path",
@@ -53,6 +67,60 @@ __all__ = [
 ]
 
 FORMAT = "collision-lessons-track/1"
+
+
+_NUM = (int, float)
+_MASS = (int, float, str)
+#: The documented format as data: a type (or tuple of types) for a value, ``[item]`` for a list
+#: of items, ``{"*": value}`` for an object keyed by anything, ``{key: value}`` for an object
+#: with exactly these keys; ``None`` in a tuple allows null.
+_BODY = {"name": str, "mass": _MASS, "radius": _NUM, "colour": str, "x": _NUM, "v": _NUM,
+         "px": _NUM, "py": _NUM}
+SCHEMA: dict[str, Any] = {
+    "format": str, "lesson": str, "scene": str, "width": int, "height": int, "fps": _NUM,
+    "n_frames": int, "background": str,
+    "runs": {"*": {
+        "bodies": [{"name": str, "mass": _MASS, "x": _NUM, "v": _NUM, "radius": _NUM}],
+        "restitution": [_NUM], "gravity": _NUM, "t_end": (int, float, type(None)),
+        "t_final": _NUM,
+        "events": [{"time": _NUM, "i": int, "j": int, "u_i": _NUM, "u_j": _NUM, "v_i": _NUM,
+                    "v_j": _NUM}]}},
+    "bodies": {"*": [{"name": str, "mass": _MASS, "radius": _NUM, "colour": str, "index": int,
+                      "origin": [_NUM], "axis": [_NUM], "scale": _NUM, "radius_px": _NUM}]},
+    "faces": {"*": [{"index": int, "neighbour": str, "x": _NUM, "colour": str, "px": _NUM,
+                     "py": _NUM}]},
+    "pixels_per_unit": _NUM, "frame_center": [_NUM],
+    "segments": [[(int, float, str)]], "holds": [[(int, float, str)]],
+    "frames": [{"frame": int, "t_video": _NUM, "run": (str, type(None)),
+                "kind": (str, type(None)), "t_phys": (int, float, type(None)),
+                "bodies": [_BODY]}],
+}
+
+
+def check_format(data: Any, schema: Any = None, where: str = "track") -> None:
+    """Raise ValueError naming the first place where ``data`` is not the documented format."""
+    schema = SCHEMA if schema is None else schema
+    if isinstance(schema, dict):
+        if not isinstance(data, dict):
+            raise ValueError(f"{where} must be an object, got {type(data).__name__}")
+        if set(schema) == {"*"}:
+            for key, value in data.items():
+                check_format(value, schema["*"], f"{where}[{key!r}]")
+            return
+        missing, extra = sorted(set(schema) - set(data)), sorted(set(data) - set(schema))
+        if missing or extra:
+            raise ValueError(f"{where} must have the keys {sorted(schema)}"
+                             + (f"; missing {missing}" if missing else "")
+                             + (f"; unknown {extra}" if extra else ""))
+        for key, value in schema.items():
+            check_format(data[key], value, f"{where}.{key}")
+    elif isinstance(schema, list):
+        if not isinstance(data, list):
+            raise ValueError(f"{where} must be a list, got {type(data).__name__}")
+        for k, item in enumerate(data):
+            check_format(item, schema[0], f"{where}[{k}]")
+    elif isinstance(data, bool) or not isinstance(data, schema):
+        raise ValueError(f"{where} must be {schema}, got {data!r}")
 
 
 def _num(x: float) -> float | str:
@@ -254,4 +322,9 @@ def read_track(path: str | os.PathLike[str]) -> Track:
     if data.get("format") != FORMAT:
         raise ValueError(f"{path} is not a frame track of format {FORMAT!r} "
                          f"(got {data.get('format')!r}); render the lesson again")
+    try:
+        check_format(data)
+    except ValueError as error:
+        raise ValueError(f"{path} is not a valid frame track ({error}); render the lesson "
+                         "again") from None
     return Track(data)

@@ -273,6 +273,43 @@ def test_ctrl_c_stops_the_workers_and_leaves_the_outputs_as_they_were(
     MediaLock(load_project(fixture_copy)).acquire(wait=False).release()  # the lock is free
 
 
+def test_workers_stop_soon_after_the_main_process_is_killed_and_leave_no_half_files(
+        fixture_copy: Path) -> None:
+    before, entries = snapshot(fixture_copy), manifest(fixture_copy)
+    edit(fixture_copy, "lessons.toml", "pause_s = 0.0", "pause_s = 120.0")
+    process = subprocess.Popen(
+        [str(CLI), "--root", str(fixture_copy), "render", "--quality", "preview"],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    assert process.stdout is not None
+    seen = []
+    deadline = time.monotonic() + 120
+    for line in process.stdout:
+        seen.append(line)
+        if "started  dot-a" in line or time.monotonic() > deadline:
+            break
+    assert any("started  dot-a" in line for line in seen), "".join(seen)
+    time.sleep(1.0)  # the worker is inside the scene's construct now
+    tmp = fixture_copy / "media" / ".tmp"
+    assert list(tmp.glob("run-*/dot-a.preview")), "the worker's work folder"
+    process.kill()  # SIGKILL: the main process cannot stop its workers itself
+    process.wait(timeout=10)
+    killed = time.monotonic()
+    while time.monotonic() - killed < 10:
+        try:
+            os.killpg(process.pid, 0)
+        except ProcessLookupError:
+            break  # every worker of the group has exited
+        time.sleep(0.1)
+    else:
+        raise AssertionError("a worker was still running 10 s after its parent died")
+    assert not list(tmp.glob("run-*/dot-a.preview")), "half a render was left behind"
+    assert snapshot(fixture_copy) == before and manifest(fixture_copy) == entries
+    edit(fixture_copy, "lessons.toml", "pause_s = 120.0", "pause_s = 0.0")
+    again = run_cli(fixture_copy, "render", "--quality", "preview")
+    assert again.code == 0, again.out + again.err
+    assert not tmp.exists() or not any(tmp.iterdir())  # what was left is cleaned up
+
+
 def test_a_second_render_waits_for_the_lock_or_stops_with_no_wait(fixture_copy: Path) -> None:
     lock = MediaLock(load_project(fixture_copy)).acquire()
     try:

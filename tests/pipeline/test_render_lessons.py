@@ -21,12 +21,15 @@ from typing import Any
 import pytest
 from pipeline_helpers import REPO, copy_rendered, run_cli, run_cli_process
 
+import collision_lessons.track as track_module
 from collision_lessons.pipeline.captions import parse_srt, parse_vtt
 from collision_lessons.pipeline.deps import ModuleGraph
 from collision_lessons.pipeline.manifest import read_manifest
 from collision_lessons.pipeline.plan import make_plan
 from collision_lessons.pipeline.project import load_project, read_lessons
 from collision_lessons.pipeline.webready import probe, problems
+from collision_lessons.track import SCHEMA, check_format
+from scenes.kit.lessons import load_lessons
 
 pytestmark = pytest.mark.render
 
@@ -59,6 +62,21 @@ def test_every_lesson_renders_a_web_ready_video_with_captions_poster_and_track(
     assert len(cues) >= 3
     assert parse_vtt((folder / f"{lesson}.vtt").read_text(encoding="utf-8")) == cues
     assert cues[-1].end_ms <= info.duration * 1000 + 1
+
+
+@pytest.mark.parametrize("lesson", LESSONS)
+def test_every_track_written_is_the_documented_format_with_each_runs_restitution(
+        rendered_repo: Path, lesson: str) -> None:
+    path = rendered_repo / "media" / "lessons" / lesson / "preview" / f"{lesson}.track.json"
+    data = json.loads(path.read_text(encoding="utf-8"))
+    check_format(data)  # every key documented in collision_lessons/track.py, and no other
+    for key in SCHEMA:
+        assert key in (track_module.__doc__ or ""), f"{key} is written but not documented"
+    params = load_lessons()[lesson].params
+    for run in data["runs"].values():
+        assert len(run["restitution"]) == len(run["bodies"]) - 1
+    wanted = {want.e for want in params.expected_runs()}
+    assert {e for run in data["runs"].values() for e in run["restitution"]} <= wanted | {1.0}
 
 
 def _x264_settings(data: bytes) -> dict[str, str]:

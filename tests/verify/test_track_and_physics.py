@@ -102,3 +102,14 @@ def test_track_positions_a_micrometre_off_the_core_are_reported():
     assert not check.ok
     assert check.max_dx_m == pytest.approx(1e-6, rel=1e-6)
     assert math.isfinite(check.max_dv_mps)
+
+
+def test_a_track_without_a_documented_key_is_refused_naming_it(tmp_path):
+    run, tracked, _ = two_ball_lesson(u1=1.0)
+    data = build_track(fake(run, tracked))
+    del data["runs"]["r"]["restitution"]
+    path = tmp_path / "old.track.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    with pytest.raises(ValueError, match=r"runs\['r'\] must have the keys .*missing "
+                                         r"\['restitution'\].*render the lesson again"):
+        read_track(path)
