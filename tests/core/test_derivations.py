@@ -418,16 +418,26 @@ def test_importing_the_core_imports_neither_sympy_nor_manim() -> None:
 
 
 @pytest.mark.render
-def test_every_steps_latex_compiles_with_mathtex(tmp_path: Path) -> None:
-    from manim import MathTex, tempconfig
+def test_every_steps_latex_compiles_with_mathtexs_template(tmp_path: Path) -> None:
+    """All formulas in one document, each in MathTex's own environment (align*) under its
+    template: one LaTeX run and one dvisvgm run instead of one each per formula; if it fails,
+    each formula alone names the culprit."""
+    from manim import MathTex, SVGMobject, config, tempconfig
+    from manim.utils.tex_file_writing import tex_to_svg_file
 
     shown = [s.latex for _, s in all_steps()]
     shown += [
         rebound_height_substitution(1.0, 0.6, digits=4).latex,
         rebound_height_substitution(2.0, 0.5).latex,
     ]
+    # MathTex takes each as one string: no {{ }} that it would split on, nothing empty.
+    assert all(latex.strip() and "{{" not in latex for latex in shown)
+    body = "\n".join(f"\\begin{{align*}}\n{latex}\n\\end{{align*}}" for latex in shown)
     with tempconfig({"media_dir": str(tmp_path)}):
-        for latex in shown:
-            formula = MathTex(latex)
-            assert formula.width > 0 and len(formula.submobjects) > 0, latex
-    assert len(list((tmp_path / "Tex").glob("*.svg"))) == len(set(shown))
+        try:
+            svg = tex_to_svg_file(body, None, config.tex_template)
+        except ValueError:
+            for latex in shown:  # which one: its own MathTex raises with the TeX error
+                MathTex(latex)
+            raise
+        assert len(SVGMobject(svg).submobjects) > len(shown)  # glyphs of every formula

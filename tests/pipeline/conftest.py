@@ -2,8 +2,9 @@
 
 Tests never touch the real tree or its ``media/``: they work on a copy (of the small fixture
 project in ``fixtures/project``, or of this repository), with ``--root`` pointing at it. The
-renders are made once per session (the fixture at preview quality, the real lessons at preview
-quality) and each test that changes something works on its own copy of the rendered project.
+renders are made once per session (the fixture at preview quality here, the real lessons at
+preview quality in tests/conftest.py) and each test that changes something works on its own
+copy of the rendered project.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from pipeline_helpers import FIXTURE, REPO, copy_rendered, copy_tree, run_cli
+from pipeline_helpers import FIXTURE, copy_rendered, copy_tree, run_cli
 
 
 @pytest.fixture(scope="session")
@@ -29,10 +30,3 @@ def fixture_copy(rendered_fixture: Path, tmp_path: Path) -> Path:
     return copy_rendered(rendered_fixture, tmp_path / "project")
 
 
-@pytest.fixture(scope="session")
-def rendered_repo(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A copy of this repository with every real lesson rendered at preview quality."""
-    root = copy_tree(REPO, tmp_path_factory.mktemp("repo") / "repo")
-    outcome = run_cli(root, "render", "--quality", "preview", "--jobs", "2")
-    assert outcome.code == 0, outcome.out + outcome.err
-    return root

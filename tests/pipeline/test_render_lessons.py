@@ -8,9 +8,6 @@ import ast
 import functools
 import http.server
 import json
-import shutil
-import subprocess
-import sys
 import threading
 import time
 import tomllib
@@ -221,22 +218,11 @@ Calls = dict[str, dict[str, set[tuple[str, str]]]]
 
 
 @pytest.fixture(scope="module")
-def calls(rendered_repo: Path, tmp_path_factory: pytest.TempPathFactory) -> Calls:
+def calls(lesson_calls: Calls) -> Calls:
     """lesson -> {"called": every (module, top-level name) of project code its scene ran,
-    "direct": those called from another package (core functions a scene calls itself)}."""
-    folder = tmp_path_factory.mktemp("trace")
-    tex = folder / "Tex"  # the formulas the render already typeset, so none is typeset again
-    tex.mkdir()
-    for svg in (rendered_repo / "media" / ".cache").glob("worker-*/Tex/*"):
-        shutil.copy2(svg, tex / svg.name)
-    out = folder / "calls.json"
-    subprocess.run([sys.executable, str(Path(__file__).with_name("trace_calls.py")),
-                    str(rendered_repo), str(out)], check=True, cwd=rendered_repo,
-                   env={"PYTHONPATH": str(rendered_repo), "PATH": "/usr/bin:/bin",
-                        "TRACE_TEX_DIR": str(tex)}, timeout=300)
-    data = json.loads(out.read_text(encoding="utf-8"))
-    return {lesson: {kind: {(m, n) for m, n in pairs} for kind, pairs in sets.items()}
-            for lesson, sets in data.items()}
+    "direct": those called from another package (core functions a scene calls itself)}: from
+    the session's builds of the lessons under cProfile (tests/scene_builds.py)."""
+    return lesson_calls
 
 
 def test_every_function_a_lesson_calls_is_in_its_depfile(rendered_repo: Path,

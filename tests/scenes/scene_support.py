@@ -1,29 +1,18 @@
-"""Building the lesson scenes in tests: without video (numbers, track) and rendered (MP4, .srt).
+"""The lessons in tests: their scene classes and a changed lessons file.
 
 (A module with its own name, not conftest.py, so that ``from scene_support import ...`` can never
-pick up another folder's conftest; ``conftest.py`` only re-exports the fixtures.)
-
-
-``built(scene, lesson)`` runs a scene's ``construct`` with Manim's ``skip_animations`` and
-``dry_run``: every mobject is created and placed, the timeline is counted, captions are made,
-but no frame is encoded (about a second per scene). ``rendered`` renders each default lesson once
-per session at -ql (854x480, 15 fps) into a temporary folder.
+pick up another folder's conftest.) Scenes built without video are ``built`` (tests/conftest.py,
+tests/scene_builds.py); rendered videos come from the session's render of the repository by the
+real command (``rendered_repo``).
 """
 
 from __future__ import annotations
 
 import importlib
 import json
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
-from unittest.mock import patch
 
-import manim.mobject.text.tex_mobject as tex_mobject
-import numpy as np
-import pytest
-from manim import tempconfig
 from oracles import oracle_for
 
 from scenes.kit.lessons import Lesson, load_lessons, scene_modules
@@ -53,91 +42,3 @@ def changed_lessons_file(tmp_path: Path) -> Path:
     path = tmp_path / "lessons.toml"
     path.write_text("\n".join(out) + "\n", encoding="utf-8")
     return path
-
-
-@dataclass
-class Advance:
-    """What the scene drew at the end of one ``advance``: physical time, centres, radii."""
-
-    key: str
-    t: float
-    centres: list[np.ndarray]
-    radii: list[float]
-
-
-def build(lesson: Lesson, media_dir: Path) -> LessonScene:
-    """Run ``construct`` of ``lesson``'s scene without encoding video.
-
-    The scene gets two test-only attributes: ``test_advances`` (an :class:`Advance` per call of
-    ``advance``) and ``test_tex_calls`` (how many formulas it asked LaTeX for).
-    """
-    advances: list[Advance] = []
-    tex_calls: list[str] = []
-    advance = LessonScene.advance
-    to_svg = tex_mobject.tex_to_svg_file
-
-    def spy_advance(self: LessonScene, key: str, phys_t1: float, **kwargs: Any) -> float:
-        t = advance(self, key, phys_t1, **kwargs)
-        drawn = self.track_mobjects[key]
-        advances.append(Advance(key, t, [m.get_center().copy() for m in drawn],
-                                [m.width / 2 for m in drawn]))
-        return t
-
-    def spy_tex(expression: str, *args: Any, **kwargs: Any) -> Any:
-        tex_calls.append(expression)
-        return to_svg(expression, *args, **kwargs)
-
-    with tempconfig({**LOW, "media_dir": str(media_dir), "dry_run": True}), \
-            patch.object(LessonScene, "advance", spy_advance), \
-            patch.object(tex_mobject, "tex_to_svg_file", spy_tex):
-        scene = scene_class(lesson.scene)(lesson=lesson, skip_animations=True)
-        scene.render()
-    scene.test_advances = advances  # type: ignore[attr-defined]
-    scene.test_tex_calls = len(tex_calls)  # type: ignore[attr-defined]
-    return scene
-
-
-@pytest.fixture(scope="session")
-def media_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """One media folder for the session, so LaTeX is compiled once per formula."""
-    return tmp_path_factory.mktemp("media")
-
-
-@pytest.fixture(scope="session")
-def built(media_dir: Path) -> Callable[[Lesson], LessonScene]:
-    cache: dict[tuple[str, str], LessonScene] = {}
-
-    def cached(lesson: Lesson) -> LessonScene:
-        key = (lesson.name, repr(lesson.params))
-        if key not in cache:
-            cache[key] = build(lesson, media_dir)
-        return cache[key]
-
-    return cached
-
-
-@dataclass
-class Rendered:
-    scene: Any
-    mp4: Path
-    srt: Path
-    seconds: float
-
-
-@pytest.fixture(scope="session")
-def rendered(tmp_path_factory: pytest.TempPathFactory) -> Iterator[dict[str, Rendered]]:
-    """Every default lesson rendered once at -ql, as the pipeline does (tempconfig, lesson=)."""
-    import time
-
-    out: dict[str, Rendered] = {}
-    root = tmp_path_factory.mktemp("renders")
-    for lesson in load_lessons().values():
-        media = root / lesson.name
-        start = time.perf_counter()
-        with tempconfig({**LOW, "media_dir": str(media)}):
-            scene = scene_class(lesson.scene)(lesson=lesson)
-            scene.render()
-        seconds = time.perf_counter() - start
-        mp4 = next(media.rglob(f"{lesson.scene}.mp4"))
-        out[lesson.name] = Rendered(scene, mp4, mp4.with_suffix(".srt"), seconds)
-    yield out

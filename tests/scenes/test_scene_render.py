@@ -1,20 +1,24 @@
-"""Each lesson renders at -ql (854x480, 15 fps) to an MP4 of the length its own timeline says,
-with a timed .srt beside it, and the balls in its frames are where its track says."""
+"""Each lesson renders at preview quality (854x480, 15 fps) to an MP4 of the length its own
+timeline says, with a timed .srt beside it, and the balls in its frames are where its track
+says. The renders are the session's render of the repository by the real command
+(``rendered_repo``); the frame track holds what the scene counted and drew."""
 
 from __future__ import annotations
 
 import itertools
+import json
 import os
 import re
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import av
 import numpy as np
 import pytest
 import srt
-from scene_support import Rendered, changed_lessons_file
+from scene_support import changed_lessons_file
 
 from scenes.kit.lessons import LESSON_ENV, LESSONS_FILE_ENV, load_lessons
 
@@ -29,6 +33,12 @@ CENTROID_TOLERANCE_PX = 1.0
 COLOUR_DISTANCE = 60.0
 
 
+def _outputs(root: Path, name: str) -> tuple[Path, dict[str, Any]]:
+    folder = root / "media" / "lessons" / name / "preview"
+    track = json.loads((folder / f"{name}.track.json").read_text(encoding="utf-8"))
+    return folder, track
+
+
 def _frames(mp4: Path) -> tuple[list[np.ndarray], float, tuple[int, int]]:
     with av.open(str(mp4)) as container:
         stream = container.streams.video[0]
@@ -38,36 +48,32 @@ def _frames(mp4: Path) -> tuple[list[np.ndarray], float, tuple[int, int]]:
 
 
 @pytest.fixture(scope="module")
-def decoded(rendered: dict[str, Rendered]) -> dict[str, tuple[list[np.ndarray], float,
-                                                                 tuple[int, int]]]:
-    return {name: _frames(r.mp4) for name, r in rendered.items()}
+def decoded(rendered_repo: Path) -> dict[str, tuple[list[np.ndarray], float, tuple[int, int]]]:
+    return {name: _frames(_outputs(rendered_repo, name)[0] / f"{name}.mp4") for name in LESSONS}
 
 
 @pytest.mark.parametrize("name", LESSONS)
 def test_the_mp4_lasts_as_long_as_the_scenes_own_timeline(
-    rendered: dict[str, Rendered], decoded: dict[str, tuple[list[np.ndarray], float,
-                                                                tuple[int, int]]], name: str
+    rendered_repo: Path, decoded: dict[str, tuple[list[np.ndarray], float, tuple[int, int]]],
+    name: str
 ) -> None:
     frames, fps, size = decoded[name]
-    scene = rendered[name].scene
+    _, track = _outputs(rendered_repo, name)
     assert size == (854, 480) and fps == pytest.approx(15.0, rel=1e-3)
-    assert abs(len(frames) - scene.frames) <= FRAME_TOLERANCE, (len(frames), scene.frames)
-    assert abs(len(frames) / fps - scene.video_duration) <= FRAME_TOLERANCE / fps
-    print(f"{name}: {len(frames) / fps:.2f} s, rendered in {rendered[name].seconds:.1f} s")
+    counted = track["n_frames"]  # the scene's own frame count
+    assert abs(len(frames) - counted) <= FRAME_TOLERANCE, (len(frames), counted)
+    assert abs(len(frames) / fps - counted / track["fps"]) <= FRAME_TOLERANCE / fps
 
 
 @pytest.mark.parametrize("name", LESSONS)
-def test_an_srt_with_timed_cues_is_written_beside_the_mp4(
-    rendered: dict[str, Rendered], name: str
-) -> None:
-    r = rendered[name]
-    cues = list(srt.parse(r.srt.read_text(encoding="utf-8")))
+def test_an_srt_with_timed_cues_is_written_beside_the_mp4(rendered_repo: Path, name: str
+                                                          ) -> None:
+    folder, track = _outputs(rendered_repo, name)
+    cues = list(srt.parse((folder / f"{name}.srt").read_text(encoding="utf-8")))
     assert len(cues) >= 5
-    made = r.scene.renderer.file_writer.subcaptions
-    assert [c.content for c in cues] == [c.content for c in made]
     for a, b in itertools.pairwise(cues):
         assert a.start < a.end <= b.start < b.end
-    assert cues[-1].end.total_seconds() <= r.scene.video_duration + 1 / 15
+    assert cues[-1].end.total_seconds() <= track["n_frames"] / track["fps"] + 1 / 15
     assert all(c.content.strip() for c in cues)
 
 
@@ -80,32 +86,35 @@ def _centroid(frame: np.ndarray, colour: str) -> tuple[np.ndarray, int]:
 
 @pytest.mark.parametrize("name", LESSONS)
 def test_each_ball_in_the_video_is_where_the_track_puts_it(
-    rendered: dict[str, Rendered], decoded: dict[str, tuple[list[np.ndarray], float,
-                                                                tuple[int, int]]], name: str
+    rendered_repo: Path, decoded: dict[str, tuple[list[np.ndarray], float, tuple[int, int]]],
+    name: str
 ) -> None:
-    frames, fps, _ = decoded[name]
-    scene = rendered[name].scene
+    frames, _, _ = decoded[name]
+    _, track = _outputs(rendered_repo, name)
+    tracked = [f for f in track["frames"] if f["bodies"]]
+    # The first, middle and last frame of every piece of motion and of every rest.
+    pieces: dict[tuple[str, str, int], list[dict[str, Any]]] = {}
+    piece = 0
+    for previous, frame in itertools.pairwise([None, *tracked]):
+        if previous is None or (frame["frame"] != previous["frame"] + 1
+                                or frame["kind"] != previous["kind"]):
+            piece += 1
+        pieces.setdefault((frame["run"], frame["kind"], piece), []).append(frame)
     checked = 0
-    pieces = [(s.video_t0, s.video_t1, s.phys_t0, s.phys_t1, s.run_key)
-              for s in scene.track_segments]
-    pieces += [(h.video_t0, h.video_t1, h.phys_t, h.phys_t, h.run_key) for h in scene.track_holds]
-    for v0, v1, p0, p1, key in pieces:
-        for k in sorted({round(v0 * fps) + 1, round((v0 + v1) / 2 * fps), round(v1 * fps) - 1}):
-            t_video = k / fps
-            if not v0 <= t_video <= v1:
-                continue
-            phys = p0 + (t_video - v0) * (p1 - p0) / (v1 - v0)
-            row = scene.track_runs[key].positions([phys])[0]
-            bodies = scene.track_bodies[key]
-            for position, body in enumerate(bodies):
-                if sum(b.colour == body.colour for b in bodies) > 1:
+    for run_frames in pieces.values():
+        for frame in {id(f): f for f in (run_frames[0], run_frames[len(run_frames) // 2],
+                                         run_frames[-1])}.values():
+            radii = {b["name"]: b["radius_px"] for b in track["bodies"][frame["run"]]}
+            colours = [b["colour"] for b in frame["bodies"]]
+            for body in frame["bodies"]:
+                if colours.count(body["colour"]) > 1:
                     continue
-                expected = scene.world_to_pixel(key, position, row[body.index]) - 0.5
-                seen, count = _centroid(frames[k], body.colour)
-                area = np.pi * (body.radius_scene * 854 / scene.camera.frame_width) ** 2
-                assert 0.6 * area <= count <= 1.2 * area, (name, k, body.name, count, area)
+                seen, count = _centroid(frames[frame["frame"]], body["colour"])
+                area = np.pi * radii[body["name"]] ** 2
+                assert 0.6 * area <= count <= 1.2 * area, (name, frame["frame"], body, count)
+                expected = np.array([body["px"], body["py"]]) - 0.5
                 assert np.hypot(*(seen - expected)) <= CENTROID_TOLERANCE_PX, \
-                    (name, k, body.name, seen, expected)
+                    (name, frame["frame"], body["name"], seen, expected)
                 checked += 1
     assert checked >= 6
 
@@ -123,7 +132,7 @@ def _manim(media: Path, env: dict[str, str], scene_file: str, scene: str, *extra
 def test_plain_manim_renders_the_lesson_named_by_the_environment(tmp_path: Path) -> None:
     lessons = changed_lessons_file(tmp_path)
     media = tmp_path / "media"
-    # The first animations only (-n): the full render is tested in-process above.
+    # The first animations only (-n): the full render is the pipeline's, above.
     result = _manim(media, {LESSONS_FILE_ENV: str(lessons), LESSON_ENV: "heavy-on-light-twice-u"},
                     "heavy_on_light_twice_u.py", "HeavyOnLightTwiceU", "-n", "0,3")
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]

@@ -137,7 +137,7 @@ def test_each_lesson_is_short_and_its_slow_motion_is_stated(
             assert abs(pace - round(pace)) < 1e-9
 
 
-def test_a_wait_with_an_updater_attached_is_refused(media_dir: Path) -> None:
+def test_a_wait_with_an_updater_attached_is_refused(tmp_path: Path) -> None:
     base = scene_class("HeavyOnLightTwiceU")
 
     class Leaky(base):  # type: ignore[misc, valid-type]
@@ -147,7 +147,7 @@ def test_a_wait_with_an_updater_attached_is_refused(media_dir: Path) -> None:
             self.add(dot)
             self.wait(1.0)
 
-    with tempconfig({**LOW, "media_dir": str(media_dir), "dry_run": True}):
+    with tempconfig({**LOW, "media_dir": str(tmp_path), "dry_run": True}):
         scene = Leaky(lesson=load_lessons()["heavy-on-light-twice-u"], skip_animations=True)
         with pytest.raises(RuntimeError, match="remove updaters before waiting"):
             scene.render()
@@ -164,10 +164,10 @@ def test_a_bad_lesson_fails_before_the_scene_exists(tmp_path: Path) -> None:
         load_lessons(path)
 
 
-def test_a_lesson_of_another_scene_is_refused(media_dir: Path) -> None:
+def test_a_lesson_of_another_scene_is_refused(tmp_path: Path) -> None:
     from scenes.kit.params import LessonError
 
-    with tempconfig({**LOW, "media_dir": str(media_dir), "dry_run": True}), \
+    with tempconfig({**LOW, "media_dir": str(tmp_path), "dry_run": True}), \
             pytest.raises(LessonError, match="belongs to scene"):
         scene_class("HeavyOnLightTwiceU")(lesson=load_lessons()["equal-mass-exchange"])
 

@@ -1,6 +1,7 @@
 """Real renders, deliberately broken, must fail ``verify``; the same render unbroken passes.
 
-A lesson is rendered in this process at preview quality, as the pipeline renders it (Manim's
+The lesson's collision alone (a subclass that draws nothing else) is rendered in this process at
+preview quality, as the pipeline renders a lesson (Manim's
 ``tempconfig``, the scene given its lesson), with one fault injected into what the scene draws
 only: the track is written afterwards from the scene's unbroken mapping and time, so it says
 what the physics says and the video shows something else.
@@ -26,7 +27,8 @@ from manim import tempconfig
 from collision_lessons.cli import main
 from collision_lessons.track import write_track
 from collision_lessons.verify import format_result, verify_lesson
-from scenes.kit.lessons import load_lessons, scene_modules
+from scenes.heavy_on_light_twice_u import HeavyOnLightTwiceU
+from scenes.kit.lessons import load_lessons
 from scenes.kit.motion import TrackBody, _AdvancePhysicalTime
 
 pytestmark = pytest.mark.render
@@ -66,13 +68,23 @@ def one_frame_late() -> Iterator[None]:
         _AdvancePhysicalTime.interpolate_mobject = original  # type: ignore[method-assign]
 
 
-def render(folder: Path, fault: contextlib.AbstractContextManager[None]) -> Path:
-    """Render the lesson with ``fault`` active while drawing; returns the media folder with
-    ``lessons/<lesson>/preview/<lesson>.mp4`` and its (faithful) track."""
-    import importlib
+class CollisionOnly(HeavyOnLightTwiceU):
+    """The lesson's collision and nothing else (no captions, no readouts): the fewest frames
+    that show the claim (about 90 at preview instead of 720)."""
 
+    def construct(self) -> None:
+        balls = self.balls_for(self.hit)
+        self.add(*balls)
+        self.wait(0.4)
+        self.advance(self.hit.key, self.hit.t_end)
+        self.wait(0.4)
+
+
+def render(folder: Path, fault: contextlib.AbstractContextManager[None]) -> Path:
+    """Render the lesson's collision with ``fault`` active while drawing; returns the media
+    folder with ``lessons/<lesson>/preview/<lesson>.mp4`` and its (faithful) track."""
     lesson = load_lessons()[LESSON]
-    cls = getattr(importlib.import_module(scene_modules()[lesson.scene]), lesson.scene)
+    cls = CollisionOnly
     out = folder / "media" / "lessons" / LESSON / "preview"
     out.mkdir(parents=True)
     with tempconfig({**PREVIEW, "media_dir": str(folder / "manim"), "output_file": LESSON,

@@ -15,8 +15,8 @@ from collision_lessons.cli import main
 __all__ = ["CLI", "FIXTURE", "REPO", "Outcome", "copy_rendered", "copy_tree", "run_cli",
            "run_cli_process"]
 
-REPO = Path(__file__).resolve().parents[2]
-FIXTURE = Path(__file__).with_name("fixtures") / "project"
+REPO = Path(__file__).resolve().parents[1]
+FIXTURE = Path(__file__).parent / "pipeline" / "fixtures" / "project"
 CLI = Path(sys.executable).with_name("collision-lessons")
 #: What a copy of the repository leaves out.
 _NOT_COPIED = shutil.ignore_patterns(
