@@ -5,7 +5,7 @@
 VENV  := .venv
 STAMP := $(VENV)/.setup-stamp
 
-.PHONY: lessons test setup lint
+.PHONY: lessons test setup lint stress bench
 
 lessons: $(STAMP)
 	$(VENV)/bin/collision-lessons render
@@ -14,6 +14,15 @@ test: $(STAMP)
 	$(VENV)/bin/python -m pytest
 
 setup: $(STAMP)
+
+# The search for new counterexamples: every property-based test, fresh random seeds, 20x the
+# suite's examples (tests/conftest.py). What it finds is pinned with @example.
+stress: $(STAMP)
+	COLLISION_HYPOTHESIS=search $(VENV)/bin/python -m pytest -m hypothesis -p no:cacheprovider
+
+# Every benchmark, rewriting docs/BENCHMARKS.md (benchmarks/, run from the checkout).
+bench: $(STAMP)
+	$(VENV)/bin/python -m benchmarks
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
