@@ -21,10 +21,11 @@ from benchmarks.report_model import (
     fmt_time,
 )
 
-__all__ = ["COLLIDE_LIMIT", "SIMULATE_LIMIT", "run_core_section"]
+__all__ = ["COLLIDE_LIMIT", "SCALAR_LIMIT", "SIMULATE_LIMIT", "run_core_section"]
 
 COLLIDE_LIMIT = 2.0
 SIMULATE_LIMIT = 3.0
+SCALAR_LIMIT = 2.0
 
 
 def _timing_cell(r: MethodResult) -> str:
@@ -114,7 +115,7 @@ def _bandwidth_tables(b: dict[str, Any]) -> list[Table]:
               ["code", "median [min – max]", "over the bound (medians / minima)",
                "peak temporaries"])
     names = {"collide": "collision_core.collide", "naive": "naive numpy (eqs. 7-8)",
-             "unblocked": "collision_core.collide before blocking (checks + general array path)",
+             "general": "collide's general array path (checks, then the law on numpy arrays)",
              "proposal": "impulse form, blocked (alternative, not adopted)"}
     for key, label in names.items():
         tm = b["timings"][key]
@@ -215,7 +216,7 @@ def run_core_section(cfg: BenchConfig, figures: Path) -> Section:
 
 
 def _targets(cfg: BenchConfig, section: Section) -> None:
-    from benchmarks.core_targets import bandwidth_target, clacks_target
+    from benchmarks.core_targets import bandwidth_target, clacks_target, scalar_target
 
     b = bandwidth_target(cfg.n_cases, cfg.repeats)
     section.data["bandwidth"] = b
@@ -230,9 +231,20 @@ def _targets(cfg: BenchConfig, section: Section) -> None:
         fmt_time(b["timings"]["collide"]["median"]), fmt_time(b["bound_seconds"]),
         b["ratios"]["collide"], COLLIDE_LIMIT,
         f"ratio of minima {fmt_ratio(b['ratios_min']['collide'])}; naive numpy: "
-        f"{fmt_ratio(b['ratios']['naive'])}; collide before blocking: "
-        f"{fmt_ratio(b['ratios']['unblocked'])}; the blocked impulse form (not adopted): "
+        f"{fmt_ratio(b['ratios']['naive'])}; the general array path: "
+        f"{fmt_ratio(b['ratios']['general'])}; the blocked impulse form (not adopted): "
         f"{fmt_ratio(b['ratios']['proposal'])} (minima {fmt_ratio(b['ratios_min']['proposal'])}).",
+    ))
+    sc = scalar_target(cfg.repeats)
+    section.data["scalar"] = sc
+    per = sc["per_call"]
+    section.targets.append(Target(
+        f"scalar collide(m1, m2, u1, u2, e) within {SCALAR_LIMIT:g}x of the same closed form "
+        "in plain Python, per call",
+        fmt_time(per["collide"]), fmt_time(per["closed_form"]), sc["ratio"], SCALAR_LIMIT,
+        f"ratio of minima {fmt_ratio(sc['ratio_min'])}; with ints (the full checks, then the "
+        f"same law): {fmt_time(per['collide_full_checks'])} per call, "
+        f"{fmt_ratio(sc['full_checks_ratio'])}.",
     ))
     c = clacks_target(cfg.clacks_digits, cfg.repeats)
     section.data["clacks"] = c

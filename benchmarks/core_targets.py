@@ -19,7 +19,8 @@ from benchmarks.methods import naive_numpy
 from benchmarks.problems import two_body_cases
 from benchmarks.proposals import collide_blocked_cases
 
-__all__ = ["bandwidth_target", "clacks_target", "peak_temporaries", "profile_top"]
+__all__ = ["bandwidth_target", "clacks_target", "peak_temporaries", "profile_top",
+           "scalar_target"]
 
 #: The checkout's root as profiles print it ("collision_core/..." reads the same in any clone).
 _ROOT = str(Path(__file__).resolve().parents[1]) + "/"
@@ -56,8 +57,9 @@ def peak_temporaries(fn: Callable[[], object]) -> int:
         tracemalloc.stop()
 
 
-def _collide_unblocked(*cases: Any) -> object:
-    """What `collide` did on arrays before it was blocked: full checks, then the general path."""
+def _collide_general(*cases: Any) -> object:
+    """`collide`'s general array path: full checks, then the law on whole numpy arrays (what
+    arrays too small for the compiled pass, or outside its common case, take)."""
     from collision_core import two_body
 
     two_body._check_collide(*cases)
@@ -75,7 +77,7 @@ def bandwidth_target(n: int, repeats: int) -> dict[str, Any]:
     fns: dict[str, Callable[[], object]] = {
         "collide": lambda: collide(m1, m2, u1, u2, e),
         "naive": lambda: naive_numpy(cases),
-        "unblocked": lambda: _collide_unblocked(m1, m2, u1, u2, e),
+        "general": lambda: _collide_general(m1, m2, u1, u2, e),
         "proposal": lambda: collide_blocked_cases(cases),
         "same_bytes": lambda: (np.add(m1, m2), np.add(u1, u2), float(np.add.reduce(e))),
         "same_bytes_preallocated": lambda: (np.add(m1, m2, out=o1), np.add(u1, u2, out=o2),
@@ -86,7 +88,7 @@ def bandwidth_target(n: int, repeats: int) -> dict[str, Any]:
     timings = measure_interleaved(fns, repeats=max(repeats, 5), cases=n)
     bytes_moved = 8 * n * (READ_ARRAYS + WRITTEN_ARRAYS)
     bound = timings["same_bytes"]
-    codes = ("collide", "naive", "unblocked", "proposal")
+    codes = ("collide", "naive", "general", "proposal")
     return {
         "n": n,
         "bytes": bytes_moved,
@@ -154,3 +156,40 @@ def clacks_target(digits: int, repeats: int) -> dict[str, Any]:
                             "simulate": abs(energy_sim - energy0) / energy0},
         "profile": profile_top(lambda: simulate(bodies, max_events=max_events)),
     }
+
+
+def closed_form(m1: float, m2: float, u1: float, u2: float, e: float) -> tuple[float, float]:
+    """The centre-of-mass form in plain Python, no checks: what a scalar collide call is
+    compared with."""
+    vcm = (m1 * u1 + m2 * u2) / (m1 + m2)
+    return (1 + e) * vcm - e * u1, (1 + e) * vcm - e * u2
+
+
+def scalar_target(repeats: int, calls: int = 20_000) -> dict[str, Any]:
+    """A scalar `collide(m1, m2, u1, u2, e)` call against :func:`closed_form`, per call, on the
+    same 64 cases, interleaved; and the same call with ints (the full checks)."""
+    from collision_core import collide
+
+    cases = two_body_cases(64)
+    rows = [tuple(float(a[k]) for a in (cases.m1, cases.m2, cases.u1, cases.u2, cases.e))
+            for k in range(64)]
+    loops = max(1, calls // len(rows))
+
+    def run(fn: Callable[..., object], args: list[tuple[Any, ...]]) -> Callable[[], object]:
+        def timed() -> object:
+            for _ in range(loops):
+                for a in args:
+                    fn(*a)
+            return None
+        return timed
+
+    ints = [(1, 2, 3, -1, 0.5)] * len(rows)
+    timings = measure_interleaved({"collide": run(collide, rows),
+                                   "closed_form": run(closed_form, rows),
+                                   "collide_full_checks": run(collide, ints)},
+                                  repeats=max(repeats, 5))
+    per = {k: t.median / (loops * len(rows)) for k, t in timings.items()}
+    return {"per_call": per, "ratio": per["collide"] / per["closed_form"],
+            "ratio_min": timings["collide"].minimum / timings["closed_form"].minimum,
+            "full_checks_ratio": per["collide_full_checks"] / per["closed_form"],
+            "timings": {k: t.as_dict() for k, t in timings.items()}}

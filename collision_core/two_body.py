@@ -56,6 +56,7 @@ __all__ = [
 ]
 
 _INF = math.inf
+_INT_OR_FLOAT = frozenset({int, float})
 
 
 def _gradual_underflow() -> np.errstate:
@@ -184,12 +185,25 @@ def collide(m1: Any, m2: Any, u1: Any, u2: Any, e: Any = 1.0) -> Any:
             and -_INF < u1 < _INF and -_INF < u2 < _INF and 0.0 <= e <= 1.0):
         total = m1 + m2  # mass_fractions, inline: its call would cost an eighth of this path
         return rebound(m1 / total, m2 / total, u1, u2, e, 1 + e)
+    types = {type(m1), type(m2), type(u1), type(u2), type(e)}
+    if int in types and types <= _INT_OR_FLOAT:
+        # Ints (never bools: type(True) is bool) are floats to the law; outside the common
+        # case the full checks below word the error with the ints as given.
+        floats = (float(m1), float(m2), float(u1), float(u2), float(e))
+        if _common_case(*floats):
+            return collide(*floats)
     compiled = collide_compiled(m1, m2, u1, u2, e)
     if compiled is not None:
         return compiled
     _check_collide(m1, m2, u1, u2, e)
     kind = arithmetic_kind(m1, m2, u1, u2, e)
     return _collide(kind, *_prepare(kind, m1, m2, u1, u2, e))
+
+
+def _common_case(m1: float, m2: float, u1: float, u2: float, e: float) -> bool:
+    """The test of collide's fast path (which has it inline, for speed)."""
+    return (0.0 < m1 <= HALVE_ABOVE and 0.0 < m2 <= HALVE_ABOVE and -_INF < u1 < _INF
+            and -_INF < u2 < _INF and 0.0 <= e <= 1.0)
 
 
 def _check_collide(m1: object, m2: object, u1: object, u2: object, e: object) -> None:

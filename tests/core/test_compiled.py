@@ -190,3 +190,11 @@ def test_velocities_that_overflow_are_the_honest_float_result_not_an_error() -> 
     expected = before_the_move(m1, m2, u1, u2, e)
     assert all(_same_bits(g, x) for g, x in zip(got, expected, strict=True))
     assert math.isinf(got[0][MIN_COMPILED_SIZE + 3]) or math.isnan(got[0][MIN_COMPILED_SIZE + 3])
+
+
+def test_ints_take_the_fast_path_and_keep_their_own_messages() -> None:
+    assert collide(1, 2, 3, -1, 0.5) == collide(1.0, 2.0, 3.0, -1.0, 0.5)
+    with pytest.raises(ValueError, match=r"e must be in \[0, 1\], got 2$"):
+        collide(1, 2, 3, -1, 2)
+    with pytest.raises(ValueError, match=r"m2 must be > 0 .*, got 0$"):
+        collide(1, 0, 3, -1)
