@@ -15,16 +15,15 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks.config import BenchConfig
+from benchmarks.frame_rate_bench import frame_rate_tables
 from benchmarks.render_experiments import experiments, profile_tables
 from benchmarks.render_runs import CliRun, ProjectCopy
 from benchmarks.report_model import Section, Table, Target, fmt_bytes, fmt_ratio, fmt_time
 
-__all__ = ["FULL_RENDER_LIMIT", "NOOP_LIMIT", "QUALITY_SIZES", "run_render_section"]
+__all__ = ["FULL_RENDER_LIMIT", "NOOP_LIMIT", "run_render_section"]
 
 FULL_RENDER_LIMIT = 1.5
 NOOP_LIMIT = 1.0
-QUALITY_SIZES = {"preview": (854, 480, 15), "720p": (1280, 720, 30), "1080p": (1920, 1080, 60),
-                 "4k": (3840, 2160, 60)}
 #: At 4k the bound is measured on this many frames and scaled to the lesson's count (x264's
 #: cost per frame of a constant picture is constant once its look-ahead is full).
 BOUND_SAMPLE_4K = 600
@@ -41,9 +40,13 @@ def _fail(run: CliRun) -> str:
 
 
 def _bound(copy: ProjectCopy, lesson: str, quality: str, frames: int) -> dict[str, Any]:
+    """Encoding ``frames`` pictures of the lesson's background, one process, as the worker
+    encodes them (the render's pictures: a still counts once in a variable-rate video)."""
     from benchmarks.encode_bound import encode_only, sample_frames
+    from collision_lessons.pipeline.project import QUALITIES
 
-    w, h, fps = QUALITY_SIZES[quality]
+    q = QUALITIES[quality]
+    w, h, fps = q.width, q.height, q.fps
     picture = sample_frames(copy.video(lesson, quality), 1)
     background = tuple(int(c) for c in picture[0][0, 0]) if picture else (0, 0, 0, 255)
     n = min(frames, BOUND_SAMPLE_4K) if quality == "4k" else frames
@@ -56,9 +59,9 @@ def _bound(copy: ProjectCopy, lesson: str, quality: str, frames: int) -> dict[st
 def _quality_rows(cfg: BenchConfig, copy: ProjectCopy, section: Section) -> dict[str, Any]:
     """Every lesson at every quality: one `render --force --jobs 1` per quality, then verify."""
     table = Table("Every lesson at every quality (one `render --force --jobs 1` per quality)",
-                  ["lesson", "quality", "frames", "video", "render (worker)", "real-time factor",
-                   "size", "encode-only bound", "render / bound", "verifier: max / RMS px",
-                   "verifier"])
+                  ["lesson", "quality", "frames (pictures encoded)", "video", "render (worker)",
+                   "real-time factor", "size", "encode-only bound", "render / bound",
+                   "verifier: max / RMS px", "verifier"])
     data: dict[str, Any] = {}
     for quality in cfg.qualities:
         run = copy.cli("render", "--quality", quality, "--force", "--jobs", "1")
@@ -72,16 +75,18 @@ def _quality_rows(cfg: BenchConfig, copy: ProjectCopy, section: Section) -> dict
         by_lesson = {v.get("lesson"): v for v in verdicts}
         lessons: dict[str, Any] = {}
         for name, e in sorted(entries.items()):
-            bound = _bound(copy, name, quality, int(e["frames"]))
+            pictures = int(e.get("encoded_frames", e["frames"]))
+            bound = _bound(copy, name, quality, pictures)
             v = by_lesson.get(name, {})
             pos = v.get("positions") or {}
             render_s = float(e["render_seconds"])
-            lessons[name] = {"entry": {k: e[k] for k in ("frames", "duration", "bytes", "width",
-                                                         "height", "fps", "render_seconds")},
+            lessons[name] = {"entry": {k: e.get(k) for k in (
+                                 "frames", "encoded_frames", "duration", "bytes", "width",
+                                 "height", "fps", "render_seconds")},
                              "bound": bound, "verify": v}
             video_bytes = int(e["bytes"].get(f"{name}.mp4", 0)) if isinstance(
                 e["bytes"], dict) else int(e["bytes"])
-            table.add(name, quality, e["frames"], fmt_time(float(e["duration"])),
+            table.add(name, quality, f"{e['frames']} ({pictures})", fmt_time(float(e["duration"])),
                       fmt_time(render_s), f"{render_s / float(e['duration']):.2f}",
                       fmt_bytes(video_bytes), fmt_time(bound["seconds"]),
                       fmt_ratio(render_s / bound["seconds"]),
@@ -92,9 +97,10 @@ def _quality_rows(cfg: BenchConfig, copy: ProjectCopy, section: Section) -> dict
         data[quality]["lessons"] = lessons
     table.notes.append(
         "Render: the worker's time for the lesson (scene, encoding, faststart, poster, track), "
-        "from the manifest. Real-time factor: render seconds per video second. Bound: PyAV "
-        "encoding the same number of frames of the scene's background colour, same size, rate "
-        f"and settings (at 4k measured on {BOUND_SAMPLE_4K} frames and scaled). Verifier: "
+        "from the manifest, one worker. Real-time factor: render seconds per video second. "
+        "Bound: PyAV encoding as many pictures as the render encoded (each still once) of the "
+        "scene's background colour, same size, rate and settings, in one process as the "
+        f"worker does (at 4k measured on {BOUND_SAMPLE_4K} pictures and scaled). Verifier: "
         "`collision-lessons verify`'s largest and RMS distance between where each ball is seen "
         "and where the track says it is.")
     section.tables.append(table)
@@ -143,15 +149,18 @@ def _full_renders(copy: ProjectCopy, quality: str, data: dict[str, Any], section
                     for k, r in runs.items()}
     bound = sum(info["bound"]["seconds"]
                 for info in data.get(quality, {}).get("lessons", {}).values())
-    best = min(runs["--jobs 1"].seconds, runs["--jobs 2"].seconds)
+    one = runs["--jobs 1"].seconds
     if bound > 0:
+        # One worker against one encoding process: the bound is measured the way the render
+        # runs (a 2-worker render against a 1-process bound would beat its own bound).
         section.targets.append(Target(
             f"full render of all lessons at {quality} within {FULL_RENDER_LIMIT:g}x of the "
-            "encode-only bound", f"{fmt_time(best)} (best of --jobs 1 and 2)",
-            f"{fmt_time(bound)} (sum over lessons)", best / bound, FULL_RENDER_LIMIT,
-            f"--jobs 1: {fmt_time(runs['--jobs 1'].seconds)}, --jobs 2: "
-            f"{fmt_time(runs['--jobs 2'].seconds)}; see the stage profile for where the rest "
-            "goes."))
+            "encode-only bound, both in one process", f"{fmt_time(one)} (`--jobs 1`)",
+            f"{fmt_time(bound)} (sum over lessons, one process)", one / bound,
+            FULL_RENDER_LIMIT,
+            f"--jobs 2: {fmt_time(runs['--jobs 2'].seconds)} "
+            f"({fmt_ratio(one / runs['--jobs 2'].seconds)} faster than --jobs 1); see the "
+            "stage profile for where the rest goes."))
     section.tables.append(_noop_breakdown(copy, quality))
     noop = runs["no-op"]
     section.targets.append(Target(
@@ -220,6 +229,8 @@ def run_render_section(cfg: BenchConfig, figures: Path) -> Section:
             section.notes.append("Experiments (encoder presets, static mobjects, one process "
                                  "per lesson): not measured in this run: the quick preset "
                                  "skips them.")
+        # Last: it leaves the copy's renders at constant frame rate.
+        data["frame_rate"] = frame_rate_tables(copy, target_quality, section, data)
         section.data = data
     finally:
         shutil.rmtree(folder, ignore_errors=True)

@@ -7,8 +7,6 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from benchmarks.render_runs import ProjectCopy
 from benchmarks.report_model import Section, Table, fmt_bytes, fmt_ratio, fmt_time
 
@@ -46,13 +44,15 @@ def profile_tables(copy: ProjectCopy, quality: str, section: Section,
         return {}
     w, h, fps = probe["width"], probe["height"], probe["fps"]
     content = sample_frames(keep, CONTENT_FRAMES)
-    blank = encode_only(w, h, fps, probe["frames"],
+    pictures = probe.get("encoded_frames", probe["frames"])  # what the render encoded
+    blank = encode_only(w, h, fps, pictures,
                         background=tuple(int(c) for c in content[0][0, 0]))  # type: ignore[arg-type]
-    real = encode_only(w, h, fps, probe["frames"], content=content)
+    real = encode_only(w, h, fps, pictures, content=content)
     conv = conversion_cost(w, h)
     wall = probe["wall_seconds"]
     table = Table(f"Where the time goes: {lesson} at {quality} ({probe['frames']} frames, "
-                  f"{probe['duration']:.1f} s of video), one process, cold LaTeX cache",
+                  f"{pictures} pictures encoded, {probe['duration']:.1f} s of video), one "
+                  "process, cold LaTeX cache",
                   ["stage", "seconds", "share of the process's wall time", "calls"])
     stages = sorted(probe["stages"].items(), key=lambda kv: kv[1], reverse=True)
     for name, seconds in stages:
@@ -65,7 +65,7 @@ def profile_tables(copy: ProjectCopy, quality: str, section: Section,
     table.notes.append(
         f"Largest stage: {stages[0][0]} ({stages[0][1]:.1f} s). "
         f"Mobjects drawn per frame: {probe['mobjects_drawn_per_frame']:.0f}. Encode-only bound "
-        f"for these frames: {fmt_time(blank['seconds'])} with the background colour, "
+        f"for these {pictures} pictures: {fmt_time(blank['seconds'])} with the background colour, "
         f"{fmt_time(real['seconds'])} with {CONTENT_FRAMES} of the lesson's own frames cycled. "
         f"Before x264 sees a frame, wrapping the RGBA array costs "
         f"{1e3 * conv['wrap_per_frame']:.1f} ms and swscale's RGBA -> yuv420p conversion "
@@ -85,22 +85,6 @@ def profile_tables(copy: ProjectCopy, quality: str, section: Section,
             "conversion": conv, "video": str(keep)}
 
 
-def _frames_differ(a: Path, b: Path) -> tuple[int, int, int]:
-    """(frames compared, frames that differ, largest difference of one channel, 0..255)."""
-    import av
-
-    with av.open(str(a)) as ca, av.open(str(b)) as cb:
-        compared = differ = worst = 0
-        for fa, fb in zip(ca.decode(video=0), cb.decode(video=0), strict=False):
-            x = fa.to_ndarray(format="rgb24").astype(np.int16)
-            y = fb.to_ndarray(format="rgb24").astype(np.int16)
-            d = int(np.abs(x - y).max())
-            compared += 1
-            differ += d > 0
-            worst = max(worst, d)
-    return compared, differ, worst
-
-
 def experiments(copy: ProjectCopy, quality: str, section: Section,
                 profile: dict[str, Any]) -> dict[str, Any]:
     from benchmarks.encode_bound import encode_only
@@ -109,7 +93,8 @@ def experiments(copy: ProjectCopy, quality: str, section: Section,
     if not profile:
         return out
     lesson, base = profile["lesson"], profile["probe"]
-    w, h, fps, frames = base["width"], base["height"], base["fps"], base["frames"]
+    w, h, fps = base["width"], base["height"], base["fps"]
+    frames = base.get("encoded_frames", base["frames"])  # pictures the render encoded
     enc = "encoding: x264 (encoder thread)"
     presets = Table(f"Encoder speed presets: {lesson} at {quality} (x264, crf 23)",
                     ["preset", "render", "encoder thread", "video size", "size vs medium",
@@ -150,14 +135,19 @@ def experiments(copy: ProjectCopy, quality: str, section: Section,
     static, run = copy.probe(lesson, quality, "--static-out", "--keep", str(static_video))
     static_table = Table(f"Static mobjects out of the per-frame path: {lesson} at {quality}",
                          ["variant", "render", "rasterisation", "mobjects drawn per frame",
-                          "frames differing from the baseline (largest channel difference)"])
+                          "frame instants differing from the baseline (largest 8x8 block "
+                          "difference)"])
     raster = "rasterisation: cairo"
     static_table.add("as the scenes are (Manim redraws everything above the first moving "
                      "mobject)", fmt_time(base["render_seconds"]),
                      fmt_time(base["stages"].get(raster, math.nan)),
                      f"{base['mobjects_drawn_per_frame']:.0f}", "–")
     if static is not None:
-        compared, differ, worst = _frames_differ(Path(profile["video"]), static_video)
+        from collision_lessons.verify.pictures import compare_pictures
+
+        same = compare_pictures(Path(profile["video"]), static_video, float(base["fps"]))
+        compared, differ = same.frames, same.frames - same.identical
+        worst = round(same.max_block_diff, 1)
         static_table.add("only animated mobjects and those with updaters redrawn",
                          fmt_time(static["render_seconds"]),
                          fmt_time(static["stages"].get(raster, math.nan)),
@@ -166,8 +156,9 @@ def experiments(copy: ProjectCopy, quality: str, section: Section,
         out["static_out"] = {"probe": static, "compared": compared, "differ": differ,
                              "worst": worst}
         static_table.notes.append(
-            f"Not adopted: it changes what is drawn ({differ} of {compared} frames differ, by up "
-            f"to {worst} in a channel), for a saving that is small next to encoding."
+            f"Not adopted: it changes what is drawn ({differ} of {compared} frame instants "
+            f"differ, up to {worst} on average over an 8x8 block), for a saving that is small "
+            "next to encoding."
             if differ else
             "It changes no frame here; not adopted: the saving is small next to encoding.")
     else:

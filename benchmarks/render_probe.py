@@ -21,6 +21,8 @@ imports, is what a worker pays. Stages are timed by wrapping Manim's own functio
   parsing, the scene's own code);
 - faststart: the pipeline's remux that moves the ``moov`` atom to the front.
 
+``--constant-frame-rate`` encodes every frame (``render --constant-frame-rate``); by default each
+still is encoded once, as the pipeline renders (:mod:`collision_lessons.pipeline.encoder`).
 ``--preset`` sets x264's speed preset (default: the pipeline's ``ENCODER_PRESET``; Manim itself
 passes only crf 23, which leaves x264 at medium);
 ``--static-out`` makes Manim treat only animated mobjects and mobjects with updaters as moving,
@@ -34,6 +36,7 @@ import time
 _STARTED = time.perf_counter()
 
 import argparse  # noqa: E402  (the start time must come first)
+import contextlib  # noqa: E402
 import functools  # noqa: E402
 import importlib  # noqa: E402
 import json  # noqa: E402
@@ -47,8 +50,6 @@ from typing import Any  # noqa: E402
 
 __all__ = ["main"]
 
-QUALITY_SIZES = {"preview": (854, 480, 15), "720p": (1280, 720, 30), "1080p": (1920, 1080, 60),
-                 "4k": (3840, 2160, 60)}
 
 
 class Stages:
@@ -97,7 +98,10 @@ def _static_out(scene_cls: Any) -> dict[str, int]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.render_probe")
     parser.add_argument("lesson")
-    parser.add_argument("--quality", default="1080p", choices=sorted(QUALITY_SIZES))
+    from collision_lessons.pipeline.project import DEFAULT_QUALITY, QUALITIES
+
+    parser.add_argument("--quality", default=DEFAULT_QUALITY, choices=sorted(QUALITIES))
+    parser.add_argument("--constant-frame-rate", action="store_true")
     parser.add_argument("--preset", default=None, help="x264 preset (default: the pipeline's)")
     parser.add_argument("--static-out", action="store_true")
     parser.add_argument("--keep", type=Path, default=None, help="copy the MP4 here")
@@ -112,6 +116,7 @@ def main(argv: list[str] | None = None) -> int:
 
     stages.seconds["imports: manim"] = time.perf_counter() - t0 + (t0 - _STARTED)
     t0 = time.perf_counter()
+    from collision_lessons.pipeline.encoder import HoldingSegmentEncoder, holding_frames
     from collision_lessons.pipeline.worker import ENCODER_PRESET
     from scenes.kit.lessons import load_lessons, scene_modules
 
@@ -128,10 +133,10 @@ def main(argv: list[str] | None = None) -> int:
     stages.wrap(text_mobject.MarkupText, "_text2svg", "text: Pango")
     stages.wrap(CairoRenderer, "update_frame", "rasterisation: cairo")
     stages.wrap(scene_file_writer.SceneFileWriter, "write_frame", "hand-off to the encoder")
-    stages.wrap(video_segment_encoder.VideoSegmentEncoder, "write_frame",
-                "encoding: x264 (encoder thread)")
-    stages.wrap(video_segment_encoder.VideoSegmentEncoder, "finish",
-                "encoding: x264 (encoder thread)")
+    encoder = (video_segment_encoder.VideoSegmentEncoder if args.constant_frame_rate
+               else HoldingSegmentEncoder)
+    stages.wrap(encoder, "write_frame", "encoding: x264 (encoder thread)")
+    stages.wrap(encoder, "finish", "encoding: x264 (encoder thread)")
     stages.wrap(scene_file_writer.SceneFileWriter, "combine_files", "concatenation")
     stages.wrap(scene_file_writer.SceneFileWriter, "_join_job", "waiting for the encoder")
     from manim.scene.scene import Scene
@@ -149,7 +154,8 @@ def main(argv: list[str] | None = None) -> int:
         return original_update(self, scene, mobjects, *a, **k)
 
     CairoRenderer.update_frame = counting_update  # type: ignore[method-assign]
-    width, height, fps = QUALITY_SIZES[args.quality]
+    quality = QUALITIES[args.quality]
+    width, height, fps = quality.width, quality.height, quality.fps
     work = Path(tempfile.mkdtemp(prefix="probe-"))
     settings: dict[str, Any] = {
         "pixel_width": width, "pixel_height": height, "frame_rate": fps,
@@ -163,7 +169,8 @@ def main(argv: list[str] | None = None) -> int:
     settings["video_encoder_options"] = {"preset": args.preset or ENCODER_PRESET}
     t0 = time.perf_counter()
     cpu0 = time.process_time()
-    with tempconfig(settings):
+    frame_writer = contextlib.nullcontext() if args.constant_frame_rate else holding_frames()
+    with tempconfig(settings), frame_writer:
         scene = scene_cls(lesson=lesson)
         scene.render()
     render_seconds = time.perf_counter() - t0
@@ -174,7 +181,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         from collision_lessons.pipeline.webready import faststart
 
-        faststart(movie, out)
+        faststart(movie, out, getattr(scene, "frames", None))
         stages.seconds["faststart remux"] = time.perf_counter() - t0
     except ImportError:
         shutil.copy(movie, out)
@@ -182,7 +189,7 @@ def main(argv: list[str] | None = None) -> int:
 
     with av.open(str(out)) as container:
         stream = container.streams.video[0]
-        frames = stream.frames
+        encoded = stream.frames
         duration = float(container.duration or 0) / 1e6
     main_thread = sum(v for k, v in stages.seconds.items()
                       if k.startswith(("LaTeX", "text", "rasterisation", "hand-off",
@@ -190,7 +197,9 @@ def main(argv: list[str] | None = None) -> int:
     stages.seconds["construction (mobjects, SVG, the rest)"] = render_seconds - main_thread
     result = {
         "lesson": args.lesson, "quality": args.quality, "width": width, "height": height,
-        "fps": fps, "frames": frames, "duration": duration, "bytes": out.stat().st_size,
+        "fps": fps, "frames": round(duration * fps), "encoded_frames": encoded,
+        "constant_frame_rate": args.constant_frame_rate, "duration": duration,
+        "bytes": out.stat().st_size,
         "preset": args.preset or ENCODER_PRESET,
         "static_out": args.static_out, "render_seconds": render_seconds,
         "render_cpu_seconds": render_cpu,

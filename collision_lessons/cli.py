@@ -4,8 +4,9 @@ A thin layer over :mod:`collision_lessons.pipeline`: each subcommand parses its 
 plain functions there. Commands::
 
     collision-lessons list [--quality Q] [--deps]
-    collision-lessons render [LESSON ...] [--quality preview|720p|1080p|4k] [--jobs N]
+    collision-lessons render [LESSON ...] [--quality preview|720p|1080p|1080p60|4k] [--jobs N]
                              [--force] [--dry-run] [--verbose] [--no-wait]
+                             [--constant-frame-rate]
     collision-lessons verify [LESSON ...] [--quality Q] [--json FILE]   (verify/cli.py)
 
 Global options (before the command): ``--root`` (the project, default
@@ -65,6 +66,14 @@ def _quality_option(parser: argparse.ArgumentParser) -> None:
         + f" (default {DEFAULT_QUALITY})")
 
 
+def _frame_rate_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--constant-frame-rate", action="store_true",
+        help="encode every frame, for platforms that need a constant frame rate (the same "
+             "pictures; by default a still picture is encoded once and lasts as long as it "
+             "is shown)")
+
+
 def _project(args: argparse.Namespace) -> Project:
     return load_project(args.root, args.media)
 
@@ -91,7 +100,8 @@ def run_list(args: argparse.Namespace) -> int:
     if warning:
         print(f"warning: {warning}")
     graph = ModuleGraph(project)
-    plan = make_plan(project, lessons, list(lessons), args.quality, manifest, graph=graph)
+    plan = make_plan(project, lessons, list(lessons), args.quality, manifest, graph=graph,
+                     constant_frame_rate=args.constant_frame_rate)
     print(f"{len(lessons)} lessons at {args.quality} ({QUALITIES[args.quality].describe()}): "
           f"{plan.summary()}")
     width = max(len(name) for name in lessons)
@@ -129,6 +139,7 @@ def add_list(commands: Any) -> None:
     parser.add_argument("--deps", action="store_true",
                         help="also show each lesson's depfile: the modules and definitions "
                              "its last render depends on")
+    _frame_rate_option(parser)
     parser.set_defaults(handler=run_list)
 
 
@@ -142,7 +153,8 @@ def run_render(args: argparse.Namespace) -> int:
     reporter = make_reporter(verbose=args.verbose)
     options = RenderOptions(lessons=args.lessons, quality=args.quality, jobs=args.jobs,
                             force=args.force, dry_run=args.dry_run, verbose=args.verbose,
-                            wait=not args.no_wait)
+                            wait=not args.no_wait,
+                            constant_frame_rate=args.constant_frame_rate)
     result = render(project, options, reporter)
     if args.dry_run:
         return result.exit_code
@@ -169,6 +181,7 @@ def add_render(commands: Any) -> None:
                         help="every lesson in the plan, Manim's log, full tracebacks")
     parser.add_argument("--no-wait", action="store_true",
                         help="if another render holds media/, stop at once instead of waiting")
+    _frame_rate_option(parser)
     parser.set_defaults(handler=run_render)
 
 

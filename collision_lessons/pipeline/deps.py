@@ -36,8 +36,9 @@ The rules, all conservative (in doubt, depend on more)
 * Importing a module runs its top-level code, so every module a reached module imports at top
   level (and every parent package) is *touched*: its statements with side effects are reached
   (what counts as one: :mod:`collision_lessons.pipeline.units`).
-* A unit's hash is ``ast.dump`` of its statement: comments and formatting do not count;
-  docstrings and the code do. A module that does not parse counts as a whole, by its text.
+* A unit's hash is the SHA-256 of ``ast.dump`` of its statement: comments and formatting do
+  not count; docstrings and the code do. A module that does not parse counts as a whole, by
+  its text. Analyses are kept between runs in ``media/.cache/analysis.json``, by content.
 
 Not seen: registration through ``__init_subclass__`` or metaclasses of project classes, and
 names reached only through ``globals()``/``vars()`` of a module; project code here uses neither.
@@ -45,12 +46,16 @@ names reached only through ``globals()``/``vars()`` of a module; project code he
 
 from __future__ import annotations
 
+import ast
+import contextlib
 import hashlib
+import json
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
+from collision_lessons.pipeline.manifest import write_text_atomic
 from collision_lessons.pipeline.units import Module, analyse
 
 if TYPE_CHECKING:
@@ -67,6 +72,10 @@ MISSING = "missing"
 #: unchanged file is parsed once however many plans are made (the tests make hundreds).
 _ANALYSED: dict[tuple[str, str, tuple[str, ...], tuple[str, ...], bytes], Module] = {}
 MAX_ANALYSED = 2048
+#: The same analyses kept between runs (``media/.cache/analysis.json``): without it a no-op
+#: render parses and dumps every project module again, most of its second (profiled).
+ANALYSIS_CACHE = "analysis.json"
+ANALYSIS_SCHEMA = "collision-lessons-analysis/1"
 
 
 @dataclass
@@ -80,12 +89,58 @@ class Closure:
 class ModuleGraph:
     """The project's modules, parsed on first use, and the closure of a set of roots."""
 
-    def __init__(self, project: Project) -> None:
+    def __init__(self, project: Project, *, persist: bool = True) -> None:
         self.project = project
         self._modules: dict[str, Module | None] = {}
         self._paths: dict[str, Path | None] = {}
         self._sources: dict[Path, bytes] = {}
         self._checks: dict[str, bool] | None = None  # existence answers of the analysis running
+        self._cache_path = project.cache_dir / ANALYSIS_CACHE if persist else None
+        self._stored: dict[str, Any] | None = None  # the file's contents, read on first need
+        self._used: dict[str, Module] = {}  # what this graph analysed or read, by cache key
+        self._dumps: dict[str, str] = {}  # ast_digest results, by SHA-256 of the source
+
+    def _stored_entries(self, kind: str = "modules") -> dict[str, Any]:
+        if self._stored is None:
+            self._stored = {}
+            if self._cache_path is not None:
+                try:
+                    data = json.loads(self._cache_path.read_text(encoding="utf-8"))
+                except (OSError, ValueError):
+                    data = None  # no cache yet, or a damaged one: analyse again
+                if isinstance(data, dict) and data.get("schema") == ANALYSIS_SCHEMA:
+                    self._stored = data
+        found = self._stored.get(kind, {})
+        return found if isinstance(found, dict) else {}
+
+    def ast_digest(self, path: Path) -> str:
+        """SHA-256 of ``ast.dump`` of the file at ``path`` (kept in the cache by content)."""
+        source = path.read_bytes()
+        key = hashlib.sha256(source).hexdigest()
+        if key not in self._dumps:
+            stored = self._stored_entries("ast").get(key)
+            self._dumps[key] = stored if isinstance(stored, str) else hashlib.sha256(
+                ast.dump(ast.parse(source, filename=str(path))).encode()).hexdigest()
+        return self._dumps[key]
+
+    def save(self) -> None:
+        """Keep the analyses this graph used for the next run. A cache: a failure to write is
+        not an error; an entry for a file whose content changed is replaced."""
+        if self._cache_path is None or not self.project.media.is_dir():
+            return
+        if not self._used and not self._dumps:
+            return
+        used_files = {tuple(json.loads(key)[:2]) for key in self._used}
+        modules = {key: value for key, value in self._stored_entries().items()
+                   if tuple(json.loads(key)[:2]) not in used_files}
+        modules.update((key, module.to_json()) for key, module in self._used.items())
+        dumps = {**self._stored_entries("ast"), **self._dumps}
+        if modules == self._stored_entries() and dumps == self._stored_entries("ast"):
+            return
+        with contextlib.suppress(OSError):
+            write_text_atomic(self._cache_path, json.dumps(
+                {"schema": ANALYSIS_SCHEMA, "modules": dict(sorted(modules.items())),
+                 "ast": dict(sorted(dumps.items()))}, separators=(",", ":")))
 
     def freeze(self) -> None:
         """Read every project module now, so that later closures hash the code as it was at
@@ -142,9 +197,16 @@ class ModuleGraph:
         if path is None:
             return None
         source = self._sources[path] if path in self._sources else path.read_bytes()
-        key = (name, str(path), self.project.packages, self.project.exclude,
-               hashlib.sha256(source).digest())
+        digest = hashlib.sha256(source).digest()
+        key = (name, str(path), self.project.packages, self.project.exclude, digest)
+        stored_key = json.dumps([name, str(path.relative_to(self.project.root)),
+                                 self.project.packages, self.project.exclude, digest.hex()])
         cached = _ANALYSED.get(key)
+        if cached is None and stored_key in self._stored_entries():
+            try:
+                cached = Module.from_json(self._stored_entries()[stored_key])
+            except (KeyError, TypeError, ValueError):
+                cached = None
         # The analysis also asked which submodules exist; it holds while the answers do.
         if cached is None or any(self.exists(m) != there for m, there in cached.checks.items()):
             if len(_ANALYSED) >= MAX_ANALYSED:
@@ -155,7 +217,8 @@ class ModuleGraph:
                 cached.checks = self._checks
             finally:
                 self._checks = None
-            _ANALYSED[key] = cached
+        _ANALYSED[key] = cached
+        self._used[stored_key] = cached
         return cached
 
     # -- closure ------------------------------------------------------------------------------
@@ -261,7 +324,7 @@ class ModuleGraph:
             indices = sorted(reached.get(module, ()))
             digest = hashlib.sha256()
             for index in indices:
-                digest.update(info.units[index].digest_text().encode())
+                digest.update(info.units[index].hash().encode())
                 digest.update(b"\0")
             closure.digests[module] = digest.hexdigest()
             closure.names[module] = sorted({n for i in indices for n in info.units[i].binds})

@@ -22,7 +22,7 @@ PAGE_TITLE = "Collisions in one dimension"
 PAGE_INTRO = ("Lesson videos for NCERT Class XI Physics, Unit 4: collisions in one dimension. "
               "Every video has English captions.")
 #: The quality the page shows, first available wins.
-PAGE_QUALITIES = ("1080p", "720p", "4k", "preview")
+PAGE_QUALITIES = ("1080p", "1080p60", "720p", "4k", "preview")
 _STYLE = """
 body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 0; background: #f6f7f8;
        color: #1b1f23; }

@@ -6,7 +6,7 @@ times):
 
 ``lesson``    its table in the lessons file: the scene's name, the parameters, the title and
               description (hashed separately so the plan can say which changed)
-``quality``   frame size and rate
+``quality``   frame size and rate, and whether the frame rate is constant or variable
 ``modules``   per project module, the hash of the definitions the render can reach
               (:mod:`collision_lessons.pipeline.deps`, from the roots the worker recorded)
 ``data``      project files other than Python that the render read
@@ -21,7 +21,6 @@ changed, named for the course team: "parameters changed", "core changed", "theme
 
 from __future__ import annotations
 
-import ast
 import hashlib
 import json
 import sys
@@ -62,8 +61,8 @@ REASONS = (
 #: Distributions whose versions are inputs of every render.
 TOOLS = ("manim", "av", "manimpango", "pycairo")
 #: Modules of collision_lessons whose code shapes what a render writes.
-RENDER_MODULES = ("pipeline.worker", "pipeline.captions", "pipeline.poster", "pipeline.webready",
-                  "track")
+RENDER_MODULES = ("pipeline.worker", "pipeline.encoder", "pipeline.captions", "pipeline.poster",
+                  "pipeline.webready", "track")
 
 
 def _sha(value: Any) -> str:
@@ -81,7 +80,7 @@ def tool_versions() -> dict[str, str]:
     return versions
 
 
-def pipeline_hash(project: Project) -> str:
+def pipeline_hash(project: Project, graph: ModuleGraph | None = None) -> str:
     """The code of the pipeline's render steps, and which other outputs the project writes."""
     digest = hashlib.sha256()
     # The pipeline the workers run: the project's own copy when it has one (workers put the
@@ -91,7 +90,7 @@ def pipeline_hash(project: Project) -> str:
         here = Path(__file__).parents[1]
     for name in RENDER_MODULES:
         path = here.joinpath(*name.split(".")).with_suffix(".py")
-        digest.update(ast.dump(ast.parse(path.read_bytes())).encode())
+        digest.update((graph or ModuleGraph(project, persist=False)).ast_digest(path).encode())
     digest.update(json.dumps(project.artefacts).encode())
     return digest.hexdigest()
 
@@ -175,12 +174,14 @@ class Plan:
 class _Context:
     """What every lesson of one plan shares: the module graph, file hashes, tool versions."""
 
-    def __init__(self, project: Project, graph: ModuleGraph | None) -> None:
+    def __init__(self, project: Project, graph: ModuleGraph | None,
+                 constant_frame_rate: bool = False) -> None:
         self.project = project
+        self.constant_frame_rate = constant_frame_rate
         self.graph = graph or ModuleGraph(project)
         self.hash = Hasher()
         self.tools = tool_versions()
-        self.pipeline = pipeline_hash(project)
+        self.pipeline = pipeline_hash(project, self.graph)
         self._problems: dict[str, str | None] = {}
 
     def problem(self, lesson: RawLesson) -> str | None:
@@ -205,7 +206,8 @@ def inputs_for(context: _Context, lesson: RawLesson, quality: str, deps: dict[st
     system = deps.get("system", {})
     return {
         "lesson": lesson_inputs(lesson),
-        "quality": {"name": q.name, "width": q.width, "height": q.height, "fps": q.fps},
+        "quality": {"name": q.name, "width": q.width, "height": q.height, "fps": q.fps,
+                    "frames": "constant" if context.constant_frame_rate else "variable"},
         "modules": closure.digests,
         "data": {rel: context.hash(project.root / rel) for rel in deps.get("data", [])},
         "system": {kind: {p: context.hash(Path(p)) for p in system.get(kind, [])}
@@ -290,16 +292,19 @@ def plan_lesson(context: _Context, lesson: RawLesson, quality: str,
 
 def make_plan(project: Project, lessons: dict[str, RawLesson], names: list[str], quality: str,
               manifest: dict[str, Any], *, force: bool = False,
-              graph: ModuleGraph | None = None) -> Plan:
-    """The plan for lessons ``names`` (in that order) at ``quality``."""
-    context = _Context(project, graph)
+              graph: ModuleGraph | None = None, constant_frame_rate: bool = False) -> Plan:
+    """The plan for lessons ``names`` (in that order) at ``quality`` (variable frame rate unless
+    ``constant_frame_rate``)."""
+    context = _Context(project, graph, constant_frame_rate)
     plan = Plan(quality)
     for name in names:
         plan.items.append(plan_lesson(context, lessons[name], quality, manifest, force))
+    context.graph.save()
     return plan
 
 
 def new_inputs(project: Project, lesson: RawLesson, quality: str, deps: dict[str, Any],
-               graph: ModuleGraph | None = None) -> dict[str, Any]:
+               graph: ModuleGraph | None = None, constant_frame_rate: bool = False
+               ) -> dict[str, Any]:
     """The inputs to record for a finished render of ``lesson`` (with the deps it reported)."""
-    return inputs_for(_Context(project, graph), lesson, quality, deps)
+    return inputs_for(_Context(project, graph, constant_frame_rate), lesson, quality, deps)

@@ -99,13 +99,18 @@ class Quality:
         return f"{self.width}x{self.height} at {self.fps} fps"
 
 
+#: 30 fps from 720p up, by measurement (docs/BENCHMARKS.md, "Frame rate"): verify times as many
+#: collisions to their frame at 30 fps as at 60 (the bounce lesson's fast late bounces are
+#: the limit either way), edX asks for 1080p at 29.97 fps, and half the frames to draw and
+#: encode. ``1080p60`` stays for a platform that wants 60.
 QUALITIES: dict[str, Quality] = {
     q.name: q
     for q in (
         Quality("preview", 854, 480, 15),
         Quality("720p", 1280, 720, 30),
-        Quality("1080p", 1920, 1080, 60),
-        Quality("4k", 3840, 2160, 60),
+        Quality("1080p", 1920, 1080, 30),
+        Quality("1080p60", 1920, 1080, 60),
+        Quality("4k", 3840, 2160, 30),
     )
 }
 DEFAULT_QUALITY = "1080p"

@@ -88,6 +88,8 @@ class RenderOptions:
     jobs: int | None = None
     force: bool = False
     dry_run: bool = False
+    #: Every frame encoded (as Manim does), instead of each still picture once.
+    constant_frame_rate: bool = False
     verbose: bool = False
     wait: bool = True
 
@@ -203,7 +205,8 @@ class _Run:
         worker.task = item
         workdir = self.run_dir / f"{item.lesson}.{item.quality}"
         sent = worker.send({"type": "render", "lesson": item.lesson, "quality": item.quality,
-                            "table": self.lessons[item.lesson].table, "workdir": str(workdir)})
+                            "table": self.lessons[item.lesson].table, "workdir": str(workdir),
+                            "constant_frame_rate": self.options.constant_frame_rate})
         if not sent:
             self.pending.appendleft(item)
             worker.task = None
@@ -313,12 +316,15 @@ class _Run:
             "fps": result["fps"],
             "duration": result["duration"],
             "frames": result["frames"],
+            "encoded_frames": result["encoded_frames"],
+            "frame_rate_mode": result["frame_rate_mode"],
             "files": files,
             "bytes": result["bytes"],
             "sha256": result["sha256"],
             "video": result["video"],
             "poster_time": result["poster_time"],
-            "inputs": new_inputs(self.project, raw, quality, result["deps"], self.graph),
+            "inputs": new_inputs(self.project, raw, quality, result["deps"], self.graph,
+                                 self.options.constant_frame_rate),
             "deps": result["deps"],
             "manim_version": result["manim_version"],
             "rendered_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
@@ -336,7 +342,7 @@ def render(project: Project, options: RenderOptions, reporter: Reporter) -> Rend
         if warning:
             reporter.line(f"warning: {warning}")
         plan = make_plan(project, lessons, names, options.quality, manifest,
-                         force=options.force)
+                         force=options.force, constant_frame_rate=options.constant_frame_rate)
         report_plan(plan, reporter, detailed=True)
         for name in orphans(project, lessons, manifest):
             reporter.line(f"  remove      {name}: no longer in {project.lessons_file.name}")
@@ -355,7 +361,8 @@ def render(project: Project, options: RenderOptions, reporter: Reporter) -> Rend
             graph = ModuleGraph(project)
             graph.freeze()
             plan = make_plan(project, lessons, names, options.quality, manifest,
-                             force=options.force, graph=graph)
+                             force=options.force, graph=graph,
+                             constant_frame_rate=options.constant_frame_rate)
             report_plan(plan, reporter, detailed=options.verbose)
             result = RenderResult(plan)
             result.failed = {item.lesson: item.error or "" for item in plan.invalid}
@@ -370,5 +377,6 @@ def render(project: Project, options: RenderOptions, reporter: Reporter) -> Rend
                      result).execute()
             # Kept in step with the manifest, also after an interrupt.
             write_page(project, lessons, manifest)
+            graph.save()  # the analyses of the inputs recorded after each render, for next time
     result.seconds = time.perf_counter() - started
     return result

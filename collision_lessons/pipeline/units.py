@@ -20,7 +20,7 @@ import hashlib
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 __all__ = ["PURE_DECORATORS", "Import", "Module", "Resolver", "Unit", "analyse"]
 
@@ -55,19 +55,38 @@ class Import:
 
 @dataclass
 class Unit:
-    node: ast.AST
+    node: ast.AST | None
+    """The statement (None for a unit read back from the analysis cache: its digest is kept)."""
     binds: frozenset[str]
     chains: frozenset[tuple[str, ...]]
     imports: dict[str, list[Import]]
     on_import: tuple[str, ...]
     when_run: tuple[str, ...]
     root: bool
-    dump: str = ""
+    digest: str = ""
 
-    def digest_text(self) -> str:
-        if not self.dump:
-            self.dump = ast.dump(self.node)
-        return self.dump
+    def hash(self) -> str:
+        """SHA-256 of ``ast.dump`` of the statement (computed once, when first needed)."""
+        if not self.digest:
+            if self.node is None:
+                raise ValueError("a unit without its statement must carry its digest")
+            self.digest = hashlib.sha256(ast.dump(self.node).encode()).hexdigest()
+        return self.digest
+
+    def to_json(self) -> dict[str, Any]:
+        return {"binds": sorted(self.binds), "chains": sorted(list(c) for c in self.chains),
+                "imports": {name: [[i.target, i.attr] for i in found]
+                            for name, found in self.imports.items()},
+                "on_import": list(self.on_import), "when_run": list(self.when_run),
+                "root": self.root, "digest": self.hash()}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> Unit:
+        return cls(None, frozenset(data["binds"]), frozenset(tuple(c) for c in data["chains"]),
+                   {name: [Import(t, a) for t, a in found]
+                    for name, found in data["imports"].items()},
+                   tuple(data["on_import"]), tuple(data["when_run"]), bool(data["root"]),
+                   str(data["digest"]))
 
 
 @dataclass
@@ -78,6 +97,18 @@ class Module:
     stars: list[str]
     roots: list[int]
     checks: dict[str, bool] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"name": self.name, "units": [u.to_json() for u in self.units],
+                "bindings": self.bindings, "stars": self.stars, "roots": self.roots,
+                "checks": self.checks}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> Module:
+        return cls(str(data["name"]), [Unit.from_json(u) for u in data["units"]],
+                   {k: [int(i) for i in v] for k, v in data["bindings"].items()},
+                   [str(x) for x in data["stars"]], [int(i) for i in data["roots"]],
+                   {k: bool(v) for k, v in data["checks"].items()})
 
 
 def _decorator_name(node: ast.expr) -> str:
@@ -206,8 +237,8 @@ def analyse(graph: Resolver, name: str, path: Path, source: bytes) -> Module:
         tree = ast.parse(source, filename=str(path))
     except (SyntaxError, ValueError):
         # Counts as a whole, by its text: the render will fail and report the error.
-        whole = Unit(ast.Constant(None), frozenset(), frozenset(), {}, (), (), True,
-                     dump="unparsable " + hashlib.sha256(source).hexdigest())
+        whole = Unit(None, frozenset(), frozenset(), {}, (), (), True,
+                     digest=hashlib.sha256(b"unparsable " + source).hexdigest())
         return Module(name, [whole], {}, [], [0])
     units: list[Unit] = []
     for stmt in tree.body:

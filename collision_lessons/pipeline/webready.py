@@ -12,6 +12,7 @@ H.264 video in yuv420p (what every browser decodes; Manim's 4:4:4 or alpha forma
 
 from __future__ import annotations
 
+import itertools
 import struct
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -24,14 +25,18 @@ WEB_PIXEL_FORMAT = "yuv420p"
 WEB_AUDIO_CODEC = "aac"
 
 
-def faststart(source: Path, target: Path) -> None:
+def faststart(source: Path, target: Path, frames: int | None = None) -> None:
     """Copy ``source`` to ``target`` with the ``moov`` atom first (no re-encoding).
 
-    A silent video is also given exact constant-rate timestamps: Manim joins one segment per
-    animation, and each join leaves the frame there a few ticks short or long (the frame rate
-    then reads 15.002 instead of 15). Frame ``k`` in presentation order gets
-    ``pts = k * ticks_per_frame``; decode times keep their order, shifted as little as the
-    B-frame reordering needs (``dts <= pts``).
+    A silent video is also given exact timestamps on the lattice of its frame rate: Manim joins
+    one segment per animation, and each join leaves the pictures after it a few ticks early or
+    late (the frame rate then reads 15.002 instead of 15). Each picture is put on the frame
+    instant nearest its timestamp, ``pts = k * ticks_per_frame``, and lasts until the next
+    picture (the last one until frame ``frames``, the scene's own frame count, when given, else
+    for as long as it lasts in ``source``): a
+    constant-rate video has ``k = 0, 1, 2, ...``; a variable-rate one (still pictures encoded
+    once, :mod:`collision_lessons.pipeline.encoder`) the frame each picture starts at. Decode
+    times keep their order, shifted as little as the B-frame reordering needs (``dts <= pts``).
     """
     import av
 
@@ -43,26 +48,44 @@ def faststart(source: Path, target: Path) -> None:
         packets = [p for p in inp.demux(*streams) if p.dts is not None]  # drop flush packets
         video = inp.streams.video[0]
         if not inp.streams.audio:
-            _constant_rate(packets, video)
+            _on_the_frame_lattice(packets, video, frames)
         for packet in packets:
             packet.stream = mapping[packet.stream.index]
             out.mux(packet)
 
 
-def _constant_rate(packets: list[Any], stream: Any) -> None:
+def _on_the_frame_lattice(packets: list[Any], stream: Any, frames: int | None) -> None:
     rate, base = stream.guessed_rate, stream.time_base
-    if not rate or not base or any(p.pts is None for p in packets):
+    if not rate or not base or not packets or any(p.pts is None for p in packets):
         return
     ticks = 1 / (rate * base)
     if ticks.denominator != 1:
         return
     step = int(ticks)
-    rank = {pts: k for k, pts in enumerate(sorted(p.pts for p in packets))}
+    starts = sorted(p.pts for p in packets)
+    frame_of = {pts: round(pts / step) for pts in starts}
+    order = [frame_of[pts] for pts in starts]
+    if any(b <= a for a, b in itertools.pairwise(order)):
+        return  # two pictures nearer one frame instant than to any other: leave them be
+    if frames is None:  # where the source's last picture ends (its duration is in the file)
+        last = max(starts)
+        tail = next((p.duration for p in packets if p.pts == last and p.duration), step)
+        frames = round((last + tail) / step)
+    end = max(frames, order[-1] + 1)
+    lasts = dict(zip(order, [*order[1:], end], strict=True))
+    rank = {pts: k for k, pts in enumerate(starts)}
     delay = max((i - rank[p.pts] for i, p in enumerate(packets)), default=0)
     for i, packet in enumerate(packets):
-        packet.pts = rank[packet.pts] * step
-        packet.dts = (i - delay) * step
-        packet.duration = step
+        k = frame_of[packet.pts]
+        shown = order[i - delay] if i >= delay else order[0] - (delay - i)
+        packet.pts = k * step
+        packet.dts = shown * step
+        packet.duration = (lasts[k] - k) * step
+    # MP4 keeps decode durations (dts to next dts) and the track lasts from the first dts to
+    # the last packet's dts plus its duration: with stills, the packet decoded last is not
+    # the one shown last, so it is given what makes the track end at frame ``end``.
+    first, final = packets[0], packets[-1]
+    final.duration = (end - order[0]) * step - (final.dts - first.dts)
 
 
 def top_level_boxes(path: Path) -> list[str]:
@@ -92,8 +115,10 @@ class VideoInfo:
     width: int
     height: int
     fps: float
+    """The nominal frame rate (the lattice pictures start on)."""
     duration: float
     frames: int
+    """Pictures in the file: a still picture is one, however long it lasts."""
     codec: str
     pix_fmt: str
     profile: str
@@ -112,7 +137,9 @@ def probe(path: Path) -> VideoInfo:
     with av.open(str(path)) as container:
         video = container.streams.video[0]
         context = video.codec_context
-        rate = video.average_rate or video.guessed_rate
+        # The nominal rate: a variable-rate video's average rate is lower (its stills last many
+        # frame periods), its base rate (what libavformat guesses) is the frame lattice.
+        rate = video.guessed_rate or video.average_rate
         frames = video.frames
         if video.duration is not None and video.time_base is not None:
             duration = float(video.duration * video.time_base)

@@ -30,6 +30,7 @@ a writer re-renders what it wrote.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import ctypes
 import importlib
 import json
@@ -144,7 +145,8 @@ class Worker:
             started = time.perf_counter()
             workdir = Path(task["workdir"])
             try:
-                result = self.render(name, task["quality"], task["table"], workdir)
+                result = self.render(name, task["quality"], task["table"], workdir,
+                                     constant_frame_rate=task.get("constant_frame_rate", False))
             except (SystemExit, KeyboardInterrupt):
                 # Stopped (SIGTERM: by the main process, or because it died): no half files.
                 shutil.rmtree(workdir, ignore_errors=True)
@@ -157,9 +159,11 @@ class Worker:
             result["render_seconds"] = round(time.perf_counter() - started, 3)
             self.send("done", lesson=name, quality=task["quality"], result=result)
 
-    def render(self, name: str, quality: str, table: dict[str, Any], workdir: Path
-               ) -> dict[str, Any]:
+    def render(self, name: str, quality: str, table: dict[str, Any], workdir: Path, *,
+               constant_frame_rate: bool = False) -> dict[str, Any]:
         from manim import tempconfig
+
+        from collision_lessons.pipeline.encoder import holding_frames
 
         q = QUALITIES[quality]
         out, manim_dir = workdir / "out", workdir / "manim"
@@ -197,12 +201,14 @@ class Worker:
         with self.recorder.lesson():
             module = importlib.import_module(self.scenes[lesson.scene])
             cls = getattr(module, lesson.scene)
-            with tempconfig(settings):
+            frames = contextlib.nullcontext() if constant_frame_rate else holding_frames()
+            with tempconfig(settings), frames:
                 scene = cls(lesson=lesson)
                 self._watch_frames(scene, name, picker)
                 scene.render()
             movie = Path(scene.renderer.file_writer.movie_file_path)
         result = self._publish(scene, cls, lesson, name, movie, out, picker)
+        result["frame_rate_mode"] = "constant" if constant_frame_rate else "variable"
         shutil.rmtree(manim_dir, ignore_errors=True)  # partial movies: only out/ is published
         return result
 
@@ -229,7 +235,9 @@ class Worker:
         if not movie.is_file():
             raise RuntimeError(f"the scene wrote no video (no animation played?): {movie}")
         files = {kind: out / f"{name}{suffix}" for kind, suffix in OUTPUT_SUFFIXES.items()}
-        faststart(movie, files["video"])
+        frames = getattr(scene, "frames", None)  # the scene's own count, when it keeps one
+        fps = float(scene.renderer.camera.frame_rate)  # nominal: a still lasts many periods
+        faststart(movie, files["video"], frames if isinstance(frames, int) else None)
         srt = movie.with_suffix(".srt")
         srt_text = srt.read_text(encoding="utf-8") if srt.is_file() else ""
         files["srt"].write_text(srt_text, encoding="utf-8")
@@ -264,9 +272,10 @@ class Worker:
             "scene": lesson.scene,
             "width": info.width,
             "height": info.height,
-            "fps": info.fps,
+            "fps": fps,
             "duration": info.duration,
-            "frames": info.frames,
+            "frames": round(info.duration * fps),  # frame periods: the scene's own frames
+            "encoded_frames": info.frames,  # pictures in the file (each still one once)
             "video": {"codec": info.codec, "pix_fmt": info.pix_fmt, "profile": info.profile,
                       "faststart": info.faststart, "audio": list(info.audio)},
             "sha256": {"video": sha256_file(files["video"])},

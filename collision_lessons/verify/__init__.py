@@ -52,7 +52,11 @@ def verify_lesson(video: Path, track_file: Path, *, lesson: str, quality: str,
         width, height = stream.codec_context.width, stream.codec_context.height
         rate = stream.guessed_rate or stream.average_rate  # average_rate is rounded by muxers
         fps = float(rate) if rate else math.nan
-        n_frames = stream.frames
+        # Frames of the timeline: a still picture of a variable-rate video lasts many.
+        if stream.duration is not None and stream.time_base:
+            n_frames = round(float(stream.duration * stream.time_base) * track.fps)
+        else:
+            n_frames = stream.frames
     result.width, result.height, result.fps, result.n_frames = width, height, fps, n_frames
     result.bounds = Bounds.for_height(height)
     same_rate = math.isclose(fps, track.fps, rel_tol=1e-3)

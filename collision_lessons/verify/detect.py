@@ -46,6 +46,7 @@ import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import av
 import numpy as np
@@ -137,25 +138,48 @@ def hex_to_rgb(colour: str) -> tuple[int, int, int]:
     return (int(s[0:2], 16), int(s[2:4], 16), int(s[4:6], 16))
 
 
-def iter_frames(path: Path | str, wanted: set[int] | None = None
+def iter_frames(path: Path | str, wanted: set[int] | None = None, *, fps: float | None = None
                 ) -> Iterator[tuple[int, float, np.ndarray]]:
     """Decode ``path`` and yield ``(index, pts_seconds, rgb uint8 HxWx3)`` for every frame.
 
-    Only frames in ``wanted`` are converted to RGB (all frames are decoded, as H.264 needs);
-    ``None`` means every frame.
+    ``index`` is the frame of the scene's timeline: with ``fps`` (the nominal rate) each picture
+    is yielded for every frame instant ``k / fps`` it is shown at, from its own timestamp to the
+    next picture's (a still encoded once, in a variable-frame-rate video, stands for all the
+    frames of its hold; a constant-rate video has one picture per frame); without ``fps``,
+    pictures are counted in decode order. Only frames in ``wanted`` are yielded and converted
+    to RGB (all are decoded, as H.264 needs); ``None`` means every frame.
     """
     with av.open(str(path)) as container:
         stream = container.streams.video[0]
         stream.thread_type = "AUTO"
         last = max(wanted) if wanted else None
-        for index, frame in enumerate(container.decode(stream)):
-            if last is not None and index > last:
-                break
-            if wanted is not None and index not in wanted:
-                continue
+        end = None
+        if fps is not None and stream.duration is not None and stream.time_base:
+            end = round(float(stream.duration * stream.time_base) * fps)
+        previous: tuple[int, float, Any] | None = None
+
+        def shown(first: int, until: int | None, pts: float, frame: Any
+                  ) -> Iterator[tuple[int, float, np.ndarray]]:
+            indices = range(first, first + 1 if until is None else max(until, first + 1))
+            picked = [k for k in indices if wanted is None or k in wanted]
+            if picked:
+                image = frame.to_ndarray(format="rgb24")
+                for k in picked:
+                    yield k, pts + (k - first) / fps if fps else pts, image
+
+        for count, frame in enumerate(container.decode(stream)):
             base = frame.time_base
             pts = float(frame.pts * base) if frame.pts is not None and base else math.nan
-            yield index, pts, frame.to_ndarray(format="rgb24")
+            index = round(pts * fps) if fps is not None and math.isfinite(pts) else count
+            if previous is not None:
+                yield from shown(previous[0], index, previous[1], previous[2])
+                if last is not None and index > last:
+                    previous = None
+                    break
+            previous = (index, pts, frame)
+        if previous is not None:
+            yield from shown(previous[0], end if fps is not None else None, previous[1],
+                             previous[2])
 
 
 def sample_rgb(img: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:

@@ -98,7 +98,7 @@ def observe(video: Path, track: Track, *, frames: Iterable[int] | None = None
     if not wanted:
         return out, seen_faces
     last: tuple[np.ndarray, str, list[Sighting]] | None = None
-    for index, _pts, img in iter_frames(video, wanted):
+    for index, _pts, img in iter_frames(video, wanted, fps=track.fps):
         entry = by_frame[index]
         run = entry["run"]
         specs = [DiscSpec(b["name"], hex_to_rgb(b["colour"]), meta[run][b["name"]]["radius_px"])

@@ -86,6 +86,10 @@ class LessonResult:
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
         d["ok"] = self.ok
+        # The derived verdicts of each collision too (properties: asdict leaves them out).
+        for c, out in zip(self.collisions, d["collisions"], strict=True):
+            out.update(timed=c.timed, right_frame=c.right_frame,
+                       uncertainty_frames=c.uncertainty_frames)
         return d
 
 

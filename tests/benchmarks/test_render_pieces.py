@@ -7,7 +7,6 @@ from pathlib import Path
 import pytest
 
 from benchmarks.encode_bound import conversion_cost, encode_only
-from benchmarks.render_experiments import _frames_differ
 from benchmarks.render_runs import ROOT, ProjectCopy
 
 
@@ -19,30 +18,6 @@ def test_the_encode_only_bound_writes_the_requested_frames(tmp_path: Path) -> No
     cost = conversion_cost(64, 48, frames=3)
     assert cost["wrap_per_frame"] > 0 and cost["convert_per_frame"] > 0
     assert av.codec.Codec("libx264", "w").name == "libx264"
-
-
-def test_frames_are_compared_pixel_by_pixel(tmp_path: Path) -> None:
-    import av
-    import numpy as np
-
-    def write(path: Path, value: int) -> None:
-        with av.open(str(path), "w") as c:
-            s = c.add_stream("libx264", rate=10, options={"crf": "0"})
-            s.pix_fmt, s.width, s.height = "yuv444p", 32, 32
-            for k in range(5):
-                img = np.full((32, 32, 3), 100, np.uint8)
-                if k == 3:
-                    img[:] = value
-                frame = av.VideoFrame.from_ndarray(img, format="rgb24")
-                for p in s.encode(frame):
-                    c.mux(p)
-            for p in s.encode():
-                c.mux(p)
-
-    write(tmp_path / "a.mp4", 100)
-    write(tmp_path / "b.mp4", 160)
-    compared, differ, worst = _frames_differ(tmp_path / "a.mp4", tmp_path / "b.mp4")
-    assert compared == 5 and differ == 1 and worst >= 50
 
 
 def test_the_project_copy_leaves_the_real_tree_alone(tmp_path: Path) -> None:
@@ -68,4 +43,6 @@ def test_the_probe_times_every_stage_of_a_preview_render(tmp_path: Path) -> None
                   "concatenation", "animations and updaters (per frame)"):
         assert stages[stage] > 0, stage
     assert result["frames"] > 100 and result["bytes"] > 0
+    # Stills encoded once, as the pipeline renders: fewer pictures than frames.
+    assert 0 < result["encoded_frames"] < result["frames"]
     assert result["mobjects_drawn_per_frame"] > 0

@@ -5,7 +5,9 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
-from collision_lessons.pipeline.deps import MISSING, Closure, ModuleGraph
+import pytest
+
+from collision_lessons.pipeline.deps import ANALYSIS_CACHE, MISSING, Closure, ModuleGraph
 from collision_lessons.pipeline.project import load_project
 
 EMPTY = "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"  # sha256 of nothing
@@ -245,3 +247,79 @@ def test_the_real_scenes_depend_on_the_core_functions_they_call() -> None:
     deps = graph.closure([("scenes.kit.motion", "LessonScene")])
     assert "scenes.kit.theme" in deps.digests
     assert deps.names["scenes.kit.motion"]  # the machinery every lesson shares
+
+
+# -- the analyses kept between runs ----------------------------------------------------------
+
+def _project_with_media(tmp_path: Path) -> Path:
+    closure(tmp_path, USES_F, ("app.scene", "Scene"))
+    (tmp_path / "media").mkdir()
+    return tmp_path
+
+
+class Analyses:
+    """Counts the modules parsed; ``new_process()`` forgets what this process analysed."""
+
+    def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
+        import collision_lessons.pipeline.deps as deps_module
+
+        self.seen: list[str] = []
+        self._monkeypatch, self._module = monkeypatch, deps_module
+        real = deps_module.analyse
+
+        def counting(graph: object, name: str, path: Path, source: bytes) -> object:
+            self.seen.append(name)
+            return real(graph, name, path, source)  # type: ignore[arg-type]
+
+        monkeypatch.setattr(deps_module, "analyse", counting)
+        self.new_process()
+
+    def new_process(self) -> None:
+        self._monkeypatch.setattr(self._module, "_ANALYSED", {})
+        self.seen.clear()
+
+
+def first_run(root: Path) -> Closure:
+    graph = ModuleGraph(load_project(root))
+    found = graph.closure([("app.scene", "Scene")])
+    graph.save()
+    return found
+
+
+def test_a_second_run_reads_the_analyses_instead_of_parsing_again(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    root = _project_with_media(tmp_path)
+    analyses = Analyses(monkeypatch)
+    expected = first_run(root)
+    assert "core.a" in analyses.seen and (root / "media" / ".cache" / ANALYSIS_CACHE).is_file()
+    analyses.new_process()
+    again = ModuleGraph(load_project(root)).closure([("app.scene", "Scene")])
+    assert analyses.seen == [] and again == expected  # the same digests, from the file
+
+
+def test_an_edited_module_is_analysed_again_and_the_others_are_not(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    root = _project_with_media(tmp_path)
+    analyses = Analyses(monkeypatch)
+    before = first_run(root)
+    (root / "core" / "a.py").write_text(CORE["core/a.py"].replace("K * x", "x * K"))
+    analyses.new_process()
+    after = ModuleGraph(load_project(root)).closure([("app.scene", "Scene")])
+    assert analyses.seen == ["core.a"]
+    assert after.digests["core.a"] != before.digests["core.a"]
+    assert after.digests["app.scene"] == before.digests["app.scene"]
+
+
+def test_a_damaged_or_foreign_cache_is_ignored(tmp_path: Path,
+                                               monkeypatch: pytest.MonkeyPatch) -> None:
+    root = _project_with_media(tmp_path)
+    expected = ModuleGraph(load_project(root), persist=False).closure([("app.scene", "Scene")])
+    cache = root / "media" / ".cache" / ANALYSIS_CACHE
+    cache.parent.mkdir(parents=True)
+    for text in ("{not json", '{"schema": "something-else/9", "modules": {}}', "[]"):
+        cache.write_text(text)
+        Analyses(monkeypatch)
+        graph = ModuleGraph(load_project(root))
+        assert graph.closure([("app.scene", "Scene")]) == expected
+        graph.save()  # replaced by a good one
+    assert ModuleGraph(load_project(root))._stored_entries()

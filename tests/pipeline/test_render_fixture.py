@@ -78,7 +78,7 @@ def test_a_render_writes_a_web_ready_video_captions_a_poster_and_its_manifest_en
         assert stream.codec_context.name == "h264"
         assert stream.codec_context.pix_fmt == "yuv420p"
         assert (stream.codec_context.width, stream.codec_context.height) == (854, 480)
-        assert stream.average_rate == 15
+        assert stream.guessed_rate == 15  # the nominal rate (stills last several frames)
         assert len(container.streams.audio) == 0  # no sound, so no audio track at all
         inks = [ink(frame.to_ndarray(format="rgb24")) for frame in container.decode(video=0)]
     frames = len(inks)
@@ -89,7 +89,8 @@ def test_a_render_writes_a_web_ready_video_captions_a_poster_and_its_manifest_en
     assert item["scene"] == {"dot-a": "DotA", "dot-b": "DotB", "formula": "Formula"}[lesson]
     assert (item["width"], item["height"], item["fps"], item["quality"]) == (854, 480, 15,
                                                                              "preview")
-    assert item["frames"] == frames and item["duration"] == pytest.approx(frames / 15, abs=0.07)
+    assert item["encoded_frames"] == frames  # each still picture encoded once
+    assert item["frames"] == round(item["duration"] * 15) >= frames
     assert item["sha256"]["video"] == sha(video)
     assert item["manim_version"] == metadata.version("manim")
     assert datetime.datetime.fromisoformat(item["rendered_at"]).tzinfo is not None

@@ -5,22 +5,20 @@ checked against a run-time trace of what each lesson really calls."""
 from __future__ import annotations
 
 import ast
-import functools
-import http.server
 import json
-import threading
-import time
+import os
 import tomllib
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
+from browser_helpers import chromium, serve
 from pipeline_helpers import REPO, copy_rendered, run_cli, run_cli_process
 
 import collision_lessons.track as track_module
 from collision_lessons.pipeline.captions import parse_srt, parse_vtt
-from collision_lessons.pipeline.deps import ModuleGraph
+from collision_lessons.pipeline.deps import ANALYSIS_CACHE, ModuleGraph
 from collision_lessons.pipeline.manifest import read_manifest
 from collision_lessons.pipeline.plan import make_plan
 from collision_lessons.pipeline.project import load_project, read_lessons
@@ -31,10 +29,6 @@ from scenes.kit.lessons import load_lessons
 pytestmark = pytest.mark.render
 
 LESSONS = list(tomllib.loads((REPO / "scenes" / "lessons.toml").read_text("utf-8"))["lessons"])
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                 "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync"]
 
 
 def entry(root: Path, lesson: str) -> dict[str, Any]:
@@ -54,7 +48,10 @@ def test_every_lesson_renders_a_web_ready_video_with_captions_poster_and_track(
                                                                       True)
     assert (info.width, info.height, info.fps) == (854, 480, 15)
     item = entry(rendered_repo, lesson)
-    assert item["duration"] == pytest.approx(info.duration) and item["frames"] == info.frames
+    assert item["duration"] == pytest.approx(info.duration)
+    assert item["encoded_frames"] == info.frames  # each still picture once
+    assert item["frames"] == round(info.duration * 15) > info.frames  # the timeline's frames
+    assert item["frame_rate_mode"] == "variable"
     cues = parse_srt((folder / f"{lesson}.srt").read_text(encoding="utf-8"))
     assert len(cues) >= 3
     assert parse_vtt((folder / f"{lesson}.vtt").read_text(encoding="utf-8")) == cues
@@ -109,23 +106,10 @@ def test_every_lesson_is_encoded_with_the_pipelines_x264_preset(
 
 # -- the page in a browser ----------------------------------------------------------------------
 
-class _Quiet(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, format: str, *args: Any) -> None:
-        pass
-
-
 @pytest.fixture
 def served(rendered_repo: Path) -> Iterator[str]:
-    """``media/`` over HTTP on localhost (file:// URLs may not load video)."""
-    handler = functools.partial(_Quiet, directory=str(rendered_repo / "media"))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    try:
-        yield f"http://127.0.0.1:{server.server_address[1]}/index.html"
-    finally:
-        server.shutdown()
-        thread.join()
+    with serve(rendered_repo / "media") as url:
+        yield f"{url}/index.html"
 
 
 _CHECK_EVERY_VIDEO = """async (posterTimes) => {
@@ -169,25 +153,13 @@ _CHECK_EVERY_VIDEO = """async (posterTimes) => {
 @pytest.mark.browser
 def test_the_page_plays_every_video_with_its_captions_in_chromium(rendered_repo: Path,
                                                                   served: str) -> None:
-    from playwright.sync_api import sync_playwright
-
     problems_seen: list[str] = []
-    with sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        try:
-            page = browser.new_page()
-            page.on("console", lambda m: m.type == "error" and problems_seen.append(m.text))
-            page.on("pageerror", lambda e: problems_seen.append(f"page error: {e}"))
-            page.on("requestfailed", lambda r: problems_seen.append(f"failed: {r.url}"))
-            page.on("response", lambda r: r.status >= 400 and problems_seen.append(
-                f"HTTP {r.status}: {r.url}"))
-            page.goto(served)
-            videos = page.evaluate(_CHECK_EVERY_VIDEO,
-                                   [entry(rendered_repo, name)["poster_time"] for name in LESSONS])
-            can_play = page.evaluate(
-                "document.createElement('video').canPlayType('video/mp4; codecs=\"avc1.640028\"')")
-        finally:
-            browser.close()
+    with chromium(problems_seen) as page:
+        page.goto(served)
+        videos = page.evaluate(_CHECK_EVERY_VIDEO,
+                               [entry(rendered_repo, name)["poster_time"] for name in LESSONS])
+        can_play = page.evaluate(
+            "document.createElement('video').canPlayType('video/mp4; codecs=\"avc1.640028\"')")
     assert can_play == "probably"  # Debian's Chromium decodes H.264
     assert [v["src"].split("/lessons/", 1)[1] for v in videos] == [
         f"{name}/preview/{name}.mp4" for name in LESSONS]
@@ -205,13 +177,22 @@ def test_the_page_plays_every_video_with_its_captions_in_chromium(rendered_repo:
 
 # -- only what changed --------------------------------------------------------------------------
 
-def test_a_render_with_nothing_changed_takes_under_two_seconds(rendered_repo: Path) -> None:
-    started = time.perf_counter()
-    result = run_cli_process(rendered_repo, "render", "--quality", "preview")
-    elapsed = time.perf_counter() - started
+def test_a_render_with_nothing_changed_does_no_heavy_work(rendered_repo: Path) -> None:
+    # Its time is measured by the benchmark (no timing here); what keeps it short is checked:
+    # no worker, no Manim or numpy imported, the module analyses read from the cache.
+    run_cli_process(rendered_repo, "list", "--quality", "preview")  # the cache is written
+    cache = rendered_repo / "media" / ".cache" / ANALYSIS_CACHE
+    assert cache.is_file()
+    env = {**os.environ, "PYTHONPROFILEIMPORTTIME": "1"}
+    result = run_cli_process(rendered_repo, "render", "--quality", "preview", env=env)
     assert result.returncode == 0, result.stdout + result.stderr
     assert f"nothing to render; {len(LESSONS)} up to date" in result.stdout
-    assert elapsed < 2.0
+    assert "worker" not in result.stdout
+    imported = {line.rsplit("|", 1)[1].strip() for line in result.stderr.splitlines()
+                if line.startswith("import time:")}
+    heavy = {"manim", "numpy", "av", "sympy", "scipy", "collision_core", "cairo"}
+    assert "collision_lessons.pipeline.plan" in imported
+    assert imported & heavy == set()
 
 
 Calls = dict[str, dict[str, set[tuple[str, str]]]]

@@ -20,6 +20,7 @@ import pytest
 import srt
 from scene_support import changed_lessons_file
 
+from collision_lessons.verify.detect import iter_frames
 from scenes.kit.lessons import LESSON_ENV, LESSONS_FILE_ENV, load_lessons
 
 pytestmark = pytest.mark.render
@@ -40,11 +41,14 @@ def _outputs(root: Path, name: str) -> tuple[Path, dict[str, Any]]:
 
 
 def _frames(mp4: Path) -> tuple[list[np.ndarray], float, tuple[int, int]]:
+    """The picture a player shows at every frame instant k / fps (a still picture, encoded once,
+    is shown at every frame of its hold)."""
     with av.open(str(mp4)) as container:
         stream = container.streams.video[0]
-        fps = float(stream.average_rate)
-        frames = [f.to_ndarray(format="rgb24") for f in container.decode(stream)]
-        return frames, fps, (stream.width, stream.height)
+        fps = float(stream.guessed_rate)
+        size = (stream.width, stream.height)
+    frames = [image for _, _, image in iter_frames(mp4, fps=fps)]
+    return frames, fps, size
 
 
 @pytest.fixture(scope="module")
