@@ -10,9 +10,12 @@ times):
 ``modules``   per project module, the hash of the definitions the render can reach
               (:mod:`collision_lessons.pipeline.deps`, from the roots the worker recorded)
 ``data``      project files other than Python that the render read
-``system``    the font files and the TeX programs and format files the render used
+``system``    the font files, the TeX programs and format files, and the voice's model and
+              config files the render used
 ``tools``     the versions of Manim, PyAV, ManimPango, pycairo and Python
-``pipeline``  the code of the worker, captions, poster and web-ready steps
+``narration`` off, or the voice setting and the versions of the speech and sound packages
+              (:mod:`collision_lessons.pipeline.narration`)
+``pipeline``  the code of the worker, captions, poster, web-ready and audio steps
 
 A lesson never rendered at the quality is ``new``. The reasons printed are the inputs that
 changed, named for the course team: "parameters changed", "core changed", "theme changed",
@@ -33,6 +36,7 @@ from typing import Any
 
 from collision_lessons.pipeline.deps import ModuleGraph
 from collision_lessons.pipeline.manifest import entry as manifest_entry
+from collision_lessons.pipeline.narration import Narration
 from collision_lessons.pipeline.project import QUALITIES, Project, RawLesson, check_lesson
 
 __all__ = [
@@ -57,13 +61,16 @@ REASONS = (
     "new", "output missing", "scene changed", "parameters changed", "text changed",
     "quality settings changed", "scene code changed", "core changed", "theme changed",
     "shared code changed", "data changed", "pipeline changed", "manim changed",
-    "tools changed", "fonts changed", "TeX changed", "forced",
+    "tools changed", "narration changed", "fonts changed", "TeX changed", "voice changed",
+    "forced",
 )
 #: Distributions whose versions are inputs of every render.
 TOOLS = ("manim", "av", "manimpango", "pycairo")
 #: Modules of collision_lessons whose code shapes what a render writes.
 RENDER_MODULES = ("pipeline.worker", "pipeline.captions", "pipeline.poster", "pipeline.webready",
-                  "track")
+                  "pipeline.audio", "pipeline.transcript", "track")
+#: The system files a render recorded, by kind, and the reason a change of them gives.
+SYSTEM_KINDS = {"fonts": "fonts changed", "tex": "TeX changed", "voice": "voice changed"}
 
 
 def _sha(value: Any) -> str:
@@ -175,8 +182,10 @@ class Plan:
 class _Context:
     """What every lesson of one plan shares: the module graph, file hashes, tool versions."""
 
-    def __init__(self, project: Project, graph: ModuleGraph | None) -> None:
+    def __init__(self, project: Project, graph: ModuleGraph | None,
+                 narration: Narration | None = None) -> None:
         self.project = project
+        self.narration = (narration or Narration(voice=project.voice)).inputs()
         self.graph = graph or ModuleGraph(project)
         self.hash = Hasher()
         self.tools = tool_versions()
@@ -209,8 +218,9 @@ def inputs_for(context: _Context, lesson: RawLesson, quality: str, deps: dict[st
         "modules": closure.digests,
         "data": {rel: context.hash(project.root / rel) for rel in deps.get("data", [])},
         "system": {kind: {p: context.hash(Path(p)) for p in system.get(kind, [])}
-                   for kind in ("fonts", "tex")},
+                   for kind in SYSTEM_KINDS},
         "tools": context.tools,
+        "narration": context.narration,
         "pipeline": context.pipeline,
     }
 
@@ -241,9 +251,12 @@ def compare(project: Project, old: dict[str, Any], new: dict[str, Any], scene_mo
         found.append("manim changed")
     elif old_tools != new["tools"]:
         found.append("tools changed")
+    if old.get("narration") != new["narration"]:
+        found.append("narration changed")
     old_system = old.get("system", {})
-    for kind, reason in (("fonts", "fonts changed"), ("tex", "TeX changed")):
-        if old_system.get(kind) != new["system"][kind]:
+    for kind, reason in SYSTEM_KINDS.items():
+        # A render from before the voice was an input recorded no voice files: none used.
+        if old_system.get(kind, {} if kind == "voice" else None) != new["system"][kind]:
             found.append(reason)
     order = {reason: i for i, reason in enumerate(REASONS)}
     return sorted(dict.fromkeys(found), key=lambda r: order.get(r, len(order)))
@@ -290,9 +303,10 @@ def plan_lesson(context: _Context, lesson: RawLesson, quality: str,
 
 def make_plan(project: Project, lessons: dict[str, RawLesson], names: list[str], quality: str,
               manifest: dict[str, Any], *, force: bool = False,
-              graph: ModuleGraph | None = None) -> Plan:
-    """The plan for lessons ``names`` (in that order) at ``quality``."""
-    context = _Context(project, graph)
+              graph: ModuleGraph | None = None, narration: Narration | None = None) -> Plan:
+    """The plan for lessons ``names`` (in that order) at ``quality``, narrated as
+    ``narration`` says (default: with the project's voice)."""
+    context = _Context(project, graph, narration)
     plan = Plan(quality)
     for name in names:
         plan.items.append(plan_lesson(context, lessons[name], quality, manifest, force))
@@ -300,6 +314,7 @@ def make_plan(project: Project, lessons: dict[str, RawLesson], names: list[str],
 
 
 def new_inputs(project: Project, lesson: RawLesson, quality: str, deps: dict[str, Any],
-               graph: ModuleGraph | None = None) -> dict[str, Any]:
+               graph: ModuleGraph | None = None, narration: Narration | None = None
+               ) -> dict[str, Any]:
     """The inputs to record for a finished render of ``lesson`` (with the deps it reported)."""
-    return inputs_for(_Context(project, graph), lesson, quality, deps)
+    return inputs_for(_Context(project, graph, narration), lesson, quality, deps)

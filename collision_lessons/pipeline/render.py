@@ -38,6 +38,11 @@ from typing import Any
 from collision_lessons.pipeline.deps import ModuleGraph
 from collision_lessons.pipeline.lock import MediaLock
 from collision_lessons.pipeline.manifest import read_manifest, write_json_atomic
+from collision_lessons.pipeline.narration import (
+    Narration,
+    missing_narration_pieces,
+    task_narration,
+)
 from collision_lessons.pipeline.page import write_page
 from collision_lessons.pipeline.plan import LessonPlan, Plan, make_plan, new_inputs
 from collision_lessons.pipeline.pool import Interrupts, WorkerProcess
@@ -90,6 +95,11 @@ class RenderOptions:
     dry_run: bool = False
     verbose: bool = False
     wait: bool = True
+    #: Narration on or off and the voice (None: on, with the project's voice setting).
+    narration: Narration | None = None
+
+    def narration_for(self, project: Project) -> Narration:
+        return self.narration or Narration(voice=project.voice)
 
 
 @dataclass
@@ -188,6 +198,8 @@ class _Run:
         self.pending: deque[LessonPlan] = deque(plan.to_render)
         self.workers: list[WorkerProcess] = []
         self.restarts = 0
+        self.narration = options.narration_for(project)
+        self.task_narration = task_narration(project, self.narration)
 
     def _spawn(self) -> None:
         slot = len(self.workers)
@@ -203,7 +215,8 @@ class _Run:
         worker.task = item
         workdir = self.run_dir / f"{item.lesson}.{item.quality}"
         sent = worker.send({"type": "render", "lesson": item.lesson, "quality": item.quality,
-                            "table": self.lessons[item.lesson].table, "workdir": str(workdir)})
+                            "table": self.lessons[item.lesson].table, "workdir": str(workdir),
+                            "narration": self.task_narration})
         if not sent:
             self.pending.appendleft(item)
             worker.task = None
@@ -318,7 +331,9 @@ class _Run:
             "sha256": result["sha256"],
             "video": result["video"],
             "poster_time": result["poster_time"],
-            "inputs": new_inputs(self.project, raw, quality, result["deps"], self.graph),
+            "audio": result.get("audio"),
+            "inputs": new_inputs(self.project, raw, quality, result["deps"], self.graph,
+                                 self.narration),
             "deps": result["deps"],
             "manim_version": result["manim_version"],
             "rendered_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
@@ -336,7 +351,7 @@ def render(project: Project, options: RenderOptions, reporter: Reporter) -> Rend
         if warning:
             reporter.line(f"warning: {warning}")
         plan = make_plan(project, lessons, names, options.quality, manifest,
-                         force=options.force)
+                         force=options.force, narration=options.narration_for(project))
         report_plan(plan, reporter, detailed=True)
         for name in orphans(project, lessons, manifest):
             reporter.line(f"  remove      {name}: no longer in {project.lessons_file.name}")
@@ -355,7 +370,8 @@ def render(project: Project, options: RenderOptions, reporter: Reporter) -> Rend
             graph = ModuleGraph(project)
             graph.freeze()
             plan = make_plan(project, lessons, names, options.quality, manifest,
-                             force=options.force, graph=graph)
+                             force=options.force, graph=graph,
+                             narration=options.narration_for(project))
             report_plan(plan, reporter, detailed=options.verbose)
             result = RenderResult(plan)
             result.failed = {item.lesson: item.error or "" for item in plan.invalid}
@@ -363,7 +379,8 @@ def render(project: Project, options: RenderOptions, reporter: Reporter) -> Rend
                 families = {family for lesson in manifest["lessons"].values()
                             for item in lesson.values()
                             for family in item.get("deps", {}).get("font_families", [])}
-                problems = missing_pieces(project, fonts=families)
+                problems = missing_pieces(project, fonts=families) + \
+                    missing_narration_pieces(options.narration_for(project), project.root)
                 if problems:
                     raise SystemPiecesMissing("\n".join(problems))
                 _Run(project, lessons, plan, manifest, graph, options, reporter, interrupts,

@@ -7,8 +7,11 @@ moves finished outputs into place (:mod:`collision_lessons.pipeline.render`).
 
 Protocol (JSON, one object a line)
 -----------------------------------
-stdin, from the main process: ``{"type": "render", "lesson", "quality", "table", "workdir"}`` or
-``{"type": "stop"}``; end of input also stops the worker.
+stdin, from the main process: ``{"type": "render", "lesson", "quality", "table", "workdir",
+"narration"}`` or ``{"type": "stop"}``; end of input also stops the worker. ``narration`` is
+None (silent) or the voice's files and the speech cache (:mod:`collision_lessons.pipeline.narration`):
+a scene class that takes a ``narration`` keyword gets them, and the soundtrack it ends with is
+muxed into the MP4 as AAC, with a transcript beside it (:mod:`collision_lessons.pipeline.audio`).
 Events, on the descriptor that was stdout when it started (anything else that prints to stdout
 goes to stderr instead): ``ready``, ``started``, ``progress`` (video seconds drawn), ``done``
 (with everything the manifest needs) and ``failed`` (one-line cause and the traceback).
@@ -44,7 +47,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TextIO
 
+from collision_lessons.pipeline.audio import publish_sound
 from collision_lessons.pipeline.captions import srt_to_vtt
+from collision_lessons.pipeline.narration import scene_narration
 from collision_lessons.pipeline.plan import sha256_file
 from collision_lessons.pipeline.poster import PosterPicker, frame_at, save_png
 from collision_lessons.pipeline.project import (
@@ -144,7 +149,8 @@ class Worker:
             started = time.perf_counter()
             workdir = Path(task["workdir"])
             try:
-                result = self.render(name, task["quality"], task["table"], workdir)
+                result = self.render(name, task["quality"], task["table"], workdir,
+                                     task.get("narration"))
             except (SystemExit, KeyboardInterrupt):
                 # Stopped (SIGTERM: by the main process, or because it died): no half files.
                 shutil.rmtree(workdir, ignore_errors=True)
@@ -157,8 +163,8 @@ class Worker:
             result["render_seconds"] = round(time.perf_counter() - started, 3)
             self.send("done", lesson=name, quality=task["quality"], result=result)
 
-    def render(self, name: str, quality: str, table: dict[str, Any], workdir: Path
-               ) -> dict[str, Any]:
+    def render(self, name: str, quality: str, table: dict[str, Any], workdir: Path,
+               narration: dict[str, Any] | None = None) -> dict[str, Any]:
         from manim import tempconfig
 
         q = QUALITIES[quality]
@@ -198,7 +204,7 @@ class Worker:
             module = importlib.import_module(self.scenes[lesson.scene])
             cls = getattr(module, lesson.scene)
             with tempconfig(settings):
-                scene = cls(lesson=lesson)
+                scene = cls(lesson=lesson, **scene_narration(cls, narration))
                 self._watch_frames(scene, name, picker)
                 scene.render()
             movie = Path(scene.renderer.file_writer.movie_file_path)
@@ -230,6 +236,8 @@ class Worker:
             raise RuntimeError(f"the scene wrote no video (no animation played?): {movie}")
         files = {kind: out / f"{name}{suffix}" for kind, suffix in OUTPUT_SUFFIXES.items()}
         faststart(movie, files["video"])
+        # The scene's soundtrack, if it has one, goes in after the video exists (audio.py).
+        sound = publish_sound(scene, files["video"], out, name, lesson.title)
         srt = movie.with_suffix(".srt")
         srt_text = srt.read_text(encoding="utf-8") if srt.is_file() else ""
         files["srt"].write_text(srt_text, encoding="utf-8")
@@ -273,6 +281,7 @@ class Worker:
             "files": sorted(published),
             "bytes": {file: path.stat().st_size for file, path in published.items()},
             "poster_time": round(poster_time, 3),
+            "audio": sound,
             "manim_version": self.manim_version,
             "deps": {
                 "roots": [list(root) for root in dict.fromkeys(roots)
@@ -283,6 +292,7 @@ class Worker:
                 "system": {
                     "fonts": sorted({f for f in map(font_file, recorder.fonts) if f}),
                     "tex": tex_files(recorder.tex_compilers),
+                    "voice": [] if sound is None else sound["voice_files"],
                 },
             },
         }

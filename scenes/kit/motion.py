@@ -9,6 +9,9 @@ track.
   bodies were all on screen and none of them animated (faded, moved) is recorded as held at
   rest at its current physical time.
 * Timeline and captions: :class:`scenes.kit.timeline.TimelineScene`.
+* Collision clicks (narrated renders): :meth:`LessonScene.collision_clicks` finds, for every
+  collision of a run while its bodies move on screen, the frame that shows it and the impulse
+  (:mod:`scenes.kit.soundtrack` makes the sound).
 
 The frame track (read by the pipeline to write ``<lesson>.track.json``)
 ------------------------------------------------------------------------
@@ -45,6 +48,7 @@ import numpy as np
 from manim import Animation, Mobject, Scene, ValueTracker, linear
 from manim.camera.camera import Camera
 
+from scenes.kit.soundtrack import Click, clicks_from_contacts
 from scenes.kit.timeline import TimelineScene
 
 __all__ = [
@@ -200,6 +204,7 @@ class LessonScene(TimelineScene):
         *,
         followers: Iterable[tuple[Mobject, int, np.ndarray]] = (),
         subcaption: str | None = None,
+        spoken: str | None = None,
     ) -> float:
         """Move the bodies of ``key`` from the current physical time to about ``phys_t1``.
 
@@ -262,8 +267,40 @@ class LessonScene(TimelineScene):
             mobject.move_to(drawn[index].get_center() + np.asarray(offset, dtype=float))
         self.track_segments.append(TrackSegment(frame0 / fps, self.frames / fps, t0, t1, key))
         if subcaption:
-            self.say(subcaption, at_frame=frame0)
+            self.say(subcaption, at_frame=frame0, spoken=spoken)
         return t1
+
+    def contact_frames(self) -> list[tuple[int, float, str, int]]:
+        """Every collision shown in a segment: ``(frame, impulse N s, run key, event index)``.
+
+        The frame is the one whose physical interval ``[t_k - dt/2, t_k + dt/2)`` holds the
+        collision (as ``collision-lessons verify`` times it); the impulse is ``|m (v - u)|`` of
+        the finite-mass body."""
+        fps = self.frame_rate
+        found: dict[tuple[str, int], tuple[int, float, str, int]] = {}
+        for seg in self.track_segments:
+            k0, k1 = round(seg.video_t0 * fps), round(seg.video_t1 * fps)
+            if k1 <= k0 or seg.phys_t1 <= seg.phys_t0:
+                continue
+            dt = (seg.phys_t1 - seg.phys_t0) / (k1 - k0)
+            run = self.track_runs[seg.run_key]
+            bodies = run.bodies
+            for index, event in enumerate(run.events):
+                if (seg.run_key, index) in found or not \
+                        seg.phys_t0 - dt / 2 <= event.time < seg.phys_t1 + dt / 2:
+                    continue
+                frame = k0 + math.floor((event.time - seg.phys_t0) / dt + 0.5)
+                if not k0 <= frame <= k1:
+                    continue
+                i_mass = bodies[event.i].mass
+                impulse = abs(i_mass * (event.v_i - event.u_i)) if math.isfinite(i_mass) \
+                    else abs(bodies[event.j].mass * (event.v_j - event.u_j))
+                found[(seg.run_key, index)] = (frame, impulse, seg.run_key, index)
+        return sorted(found.values())
+
+    def collision_clicks(self) -> list[Click]:
+        return clicks_from_contacts([(frame, impulse) for frame, impulse, _, _ in
+                                     self.contact_frames()], self.frame_rate)
 
     # -- mappings ----------------------------------------------------------------------------
 

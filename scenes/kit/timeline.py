@@ -10,6 +10,15 @@
   (``self.video_duration``). These are the two places where Manim's own semantics are changed.
 * Captions: :meth:`TimelineScene.say` adds a subcaption paced for reading and never lets two
   captions overlap; Manim writes them as an ``.srt`` beside the MP4.
+* Narration (``Scene(narration={"model", "config", "cache"})``, as the pipeline does unless
+  ``render --no-narration``): every caption is also spoken, in the words of
+  :mod:`scenes.kit.spoken` (or a scene's own ``spoken=`` text). Before the first frame the scene
+  is rehearsed (built once more without drawing, :meth:`TimelineScene.rehearse`): every
+  caption's spoken text is checked (a character the rule cannot say fails the lesson, naming
+  the caption) and synthesised (:mod:`scenes.kit.voice`, cached). Then each caption lasts as
+  long as its speech plus :data:`NARRATION_PAUSE_S`, with one cue per sentence timed to that
+  sentence's speech, and the picture waits for the voice. The scene ends with a
+  :class:`scenes.kit.soundtrack.Soundtrack` in ``self.soundtrack`` (None when silent).
 
 Motion and the frame track are added by :class:`scenes.kit.motion.LessonScene`.
 """
@@ -17,10 +26,11 @@ Motion and the frame track are added by :class:`scenes.kit.motion.LessonScene`.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 from typing import Any, ClassVar, cast
 
-from manim import Animation, FadeOut, ManimColor, Mobject, Scene, Text, Wait, config
+from manim import Animation, FadeOut, ManimColor, Mobject, Scene, Text, Wait, config, tempconfig
 from manim.camera.camera import Camera
 from manim.mobject.opengl.opengl_mobject import OpenGLMobject
 from manim.mobject.text.tex_mobject import SingleStringMathTex
@@ -28,10 +38,14 @@ from manim.mobject.text.tex_mobject import SingleStringMathTex
 from scenes.kit import theme
 from scenes.kit.lessons import Lesson, lesson_for_scene, make_params
 from scenes.kit.params import LessonError
+from scenes.kit.soundtrack import NarratedLine, Soundtrack, SpokenCue
+from scenes.kit.spoken import Unsayable, sentences, spoken_form
+from scenes.kit.voice import Narrator, VoiceSettings, narrator
 
 __all__ = [
     "CAPTION_LEAD_S",
     "CAPTION_MIN_S",
+    "NARRATION_PAUSE_S",
     "READING_WORDS_PER_SECOND",
     "TimelineScene",
 ]
@@ -42,6 +56,8 @@ READING_WORDS_PER_SECOND = 2.8
 CAPTION_LEAD_S = 0.5
 #: A caption stays at least this long.
 CAPTION_MIN_S = 2.0
+#: Narrated: the picture holds this long after a caption's speech ends, before the next one.
+NARRATION_PAUSE_S = 0.6
 
 
 class TimelineScene(Scene):
@@ -52,7 +68,8 @@ class TimelineScene(Scene):
     #: the scene's file; ``scenes.kit.lessons`` finds the scene through this attribute.
     Params: ClassVar[type]
 
-    def __init__(self, *args: Any, lesson: Lesson | None = None, **kwargs: Any) -> None:
+    def __init__(self, *args: Any, lesson: Lesson | None = None,
+                 narration: Mapping[str, Any] | None = None, **kwargs: Any) -> None:
         name = type(self).__name__
         self.lesson = lesson if lesson is not None else lesson_for_scene(name)
         # A subclass may draw its base scene's lessons (tests break a scene that way).
@@ -67,6 +84,17 @@ class TimelineScene(Scene):
         self._fps = float(config.frame_rate)
         #: Seconds into the video of a telling frame for the poster (read by the pipeline).
         self.poster_time: float | None = None
+        #: The voice (None: a silent video, today's captions paced for reading).
+        self.narrator: Narrator | None = None
+        if narration is not None:
+            settings = VoiceSettings(model=Path(narration["model"]),
+                                     config=Path(narration["config"]))
+            self.narrator = narrator(settings, Path(narration["cache"]))
+        #: What the scene says and sounds, once it has rendered narrated.
+        self.soundtrack: Soundtrack | None = None
+        self._narrated: list[NarratedLine] = []
+        #: While rehearsing: every caption, shown text and hand-written spoken text (or None).
+        self._rehearsal: list[tuple[str, str | None]] | None = None
         super().__init__(*args, **kwargs)
 
     # -- set-up ----------------------------------------------------------------------------
@@ -87,6 +115,34 @@ class TimelineScene(Scene):
     def prepare(self) -> None:
         """Compute the scene's physics from ``self.params`` (no drawing)."""
 
+    def render(self, preview: bool = False) -> None:
+        """Render; a narrated scene is rehearsed and its speech made first."""
+        if self.narrator is not None:
+            for shown, spoken in self.rehearse():
+                for sentence in self._sentences(shown, spoken):
+                    self.narrator.speak(sentence[1])
+        super().render(preview)
+
+    def rehearse(self) -> list[tuple[str, str | None]]:
+        """Every caption of this lesson, in order (shown text, hand-written spoken text or
+        None), from a build of the scene that draws nothing (Manim's ``dry_run`` and
+        ``skip_animations``); each caption's spoken form is checked on the way."""
+        with tempconfig({"dry_run": True}):
+            rehearsal = type(self)(lesson=self.lesson, skip_animations=True)
+            rehearsal._rehearsal = []
+            rehearsal.render()
+        return rehearsal._rehearsal
+
+    def tear_down(self) -> None:
+        if self.narrator is not None and self._rehearsal is None:
+            self.soundtrack = Soundtrack(lines=list(self._narrated),
+                                         clicks=self.collision_clicks())
+        super().tear_down()
+
+    def collision_clicks(self) -> list[Any]:
+        """The clicks of the collisions shown (:class:`scenes.kit.motion.LessonScene`)."""
+        return []
+
     # -- time --------------------------------------------------------------------------------
 
     @property
@@ -105,7 +161,7 @@ class TimelineScene(Scene):
         return max(1, round(seconds * self.frame_rate))
 
     def play(self, *args: Any, run_time: float = 1.0, subcaption: str | None = None,
-             **kwargs: Any) -> None:
+             spoken: str | None = None, **kwargs: Any) -> None:
         """``Scene.play`` lasting a whole number of frames (``run_time`` rounded to frames)."""
         if len(args) == 1 and isinstance(args[0], Wait):
             raise TypeError("use wait() for waits")
@@ -121,7 +177,7 @@ class TimelineScene(Scene):
         self.frames = frame0 + n
         self.after_frames(frame0, [a for a in args if isinstance(a, Animation)])
         if subcaption:
-            self.say(subcaption, at_frame=frame0)
+            self.say(subcaption, at_frame=frame0, spoken=spoken)
 
     def shows(self, mobject: Mobject) -> bool:
         """Whether any part of ``mobject`` is on screen (a group may be shown part by part)."""
@@ -159,8 +215,11 @@ class TimelineScene(Scene):
         super().add(*mobjects)
         return self
 
-    def say(self, content: str, *, at_frame: int | None = None) -> float:
-        """Add a caption starting now (after the previous one ends), sized for reading.
+    def say(self, content: str, *, at_frame: int | None = None, spoken: str | None = None
+            ) -> float:
+        """Add a caption starting now (after the previous one ends): sized for reading, or,
+        narrated, for its speech (see the module docstring). ``spoken`` replaces the words the
+        rule (:mod:`scenes.kit.spoken`) would say for ``content``.
 
         Returns its duration in seconds. Waits first if the previous caption is still showing.
         """
@@ -171,13 +230,50 @@ class TimelineScene(Scene):
         elif at_frame < self._caption_end_frame:
             raise RuntimeError(f"caption {content!r} would start while the previous one is "
                                "still showing; call finish_caption() first")
-        words = len(content.split())
-        duration = max(CAPTION_MIN_S, CAPTION_LEAD_S + words / READING_WORDS_PER_SECOND)
-        n = self._n_frames(duration)
+        if self._rehearsal is not None:
+            self._sentences(content, spoken)  # fails here, before any frame, if unsayable
+            self._rehearsal.append((content, spoken))
         offset = at_frame / self.frame_rate - self.time
-        self.add_subcaption(content, duration=n / self.frame_rate, offset=offset)
+        if self.narrator is None:
+            words = len(content.split())
+            duration = max(CAPTION_MIN_S, CAPTION_LEAD_S + words / READING_WORDS_PER_SECOND)
+            n = self._n_frames(duration)
+            self.add_subcaption(content, duration=n / self.frame_rate, offset=offset)
+        else:
+            n = self._narrate(content, spoken, at_frame, offset)
         self._caption_end_frame = at_frame + n
         return n / self.frame_rate
+
+    def _sentences(self, content: str, spoken: str | None) -> list[tuple[str, str]]:
+        """``(shown, spoken)`` per sentence of a caption: one cue each when the shown and the
+        spoken text have as many sentences, else one cue for the whole caption."""
+        try:
+            words = spoken_form(content if spoken is None else spoken)
+        except Unsayable as error:
+            raise LessonError(f"caption {content!r} cannot be spoken: {error}",
+                              lesson=self.lesson.name, scene=type(self).__name__) from error
+        shown_parts, spoken_parts = sentences(content), sentences(words)
+        if len(shown_parts) == len(spoken_parts):
+            return list(zip(shown_parts, spoken_parts, strict=True))
+        return [(content, words)]
+
+    def _narrate(self, content: str, spoken: str | None, at_frame: int, offset: float) -> int:
+        """Add the cues of a narrated caption starting at ``at_frame``; returns its frames."""
+        assert self.narrator is not None
+        pause = self.narrator.settings.sentence_pause_s
+        start = at_frame / self.frame_rate
+        cues, speech = [], []
+        t = start
+        for shown, words in self._sentences(content, spoken):
+            said = self.narrator.speak(words)
+            cues.append(SpokenCue(t, t + said.duration, shown, words))
+            speech.append(said.samples)
+            self.add_subcaption(shown, duration=said.duration, offset=offset + (t - start))
+            t += said.duration + pause
+        self._narrated.append(NarratedLine(tuple(cues), tuple(speech),
+                                           self.narrator.sample_rate))
+        spoken_s = cues[-1].end_s - start
+        return math.ceil((spoken_s + NARRATION_PAUSE_S) * self.frame_rate - 1e-9)
 
     def mark_poster(self) -> None:
         """Make the frame shown now the poster (the first call wins)."""

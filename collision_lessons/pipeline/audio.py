@@ -1,0 +1,289 @@
+"""The soundtrack in the MP4: mixed, loudness-normalised, AAC, beside the untouched video.
+
+A narrated scene ends with a soundtrack (``scene.soundtrack``, a
+:class:`scenes.kit.soundtrack.Soundtrack`: speech at the video times of its caption cues, clicks
+at the collisions). :func:`add_soundtrack` runs after the silent, web-ready MP4 exists:
+
+1. the video's duration is read from the container (the video stream's own duration: frames
+   may be of different lengths), and the soundtrack is mixed at :data:`SAMPLE_RATE` for exactly
+   that long, so audio and video start and end together;
+2. loudness: a gain brings the mix to :data:`TARGET_LUFS` integrated loudness (ITU-R BS.1770-4,
+   ``pyloudnorm``), and a look-ahead limiter keeps the true peak (4x oversampled) at
+   :data:`PEAK_CEILING_DBTP`, below the -1 dBTP that AAC's own overshoot must not cross; the
+   two alternate until the loudness is within :data:`LOUDNESS_TOLERANCE_LU`;
+3. the mix is encoded as AAC-LC, mono, 48 kHz (:data:`AAC_BIT_RATE`), and muxed with the
+   video's packets copied as they are (no re-encoding, timestamps kept), interleaved by time,
+   ``moov`` first (faststart);
+4. the result is checked: one AAC stream, its duration within one frame of the video's.
+
+:func:`measure` reads any MP4's audio back (decoded) and gives its loudness and true peak: the
+figures the manifest records and the tests check.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import asdict, dataclass
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "AAC_BIT_RATE",
+    "PEAK_CEILING_DBTP",
+    "SAMPLE_RATE",
+    "TARGET_LUFS",
+    "AudioReport",
+    "add_soundtrack",
+    "decode_audio",
+    "limit_true_peak",
+    "measure",
+    "normalise",
+    "publish_sound",
+    "true_peak_dbtp",
+]
+
+SAMPLE_RATE = 48_000
+TARGET_LUFS = -16.0
+#: The limiter's ceiling: 1 dB under the -1 dBTP the published file must stay below, for the
+#: overshoot of AAC's transform.
+PEAK_CEILING_DBTP = -2.0
+LOUDNESS_TOLERANCE_LU = 0.2
+#: Oversampling of the true-peak meter (BS.1770-4 annex 2 asks for at least 4x at 48 kHz).
+TRUE_PEAK_OVERSAMPLING = 4
+#: The limiter's look-ahead and release: the gain is at its lowest this long on each side of a
+#: peak, and moves smoothly over as long again.
+LIMITER_WINDOW_S = 0.005
+MAX_LOUDNESS_PASSES = 6
+AAC_BIT_RATE = 128_000
+#: The audio's end may differ from the video's by at most this many frames.
+MAX_DURATION_MISMATCH_FRAMES = 1.0
+
+
+@dataclass(frozen=True)
+class AudioReport:
+    """What was muxed: the manifest's ``audio`` entry."""
+
+    codec: str
+    sample_rate: int
+    channels: int
+    duration: float
+    loudness_lufs: float
+    true_peak_dbtp: float
+    speech_seconds: float
+    lines: int
+    cues: int
+    clicks: int
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def _db(x: float) -> float:
+    return 20 * math.log10(x) if x > 0 else -math.inf
+
+
+def _oversampled(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    from scipy.signal import resample_poly
+
+    out: npt.NDArray[np.float64] = resample_poly(x, TRUE_PEAK_OVERSAMPLING, 1)
+    return out
+
+
+def true_peak_dbtp(x: npt.NDArray[np.float64]) -> float:
+    """The true peak of ``x`` in dBTP (4x oversampled)."""
+    if len(x) == 0:
+        return -math.inf
+    return _db(float(np.max(np.abs(_oversampled(x)))))
+
+
+def loudness_lufs(x: npt.NDArray[np.float64], rate: int) -> float:
+    """Integrated loudness (BS.1770-4, gated) of mono ``x`` in LUFS."""
+    import pyloudnorm
+
+    return float(pyloudnorm.Meter(rate).integrated_loudness(x))
+
+
+def limit_true_peak(x: npt.NDArray[np.float64], rate: int, ceiling_dbtp: float
+                    ) -> npt.NDArray[np.float64]:
+    """``x`` with its gain lowered around every peak above ``ceiling_dbtp`` (true peak), and
+    only there: a minimum filter of the needed gain over the look-ahead window, smoothed by a
+    moving average no wider, so the gain is down before each peak arrives."""
+    from scipy.ndimage import minimum_filter1d, uniform_filter1d
+
+    ceiling = 10 ** (ceiling_dbtp / 20)
+    over = np.abs(_oversampled(x))[: len(x) * TRUE_PEAK_OVERSAMPLING]
+    envelope = over.reshape(len(x), TRUE_PEAK_OVERSAMPLING).max(axis=1)
+    needed = np.minimum(1.0, ceiling / np.maximum(envelope, 1e-12))
+    if needed.min() >= 1.0:
+        return x
+    size = 2 * max(1, round(LIMITER_WINDOW_S * rate)) + 1
+    gain = uniform_filter1d(minimum_filter1d(needed, size=size), size=size)
+    out: npt.NDArray[np.float64] = x * np.minimum(gain, 1.0)
+    return out
+
+
+def normalise(x: npt.NDArray[np.float64], rate: int, *, target_lufs: float = TARGET_LUFS,
+              ceiling_dbtp: float = PEAK_CEILING_DBTP) -> npt.NDArray[np.float64]:
+    """``x`` at ``target_lufs`` integrated loudness with its true peak at most
+    ``ceiling_dbtp`` (see the module docstring)."""
+    level = loudness_lufs(x, rate)
+    if not math.isfinite(level):
+        raise ValueError("the soundtrack is silent (no block above the loudness gate): "
+                         "nothing to normalise")
+    y = x
+    for _ in range(MAX_LOUDNESS_PASSES):
+        y = limit_true_peak(y * 10 ** ((target_lufs - level) / 20), rate, ceiling_dbtp)
+        level = loudness_lufs(y, rate)
+        if abs(level - target_lufs) <= LOUDNESS_TOLERANCE_LU:
+            break
+    # The limiter only lowers: a last pass keeps the ceiling after the final gain.
+    while true_peak_dbtp(y) > ceiling_dbtp:
+        y = limit_true_peak(y * 10 ** (-0.1 / 20), rate, ceiling_dbtp)
+    return y
+
+
+def _encode_aac(samples: npt.NDArray[np.float64], stream: Any) -> list[Any]:
+    import av
+
+    data = samples.astype(np.float32).reshape(1, -1)
+    packets: list[Any] = []
+    step = 1024 * 16
+    for start in range(0, data.shape[1], step):
+        frame = av.AudioFrame.from_ndarray(np.ascontiguousarray(data[:, start:start + step]),
+                                           format="fltp", layout="mono")
+        frame.sample_rate = SAMPLE_RATE
+        frame.pts = start
+        frame.time_base = Fraction(1, SAMPLE_RATE)
+        packets.extend(stream.encode(frame))
+    packets.extend(stream.encode(None))
+    return packets
+
+
+def _seconds(packet: Any) -> float:
+    ts = packet.dts if packet.dts is not None else packet.pts
+    return float(ts * packet.time_base) if ts is not None else 0.0
+
+
+def _video_duration(container: Any) -> tuple[float, float]:
+    video = container.streams.video[0]
+    rate = video.average_rate or video.guessed_rate
+    if video.duration is not None and video.time_base is not None:
+        duration = float(video.duration * video.time_base)
+    else:
+        duration = float(container.duration or 0) / 1e6
+    return duration, float(rate) if rate else 0.0
+
+
+def add_soundtrack(video: Path, soundtrack: Any) -> AudioReport:
+    """Give the silent MP4 ``video`` the scene's ``soundtrack`` as AAC (replaced in place, by a
+    rename: a failure leaves the silent file as it was)."""
+    import av
+
+    with av.open(str(video)) as source:
+        if source.streams.audio:
+            raise ValueError(f"{video} already has an audio stream")
+        duration, fps = _video_duration(source)
+    if not duration > 0:
+        raise ValueError(f"{video} has no duration to put sound under")
+    mix = normalise(soundtrack.mix(SAMPLE_RATE, duration), SAMPLE_RATE)
+    fd, tmp_name = tempfile.mkstemp(dir=video.parent, prefix=f".{video.stem}.", suffix=".mp4")
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        with av.open(str(video)) as source, av.open(
+            str(tmp), "w", format="mp4", options={"movflags": "faststart"}
+        ) as out:
+            video_in = source.streams.video[0]
+            video_out = out.add_stream_from_template(template=video_in)
+            audio_out = out.add_stream("aac", rate=SAMPLE_RATE, layout="mono")
+            audio_out.bit_rate = AAC_BIT_RATE
+            audio_out.time_base = Fraction(1, SAMPLE_RATE)
+            packets = [(p, video_out) for p in source.demux(video_in) if p.dts is not None]
+            audio = _encode_aac(mix, audio_out)
+            merged = sorted([*packets, *((p, audio_out) for p in audio)],
+                            key=lambda item: _seconds(item[0]))
+            for packet, stream in merged:
+                if stream is video_out:
+                    packet.stream = video_out
+                out.mux(packet)
+        report = _check(tmp, duration, fps, soundtrack)
+        os.replace(tmp, video)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return report
+
+
+def decode_audio(path: Path) -> tuple[npt.NDArray[np.float64], int]:
+    """The first audio stream of ``path`` decoded to mono float samples, and its rate: the
+    samples a player plays (the encoder's priming is cut by the container's edit list, and the
+    padding of the last AAC frame at the stream's duration)."""
+    import av
+
+    with av.open(str(path)) as container:
+        if not container.streams.audio:
+            raise ValueError(f"{path} has no audio stream")
+        stream = container.streams.audio[0]
+        chunks = [frame.to_ndarray().astype(np.float64).mean(axis=0)
+                  for frame in container.decode(stream)]
+        rate = int(stream.codec_context.sample_rate)
+        samples = np.concatenate(chunks) if chunks else np.zeros(0)
+        if stream.duration is not None and stream.time_base is not None:
+            samples = samples[: round(float(stream.duration * stream.time_base) * rate)]
+    return samples, rate
+
+
+def measure(path: Path) -> dict[str, float]:
+    """Loudness (LUFS), true peak (dBTP) and duration (s) of the decoded audio of ``path``."""
+    samples, rate = decode_audio(path)
+    return {"loudness_lufs": loudness_lufs(samples, rate),
+            "true_peak_dbtp": true_peak_dbtp(samples),
+            "duration": len(samples) / rate}
+
+
+def _check(path: Path, video_duration: float, fps: float, soundtrack: Any) -> AudioReport:
+    import av
+
+    with av.open(str(path)) as container:
+        streams = container.streams.audio
+        if len(streams) != 1 or streams[0].codec_context.name != "aac":
+            raise RuntimeError(f"{path}: expected one AAC audio stream, found "
+                               f"{[s.codec_context.name for s in streams]}")
+        stream = streams[0]
+        channels = stream.codec_context.channels
+    figures = measure(path)
+    mismatch = abs(figures["duration"] - video_duration) * fps
+    if mismatch > MAX_DURATION_MISMATCH_FRAMES:
+        raise RuntimeError(f"{path}: the audio lasts {figures['duration']:.4f} s, the video "
+                           f"{video_duration:.4f} s ({mismatch:.2f} frames apart)")
+    return AudioReport(
+        codec="aac", sample_rate=SAMPLE_RATE, channels=int(channels),
+        duration=round(figures["duration"], 4),
+        loudness_lufs=round(figures["loudness_lufs"], 2),
+        true_peak_dbtp=round(figures["true_peak_dbtp"], 2),
+        speech_seconds=round(float(soundtrack.speech_seconds()), 3),
+        lines=len(soundtrack.lines), cues=len(soundtrack.cues), clicks=len(soundtrack.clicks),
+    )
+
+
+def publish_sound(scene: Any, video: Path, out: Path, stem: str, title: str
+                  ) -> dict[str, Any] | None:
+    """The worker's sound step: if the rendered ``scene`` ends with a soundtrack, mux it into
+    ``video`` and write ``<stem>.transcript.txt`` into ``out``; returns the manifest's
+    ``audio`` entry (None for a silent scene)."""
+    from collision_lessons.pipeline.transcript import TRANSCRIPT_SUFFIX, write_transcript
+
+    soundtrack = getattr(scene, "soundtrack", None)
+    if soundtrack is None:
+        return None
+    report = add_soundtrack(video, soundtrack).as_dict()
+    write_transcript(out / f"{stem}{TRANSCRIPT_SUFFIX}", title, soundtrack.transcript())
+    settings = scene.narrator.settings
+    report["voice_files"] = sorted(os.path.realpath(p) for p in (settings.model, settings.config))
+    return report
