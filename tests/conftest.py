@@ -36,6 +36,14 @@ settings.register_profile("search", derandomize=False, print_blob=True,
                           max_examples=examples(settings.default.max_examples))
 settings.load_profile(_profile)
 
+#: One speech cache for the whole session, shared by every copy of the repository the tests
+#: render and by their workers (it is safe for parallel writers): each sentence is synthesised
+#: once per session. A cache named by the caller's own $COLLISION_SPEECH_CACHE is used instead.
+SPEECH_CACHE_ENV = "COLLISION_SPEECH_CACHE"
+_OWN_SPEECH_CACHE = SPEECH_CACHE_ENV not in os.environ
+if _OWN_SPEECH_CACHE:
+    os.environ[SPEECH_CACHE_ENV] = tempfile.mkdtemp(prefix="collision-speech-")
+
 
 @pytest.fixture(scope="session")
 def rendered_repo(tmp_path_factory: pytest.TempPathFactory) -> Path:
@@ -80,6 +88,8 @@ def pytest_collection_finish(session: pytest.Session) -> None:
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    if _OWN_SPEECH_CACHE:
+        shutil.rmtree(os.environ[SPEECH_CACHE_ENV], ignore_errors=True)
     if _CALLS_JOB is not None:
         process, out, _ = _CALLS_JOB
         if process.poll() is None:

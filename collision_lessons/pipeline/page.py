@@ -1,8 +1,9 @@
 """``media/index.html``: one static page with every lesson, to copy to a course's file storage.
 
 Each rendered lesson gets its title, its description, a ``<video controls preload="metadata"
-poster=...>`` with a ``<track kind="captions" srclang="en" default>``, its length, and links to
-its other qualities. The page shows the first quality of :data:`PAGE_QUALITIES` that was
+poster=...>`` with a ``<track kind="captions" srclang="en" default>``, its length, whether it
+has sound ("narrated, with sound" and a link to its transcript, or "no sound"), and links to its
+other qualities. The page shows the first quality of :data:`PAGE_QUALITIES` that was
 rendered. Every link is relative to ``media/`` (so the folder works wherever it is copied) and
 every text from the lessons file is HTML-escaped; names are also percent-encoded in URLs.
 """
@@ -20,7 +21,8 @@ __all__ = ["PAGE_QUALITIES", "PAGE_TITLE", "page_html", "write_page"]
 
 PAGE_TITLE = "Collisions in one dimension"
 PAGE_INTRO = ("Lesson videos for NCERT Class XI Physics, Unit 4: collisions in one dimension. "
-              "Every video has English captions.")
+              "Every video has English captions; a narrated video has sound (an English "
+              "voice and a click at each collision) and a transcript of what the voice says.")
 #: The quality the page shows, first available wins.
 PAGE_QUALITIES = ("1080p", "720p", "4k", "preview")
 _STYLE = """
@@ -65,6 +67,13 @@ def _article(lesson: RawLesson, rendered: dict[str, Any]) -> str:
               if q in rendered and q != quality]
     q = QUALITIES[quality]
     meta = [_length(float(item.get("duration", 0.0))), f"{quality} ({q.describe()})"]
+    if item.get("audio"):
+        transcript = f"{name}.transcript.txt"
+        meta.append("narrated, with sound" + (
+            f' (<a href="{_e(src(".transcript.txt"))}">transcript</a>)'
+            if transcript in files else ""))
+    else:
+        meta.append("no sound")
     if others:
         meta.append("also: " + ", ".join(others))
     return f"""<article id="{_e(name)}">

@@ -9,9 +9,10 @@ Protocol (JSON, one object a line)
 -----------------------------------
 stdin, from the main process: ``{"type": "render", "lesson", "quality", "table", "workdir",
 "narration"}`` or ``{"type": "stop"}``; end of input also stops the worker. ``narration`` is
-None (silent) or the voice's files and the speech cache (:mod:`collision_lessons.pipeline.narration`):
-a scene class that takes a ``narration`` keyword gets them, and the soundtrack it ends with is
-muxed into the MP4 as AAC, with a transcript beside it (:mod:`collision_lessons.pipeline.audio`).
+None (silent) or the voice's files and the speech cache
+(:mod:`collision_lessons.pipeline.narration`): a scene class that takes a ``narration``
+keyword gets them, and the soundtrack it ends with is muxed into the MP4 as AAC, with a
+transcript beside it (:mod:`collision_lessons.pipeline.audio`).
 Events, on the descriptor that was stdout when it started (anything else that prints to stdout
 goes to stderr instead): ``ready``, ``started``, ``progress`` (video seconds drawn), ``done``
 (with everything the manifest needs) and ``failed`` (one-line cause and the traceback).

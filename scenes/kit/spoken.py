@@ -31,8 +31,9 @@ The rule
 6. **Arrows and limits.** ``→`` is "tends to"; an arrow to infinity whose left side begins a
    clause (the start, after punctuation, or after the word "limit") is a condition: ``m₂/m₁ →
    ∞`` "as m two over m one tends to infinity".
-7. **Punctuation** stays (``. , ; : ? !``, apostrophes and hyphens in words); brackets in prose
-   become commas, dashes become commas, quotation marks are dropped.
+7. **Punctuation** stays (``. , ; : ? !``, apostrophes and hyphens in words); brackets holding
+   only words (prose) become commas, other brackets group a formula and are not said; dashes
+   become commas, quotation marks are dropped.
 
 Anything else (``^``, ``_``, ``*``, ``\\``, braces, a symbol this rule does not know) cannot be
 said: :class:`Unsayable` names the character and where it is, and the caption's scene fails
@@ -292,9 +293,13 @@ class _Speaker:
     def bracket(self, c: str) -> None:
         self.i += 1
         if c == "(":
-            in_math = self.glued or (self.out and self.out[-1] in _ROOTS.values()) \
-                or self.expr_start is not None
-            self.groups.append(bool(in_math))
+            close = self.text.find(")", self.i)
+            inside = self.text[self.i:close if close >= 0 else len(self.text)]
+            # A bracket of prose holds only words; anything else is a group of a formula.
+            prose = all(ch.isascii() and (ch.isalnum() or ch in " ,.;:'-") for ch in inside)
+            in_math = self.glued or bool(self.out and self.out[-1] in _ROOTS.values()) \
+                or not prose
+            self.groups.append(in_math)
             if not in_math:
                 self.out.append(",")
             self.glued = False
@@ -409,7 +414,7 @@ def _tidy(parts: list[str]) -> str:
     text = re.sub(r"([.;:?!])\s*,", r"\1", text)
     text = re.sub(r"\s+", " ", text).strip()
     text = re.sub(r"([,;:])(?=\S)", r"\1 ", text)
-    return text.lstrip(",; ")
+    return text.strip(",; ")
 
 
 def spoken_form(text: str) -> str:

@@ -115,13 +115,13 @@ class TimelineScene(Scene):
     def prepare(self) -> None:
         """Compute the scene's physics from ``self.params`` (no drawing)."""
 
-    def render(self, preview: bool = False) -> None:
+    def render(self, preview: bool = False) -> bool:
         """Render; a narrated scene is rehearsed and its speech made first."""
         if self.narrator is not None:
             for shown, spoken in self.rehearse():
                 for sentence in self._sentences(shown, spoken):
                     self.narrator.speak(sentence[1])
-        super().render(preview)
+        return super().render(preview)
 
     def rehearse(self) -> list[tuple[str, str | None]]:
         """Every caption of this lesson, in order (shown text, hand-written spoken text or
@@ -131,7 +131,7 @@ class TimelineScene(Scene):
             rehearsal = type(self)(lesson=self.lesson, skip_animations=True)
             rehearsal._rehearsal = []
             rehearsal.render()
-        return rehearsal._rehearsal
+        return rehearsal._rehearsal or []
 
     def tear_down(self) -> None:
         if self.narrator is not None and self._rehearsal is None:
