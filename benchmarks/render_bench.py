@@ -2,7 +2,8 @@
 
 Everything runs in a copy of the project (:mod:`benchmarks.render_runs`): the pipeline's
 own ``render`` and ``verify``, the encode-only bound (:mod:`benchmarks.encode_bound`),
-and one lesson rendered stage by stage (:mod:`benchmarks.render_probe`).
+one lesson rendered stage by stage (:mod:`benchmarks.render_probe`), and what narration costs
+(:mod:`benchmarks.narration_bench`: synthesis speed, renders with and without the voice).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks.config import BenchConfig
+from benchmarks.narration_bench import run_narration
 from benchmarks.render_experiments import experiments, profile_tables
 from benchmarks.render_runs import CliRun, ProjectCopy
 from benchmarks.report_model import Section, Table, Target, fmt_bytes, fmt_ratio, fmt_time
@@ -212,6 +214,7 @@ def run_render_section(cfg: BenchConfig, figures: Path) -> Section:
         data = _quality_rows(cfg, copy, section)
         target_quality = "1080p" if "1080p" in cfg.qualities else cfg.qualities[0]
         _full_renders(copy, target_quality, data, section)
+        data["narration"] = run_narration(copy, cfg.qualities[0], section)
         profile = profile_tables(copy, target_quality, section, figures)
         data["profile"] = profile
         if cfg.render_experiments:

@@ -53,12 +53,15 @@ class ProjectCopy:
             shutil.rmtree(self.root)
         shutil.copytree(source, self.root, ignore=_IGNORE)
         self.media = self.root / "media"
+        #: More environment for the commands run in the copy (a speech cache, say).
+        self.extra_env: dict[str, str] = {}
 
     def env(self) -> dict[str, str]:
         env = dict(os.environ)
         env["PYTHONPATH"] = str(self.root) + os.pathsep + env.get("PYTHONPATH", "")
         env["COLLISION_LESSONS_ROOT"] = str(self.root)
         env.pop("CI", None)  # plain progress lines either way; CI mode must not change timings
+        env.update(self.extra_env)
         return env
 
     def python(self, *args: str, timeout: float = COMMAND_TIMEOUT) -> CliRun:

@@ -26,7 +26,9 @@ Motion and the frame track are added by :class:`scenes.kit.motion.LessonScene`.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar, cast
 
@@ -48,6 +50,7 @@ __all__ = [
     "NARRATION_PAUSE_S",
     "READING_WORDS_PER_SECOND",
     "TimelineScene",
+    "VoiceoverTracker",
 ]
 
 #: Reading pace of the captions: Class XI learners, often in their second language.
@@ -58,6 +61,25 @@ CAPTION_LEAD_S = 0.5
 CAPTION_MIN_S = 2.0
 #: Narrated: the picture holds this long after a caption's speech ends, before the next one.
 NARRATION_PAUSE_S = 0.6
+
+
+@dataclass(frozen=True)
+class VoiceoverTracker:
+    """The caption of a ``voiceover`` block: when it started and how long it lasts (its speech
+    and the pause after it, or its reading time when silent), as manim-voiceover's tracker."""
+
+    scene: TimelineScene
+    start_frame: int
+    duration: float
+
+    def __post_init__(self) -> None:
+        if not self.duration > 0:
+            raise ValueError(f"a voiceover lasts > 0 s, got {self.duration!r}")
+
+    def get_remaining_duration(self, buff: float = 0.0) -> float:
+        """Seconds of the caption still to come (plus ``buff``), at least 0."""
+        elapsed = (self.scene.frames - self.start_frame) / self.scene.frame_rate
+        return max(0.0, self.duration - elapsed + buff)
 
 
 class TimelineScene(Scene):
@@ -274,6 +296,16 @@ class TimelineScene(Scene):
                                            self.narrator.sample_rate))
         spoken_s = cues[-1].end_s - start
         return math.ceil((spoken_s + NARRATION_PAUSE_S) * self.frame_rate - 1e-9)
+
+    @contextmanager
+    def voiceover(self, text: str, *, spoken: str | None = None) -> Iterator[VoiceoverTracker]:
+        """manim-voiceover's ``with self.voiceover(text=...) as tracker:`` on this kit: the
+        caption starts now (:meth:`say`), the block may play animations timed by
+        ``tracker.duration``, and on leaving it the picture holds until the voice is done."""
+        start = self.frames
+        duration = self.say(text, spoken=spoken)
+        yield VoiceoverTracker(self, start, duration)
+        self.finish_caption()
 
     def mark_poster(self) -> None:
         """Make the frame shown now the poster (the first call wins)."""

@@ -69,3 +69,12 @@ def test_the_probe_times_every_stage_of_a_preview_render(tmp_path: Path) -> None
         assert stages[stage] > 0, stage
     assert result["frames"] > 100 and result["bytes"] > 0
     assert result["mobjects_drawn_per_frame"] > 0
+
+
+def test_the_narration_benchmark_times_synthesis_against_the_speech_it_makes() -> None:
+    from benchmarks.narration_bench import SAMPLE_SENTENCES, synthesis_rtf
+
+    got = synthesis_rtf(SAMPLE_SENTENCES[:1])
+    assert got["sentences"] == 1 and got["speech_seconds"] > 1.0
+    assert got["rtf"] == got["synthesis_seconds"] / got["speech_seconds"] > 0
+    assert got["load_seconds"] > 0

@@ -47,11 +47,13 @@ def test_every_lesson_renders_a_web_ready_video_with_captions_poster_and_track(
         rendered_repo: Path, lesson: str) -> None:
     folder = rendered_repo / "media" / "lessons" / lesson / "preview"
     names = {p.name for p in folder.iterdir()}
-    assert names == {f"{lesson}{s}" for s in (".mp4", ".srt", ".vtt", ".png", ".track.json")}
+    assert names == {f"{lesson}{s}" for s in (".mp4", ".srt", ".vtt", ".png", ".track.json",
+                                              ".transcript.txt")}
     info = probe(folder / f"{lesson}.mp4")
     assert problems(info) == []
-    assert (info.codec, info.pix_fmt, info.audio, info.faststart) == ("h264", "yuv420p", (),
-                                                                      True)
+    # Narrated (tests/pipeline/test_narration.py measures the sound).
+    assert (info.codec, info.pix_fmt, info.audio, info.faststart) == ("h264", "yuv420p",
+                                                                      ("aac",), True)
     assert (info.width, info.height, info.fps) == (854, 480, 15)
     item = entry(rendered_repo, lesson)
     assert item["duration"] == pytest.approx(info.duration) and item["frames"] == info.frames

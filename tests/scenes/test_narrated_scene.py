@@ -42,6 +42,13 @@ class TwoCaptions(HeavyOnLightTwiceU):
         self.finish_caption()
 
 
+class Voiceover(HeavyOnLightTwiceU):
+    def construct(self) -> None:
+        with self.voiceover("Watch again.") as tracker:
+            self.play(FadeIn(self.title_card()), run_time=tracker.duration / 4)
+            self.seen = (tracker.duration, self.frames, tracker.get_remaining_duration())
+
+
 class Unsayable(HeavyOnLightTwiceU):
     def construct(self) -> None:
         self.play(FadeIn(self.title_card()), run_time=0.5)
@@ -77,6 +84,17 @@ def test_each_caption_lasts_its_speech_and_a_pause_with_a_cue_per_sentence(
     assert start < first.cues[-1].end_s + NARRATION_PAUSE_S + 1 / fps
     assert scene.video_duration >= second.cues[-1].end_s + NARRATION_PAUSE_S - 1e-9
     assert scene.soundtrack.transcript() == [first.spoken, second.spoken]
+
+
+def test_a_voiceover_block_as_in_manim_voiceover_holds_the_picture_for_its_voice(
+        tmp_path: Path) -> None:
+    scene = build(Voiceover, tmp_path)
+    (line,) = scene.soundtrack.lines
+    duration, played, remaining = scene.seen
+    held = line.cues[-1].end_s + NARRATION_PAUSE_S
+    assert held - 1e-9 <= duration < held + 1 / scene.frame_rate
+    assert remaining == pytest.approx(duration - played / scene.frame_rate)
+    assert scene.video_duration == pytest.approx(duration)  # held until the voice is done
 
 
 def test_a_caption_the_rule_cannot_say_fails_the_lesson_before_any_frame(
