@@ -10,7 +10,8 @@ at the collisions). :func:`add_soundtrack` runs after the silent, web-ready MP4 
 2. loudness: a gain brings the mix to :data:`TARGET_LUFS` integrated loudness (ITU-R BS.1770-4,
    ``pyloudnorm``), and a look-ahead limiter keeps the true peak (4x oversampled) at
    :data:`PEAK_CEILING_DBTP`, below the -1 dBTP that AAC's own overshoot must not cross; the
-   two alternate until the loudness is within :data:`LOUDNESS_TOLERANCE_LU`;
+   two alternate until the loudness is within :data:`LOUDNESS_TOLERANCE_LU`; if the decoded
+   AAC still peaks at -1 dBTP or above, it is made again with a lower ceiling;
 3. the mix is encoded as AAC-LC, mono, 48 kHz (:data:`AAC_BIT_RATE`), and muxed with the
    video's packets copied as they are (no re-encoding, timestamps kept), interleaved by time,
    ``moov`` first (faststart);
@@ -24,7 +25,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from dataclasses import asdict, dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -50,9 +50,14 @@ __all__ = [
 
 SAMPLE_RATE = 48_000
 TARGET_LUFS = -16.0
-#: The limiter's ceiling: 1 dB under the -1 dBTP the published file must stay below, for the
-#: overshoot of AAC's transform.
-PEAK_CEILING_DBTP = -2.0
+#: The true peak the published file must stay below (EBU R 128 for streaming, after decoding).
+MAX_TRUE_PEAK_DBTP = -1.0
+#: The limiter's ceiling: 1.5 dB under that, for the overshoot of AAC's transform (measured
+#: here: up to 0.7 dB); if the decoded file still peaks too high, it is made again with the
+#: ceiling a dB lower (:data:`CEILING_STEP_DB`, at most :data:`MAX_ENCODES` times).
+PEAK_CEILING_DBTP = -2.5
+CEILING_STEP_DB = 1.0
+MAX_ENCODES = 3
 LOUDNESS_TOLERANCE_LU = 0.2
 #: Oversampling of the true-peak meter (BS.1770-4 annex 2 asks for at least 4x at 48 kHz).
 TRUE_PEAK_OVERSAMPLING = 4
@@ -191,10 +196,33 @@ def add_soundtrack(video: Path, soundtrack: Any) -> AudioReport:
         duration, fps = _video_duration(source)
     if not duration > 0:
         raise ValueError(f"{video} has no duration to put sound under")
-    mix = normalise(soundtrack.mix(SAMPLE_RATE, duration), SAMPLE_RATE)
-    fd, tmp_name = tempfile.mkstemp(dir=video.parent, prefix=f".{video.stem}.", suffix=".mp4")
-    os.close(fd)
-    tmp = Path(tmp_name)
+    mix = soundtrack.mix(SAMPLE_RATE, duration)
+    ceiling = PEAK_CEILING_DBTP
+    for attempt in range(MAX_ENCODES):
+        report = _encode(video, normalise(mix, SAMPLE_RATE, ceiling_dbtp=ceiling), duration,
+                         fps, soundtrack)
+        if report.true_peak_dbtp < MAX_TRUE_PEAK_DBTP or attempt == MAX_ENCODES - 1:
+            break
+        ceiling -= CEILING_STEP_DB
+    if report.true_peak_dbtp >= MAX_TRUE_PEAK_DBTP:
+        _pending(video).unlink(missing_ok=True)
+        raise RuntimeError(f"{video}: the AAC soundtrack peaks at {report.true_peak_dbtp} dBTP "
+                           f"even with the limiter at {ceiling} dBTP")
+    os.replace(_pending(video), video)
+    return report
+
+
+def _pending(video: Path) -> Path:
+    """Where the MP4 with sound is made, beside the silent one (same folder: one rename)."""
+    return video.with_name(f".{video.stem}.with-sound.mp4")
+
+
+def _encode(video: Path, mix: npt.NDArray[np.float64], duration: float, fps: float,
+            soundtrack: Any) -> AudioReport:
+    """Mux ``mix`` as AAC beside the video packets of ``video`` into its pending file."""
+    import av
+
+    tmp = _pending(video)
     try:
         with av.open(str(video)) as source, av.open(
             str(tmp), "w", format="mp4", options={"movflags": "faststart"}
@@ -213,7 +241,6 @@ def add_soundtrack(video: Path, soundtrack: Any) -> AudioReport:
                     packet.stream = video_out
                 out.mux(packet)
         report = _check(tmp, duration, fps, soundtrack)
-        os.replace(tmp, video)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

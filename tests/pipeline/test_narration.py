@@ -90,7 +90,9 @@ def test_inside_every_cue_there_is_speech_and_between_cues_silence(
     for cue in cues:
         inside = cue_levels(levels, cue.start_ms / 1000 + EDGE_S, cue.end_ms / 1000 - EDGE_S)
         assert len(inside) and np.mean(inside > SPEECH_DBFS) >= SPEECH_SHARE, cue.text
-    clicks = click_onsets(samples, rate)
+    # Collisions click between cues too: their frames (from the track) are not judged.
+    track = read_track(folder(rendered_repo, lesson) / f"{lesson}.track.json")
+    clicks = [t for t, _, _ in expected_contacts(track)]
     for a, b in gaps_between(cues, len(samples) / rate, EDGE_S):
         first = math.ceil(a / WINDOW_S)
         quiet = [lv for k, lv in enumerate(cue_levels(levels, a, b))
