@@ -89,3 +89,15 @@ def test_a_lesson_not_rendered_yet_is_named_without_a_video() -> None:
     html = page_html({"a": lesson("a", title="Lesson <A>")}, manifest)
     assert "<video" not in html
     assert "Not rendered yet: Lesson &lt;A&gt;." in html
+
+
+def test_the_page_says_which_videos_have_sound_and_links_their_transcripts() -> None:
+    manifest = empty_manifest()
+    narrated = rendered("a", "preview")
+    narrated["preview"]["audio"] = {"codec": "aac", "loudness_lufs": -16.2}
+    narrated["preview"]["bytes"]["a.transcript.txt"] = 1
+    manifest["lessons"] = {"a": narrated, "b": rendered("b", "preview")}
+    html = page_html({"a": lesson("a"), "b": lesson("b")}, manifest)
+    a, b = (html.split(f'<article id="{n}">')[1].split("</article>")[0] for n in "ab")
+    assert "narrated, with sound" in a and 'href="lessons/a/preview/a.transcript.txt"' in a
+    assert "no sound" in b and "transcript" not in b

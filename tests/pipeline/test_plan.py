@@ -172,6 +172,34 @@ def test_a_changed_font_file_renders_again(state: tuple[Project, dict[str, Any]]
     assert plan_dot_a(project, manifest).reasons == ("fonts changed",)
 
 
+def test_a_changed_voice_file_renders_again(state: tuple[Project, dict[str, Any]]) -> None:
+    project, manifest = state
+    model = project.root / "voice.onnx"
+    model.write_bytes(b"weights")
+    item = manifest["lessons"]["dot-a"]["preview"]
+    item["deps"] = {**DOT_A_DEPS, "system": {"fonts": [], "tex": [], "voice": [str(model)]}}
+    item["inputs"] = new_inputs(project, read_lessons(project)["dot-a"], "preview", item["deps"])
+    assert plan_dot_a(project, manifest).reasons == ()
+    model.write_bytes(b"other weights")
+    assert plan_dot_a(project, manifest).reasons == ("voice changed",)
+
+
+def test_narrated_or_silent_and_the_voice_setting_are_inputs(
+        state: tuple[Project, dict[str, Any]]) -> None:
+    from collision_lessons.pipeline.narration import Narration
+
+    project, manifest = state
+    lessons = read_lessons(project)
+
+    def reasons(narration: Narration) -> tuple[str, ...]:
+        plan = make_plan(project, lessons, ["dot-a"], "preview", manifest, narration=narration)
+        return plan.items[0].reasons
+
+    assert reasons(Narration(voice=project.voice)) == ()
+    assert reasons(Narration(enabled=False)) == ("narration changed",)
+    assert reasons(Narration(voice="/voices/other.onnx")) == ("narration changed",)
+
+
 def test_the_summary_counts_lessons_by_their_first_reason() -> None:
     plan = Plan("1080p", [
         LessonPlan("a", "1080p", "render", ("parameters changed", "core changed")),
