@@ -157,6 +157,9 @@ class TimelineScene(Scene):
 
     def tear_down(self) -> None:
         if self.narrator is not None and self._rehearsal is None:
+            # A scene that ends on a caption still being spoken holds its last frame until the
+            # voice is done: the video never cuts a sentence short.
+            self.finish_caption()
             self.soundtrack = Soundtrack(lines=list(self._narrated),
                                          clicks=self.collision_clicks())
         super().tear_down()

@@ -94,7 +94,7 @@ def test_a_render_writes_a_web_ready_video_captions_a_poster_and_its_manifest_en
     assert item["manim_version"] == metadata.version("manim")
     assert datetime.datetime.fromisoformat(item["rendered_at"]).tzinfo is not None
     assert set(item["inputs"]) == {"lesson", "quality", "modules", "data", "system", "tools",
-                                   "pipeline"}
+                                   "narration", "pipeline"}
     assert item["parameters"] == {"dot-a": {"x": 1.0, "pause_s": 0.0},
                                   "dot-b": {"x": 2.0, "explode": False},
                                   "formula": {"tex": r"e = \sqrt{h^\prime / h}"}}[lesson]

@@ -7,7 +7,9 @@ from __future__ import annotations
 import ast
 import functools
 import http.server
+import io
 import json
+import re
 import threading
 import time
 import tomllib
@@ -112,8 +114,36 @@ def test_every_lesson_is_encoded_with_the_pipelines_x264_preset(
 # -- the page in a browser ----------------------------------------------------------------------
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):
+    """Serves media/ as the course's file storage would: with byte ranges (RFC 9110, 14), which
+    a browser needs to seek in a video it has not downloaded yet (without them Chromium reports
+    a narrated lesson as not seekable and plays it from the start)."""
+
     def log_message(self, format: str, *args: Any) -> None:
         pass
+
+    def end_headers(self) -> None:
+        self.send_header("Accept-Ranges", "bytes")
+        super().end_headers()
+
+    def send_head(self) -> Any:
+        wanted = re.fullmatch(r"bytes=(\d*)-(\d*)", self.headers.get("Range", "").strip())
+        path = Path(self.translate_path(self.path))
+        if wanted is None or not path.is_file():
+            return super().send_head()
+        data = path.read_bytes()
+        size = len(data)
+        first, last = wanted.groups()
+        start = int(first) if first else max(0, size - int(last or 0))
+        end = min(size - 1, int(last)) if first and last else size - 1
+        if start >= size or start > end:
+            self.send_error(416, "Requested Range Not Satisfiable")
+            return None
+        self.send_response(206)
+        self.send_header("Content-Type", self.guess_type(str(path)))
+        self.send_header("Content-Range", f"bytes {start}-{end}/{size}")
+        self.send_header("Content-Length", str(end - start + 1))
+        self.end_headers()
+        return io.BytesIO(data[start:end + 1])
 
 
 @pytest.fixture
@@ -162,6 +192,7 @@ _CHECK_EVERY_VIDEO = """async (posterTimes) => {
     }
     out.push({src: video.currentSrc, duration: video.duration, width: video.videoWidth,
               cues: element.track.cues.length, decoded: video.webkitDecodedFrameCount,
+              audio: video.webkitAudioDecodedByteCount,
               lit: lit, poster: video.poster, kind: element.kind, lang: element.srclang});
   }
   return out;
@@ -180,7 +211,11 @@ def test_the_page_plays_every_video_with_its_captions_in_chromium(rendered_repo:
             page = browser.new_page()
             page.on("console", lambda m: m.type == "error" and problems_seen.append(m.text))
             page.on("pageerror", lambda e: problems_seen.append(f"page error: {e}"))
-            page.on("requestfailed", lambda r: problems_seen.append(f"failed: {r.url}"))
+            # A video request the browser cancels itself when it seeks (it asks for the bytes
+            # at the new time instead) is not a failure of the page.
+            page.on("requestfailed", lambda r: (
+                r.url.endswith(".mp4") and "ERR_ABORTED" in (r.failure or "")
+            ) or problems_seen.append(f"failed: {r.url} ({r.failure})"))
             page.on("response", lambda r: r.status >= 400 and problems_seen.append(
                 f"HTTP {r.status}: {r.url}"))
             page.goto(served)
@@ -200,6 +235,7 @@ def test_the_page_plays_every_video_with_its_captions_in_chromium(rendered_repo:
         vtt = (rendered_repo / "media" / "lessons" / name / "preview" / f"{name}.vtt")
         assert video["cues"] == len(parse_vtt(vtt.read_text(encoding="utf-8"))) > 0
         assert video["decoded"] > 0 and video["lit"] > 0  # frames really decode and show
+        assert video["audio"] > 0  # and so does the narration
         assert video["poster"].endswith(f"/lessons/{name}/preview/{name}.png")
         assert (video["kind"], video["lang"]) == ("captions", "en")
     assert problems_seen == []

@@ -49,6 +49,12 @@ class Voiceover(HeavyOnLightTwiceU):
             self.seen = (tracker.duration, self.frames, tracker.get_remaining_duration())
 
 
+class EndsSpeaking(HeavyOnLightTwiceU):
+    def construct(self) -> None:
+        self.play(FadeIn(self.title_card()), run_time=0.5)
+        self.say("The last words are never cut.")
+
+
 class Unsayable(HeavyOnLightTwiceU):
     def construct(self) -> None:
         self.play(FadeIn(self.title_card()), run_time=0.5)
@@ -95,6 +101,13 @@ def test_a_voiceover_block_as_in_manim_voiceover_holds_the_picture_for_its_voice
     assert held - 1e-9 <= duration < held + 1 / scene.frame_rate
     assert remaining == pytest.approx(duration - played / scene.frame_rate)
     assert scene.video_duration == pytest.approx(duration)  # held until the voice is done
+
+
+def test_a_scene_ending_on_a_caption_holds_its_last_frame_until_the_voice_is_done(
+        tmp_path: Path) -> None:
+    scene = build(EndsSpeaking, tmp_path)
+    (line,) = scene.soundtrack.lines
+    assert scene.video_duration >= line.cues[-1].end_s + NARRATION_PAUSE_S - 1e-9
 
 
 def test_a_caption_the_rule_cannot_say_fails_the_lesson_before_any_frame(
