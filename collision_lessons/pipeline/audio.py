@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from dataclasses import asdict, dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -42,8 +43,11 @@ __all__ = [
     "add_soundtrack",
     "decode_audio",
     "limit_true_peak",
+    "limiter_gain",
+    "loudness_lufs",
     "measure",
     "normalise",
+    "peak_envelope",
     "publish_sound",
     "true_peak_dbtp",
 ]
@@ -59,8 +63,10 @@ PEAK_CEILING_DBTP = -2.5
 CEILING_STEP_DB = 1.0
 MAX_ENCODES = 3
 LOUDNESS_TOLERANCE_LU = 0.2
-#: Oversampling of the true-peak meter (BS.1770-4 annex 2 asks for at least 4x at 48 kHz).
+#: Oversampling of the true-peak meter (BS.1770-4 annex 2 asks for at least 4x at 48 kHz) and
+#: the length of its interpolation filter.
 TRUE_PEAK_OVERSAMPLING = 4
+TRUE_PEAK_TAPS = 48
 #: The limiter's look-ahead and release: the gain is at its lowest this long on each side of a
 #: peak, and moves smoothly over as long again.
 LIMITER_WINDOW_S = 0.005
@@ -93,18 +99,43 @@ def _db(x: float) -> float:
     return 20 * math.log10(x) if x > 0 else -math.inf
 
 
-def _oversampled(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    from scipy.signal import resample_poly
+def _true_peak_filter() -> npt.NDArray[np.float64]:
+    """The interpolation filter of the true-peak meter: 48 taps, 12 per phase of the 4x
+    oversampling (the size of BS.1770-4 annex 2's example filter), windowed sinc."""
+    from scipy.signal import firwin
 
-    out: npt.NDArray[np.float64] = resample_poly(x, TRUE_PEAK_OVERSAMPLING, 1)
+    taps: npt.NDArray[np.float64] = firwin(TRUE_PEAK_TAPS, 1 / TRUE_PEAK_OVERSAMPLING,
+                                           window=("kaiser", 8.0)) * TRUE_PEAK_OVERSAMPLING
+    return taps
+
+
+def _oversampled(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    from scipy.signal import upfirdn
+
+    out: npt.NDArray[np.float64] = upfirdn(_true_peak_filter(), x, TRUE_PEAK_OVERSAMPLING)
     return out
+
+
+def peak_envelope(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Per sample of ``x``, the largest magnitude of the 4x oversampled signal around it."""
+    if len(x) == 0:
+        return np.zeros(0)
+    over = np.abs(_oversampled(x))
+    # upfirdn delays by half the filter; the oversampled sample 4 n + delay is sample n.
+    delay = (TRUE_PEAK_TAPS - 1) // 2
+    over = over[delay:delay + len(x) * TRUE_PEAK_OVERSAMPLING]
+    over = np.pad(over, (0, len(x) * TRUE_PEAK_OVERSAMPLING - len(over)))
+    envelope = np.abs(x)
+    for phase in range(TRUE_PEAK_OVERSAMPLING):  # one strided pass per phase: fast in NumPy
+        envelope = np.maximum(envelope, over[phase::TRUE_PEAK_OVERSAMPLING])
+    return envelope
 
 
 def true_peak_dbtp(x: npt.NDArray[np.float64]) -> float:
     """The true peak of ``x`` in dBTP (4x oversampled)."""
     if len(x) == 0:
         return -math.inf
-    return _db(float(np.max(np.abs(_oversampled(x)))))
+    return _db(float(np.max(peak_envelope(x))))
 
 
 def loudness_lufs(x: npt.NDArray[np.float64], rate: int) -> float:
@@ -114,42 +145,57 @@ def loudness_lufs(x: npt.NDArray[np.float64], rate: int) -> float:
     return float(pyloudnorm.Meter(rate).integrated_loudness(x))
 
 
-def limit_true_peak(x: npt.NDArray[np.float64], rate: int, ceiling_dbtp: float
-                    ) -> npt.NDArray[np.float64]:
-    """``x`` with its gain lowered around every peak above ``ceiling_dbtp`` (true peak), and
-    only there: a minimum filter of the needed gain over the look-ahead window, smoothed by a
-    moving average no wider, so the gain is down before each peak arrives."""
+def limiter_gain(envelope: npt.NDArray[np.float64], rate: int, ceiling_dbtp: float
+                 ) -> npt.NDArray[np.float64]:
+    """The gain (at most 1) that keeps a signal with true-peak ``envelope`` at ``ceiling_dbtp``:
+    a minimum filter of the needed gain over the look-ahead window, smoothed by a moving average
+    no wider, so the gain is down before each peak arrives and never above what it needs."""
     from scipy.ndimage import minimum_filter1d, uniform_filter1d
 
     ceiling = 10 ** (ceiling_dbtp / 20)
-    over = np.abs(_oversampled(x))[: len(x) * TRUE_PEAK_OVERSAMPLING]
-    envelope = over.reshape(len(x), TRUE_PEAK_OVERSAMPLING).max(axis=1)
     needed = np.minimum(1.0, ceiling / np.maximum(envelope, 1e-12))
     if needed.min() >= 1.0:
-        return x
+        return needed
     size = 2 * max(1, round(LIMITER_WINDOW_S * rate)) + 1
-    gain = uniform_filter1d(minimum_filter1d(needed, size=size), size=size)
-    out: npt.NDArray[np.float64] = x * np.minimum(gain, 1.0)
+    gain: npt.NDArray[np.float64] = np.minimum(
+        uniform_filter1d(minimum_filter1d(needed, size=size), size=size), needed)
+    return gain
+
+
+def limit_true_peak(x: npt.NDArray[np.float64], rate: int, ceiling_dbtp: float
+                    ) -> npt.NDArray[np.float64]:
+    """``x`` with its gain lowered around every peak above ``ceiling_dbtp`` (true peak), and
+    only there (:func:`limiter_gain`)."""
+    out: npt.NDArray[np.float64] = x * limiter_gain(peak_envelope(x), rate, ceiling_dbtp)
     return out
 
 
 def normalise(x: npt.NDArray[np.float64], rate: int, *, target_lufs: float = TARGET_LUFS,
               ceiling_dbtp: float = PEAK_CEILING_DBTP) -> npt.NDArray[np.float64]:
     """``x`` at ``target_lufs`` integrated loudness with its true peak at most
-    ``ceiling_dbtp`` (see the module docstring)."""
+    ``ceiling_dbtp`` (see the module docstring).
+
+    The oversampled envelope is computed once: it scales with the gain, and the limiter's gain
+    moves slowly (over :data:`LIMITER_WINDOW_S`), so each pass only rescales it."""
     level = loudness_lufs(x, rate)
     if not math.isfinite(level):
         raise ValueError("the soundtrack is silent (no block above the loudness gate): "
                          "nothing to normalise")
+    envelope = peak_envelope(x)
+    gain = 10 ** ((target_lufs - level) / 20)
     y = x
     for _ in range(MAX_LOUDNESS_PASSES):
-        y = limit_true_peak(y * 10 ** ((target_lufs - level) / 20), rate, ceiling_dbtp)
+        y = x * gain * limiter_gain(gain * envelope, rate, ceiling_dbtp)
         level = loudness_lufs(y, rate)
         if abs(level - target_lufs) <= LOUDNESS_TOLERANCE_LU:
             break
-    # The limiter only lowers: a last pass keeps the ceiling after the final gain.
+        gain *= 10 ** ((target_lufs - level) / 20)
+    # The limiter's gain varies, so the rescaled envelope is not quite the result's: its own
+    # peak is measured, and the limiter aims a tenth of a dB lower until it is under.
+    aim = ceiling_dbtp
     while true_peak_dbtp(y) > ceiling_dbtp:
-        y = limit_true_peak(y * 10 ** (-0.1 / 20), rate, ceiling_dbtp)
+        aim -= 0.1
+        y = x * gain * limiter_gain(gain * envelope, rate, aim)
     return y
 
 
@@ -309,8 +355,13 @@ def publish_sound(scene: Any, video: Path, out: Path, stem: str, title: str
     soundtrack = getattr(scene, "soundtrack", None)
     if soundtrack is None:
         return None
+    started = time.perf_counter()
     report = add_soundtrack(video, soundtrack).as_dict()
     write_transcript(out / f"{stem}{TRANSCRIPT_SUFFIX}", title, soundtrack.transcript())
     settings = scene.narrator.settings
     report["voice_files"] = sorted(os.path.realpath(p) for p in (settings.model, settings.config))
+    # Where a narrated render's extra time went (the benchmark reads these).
+    report["seconds"] = {**{k: round(v, 3) for k, v in
+                            getattr(scene, "narration_seconds", {}).items()},
+                         "sound": round(time.perf_counter() - started, 3)}
     return report

@@ -26,6 +26,7 @@ Motion and the frame track are added by :class:`scenes.kit.motion.LessonScene`.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -114,6 +115,8 @@ class TimelineScene(Scene):
             self.narrator = narrator(settings, Path(narration["cache"]))
         #: What the scene says and sounds, once it has rendered narrated.
         self.soundtrack: Soundtrack | None = None
+        #: Narrated: seconds spent rehearsing, synthesising (cache misses) and speech made.
+        self.narration_seconds: dict[str, float] = {}
         self._narrated: list[NarratedLine] = []
         #: While rehearsing: every caption, shown text and hand-written spoken text (or None).
         self._rehearsal: list[tuple[str, str | None]] | None = None
@@ -138,11 +141,22 @@ class TimelineScene(Scene):
         """Compute the scene's physics from ``self.params`` (no drawing)."""
 
     def render(self, preview: bool = False) -> bool:
-        """Render; a narrated scene is rehearsed and its speech made first."""
+        """Render; a narrated scene is rehearsed and its speech made first (how long each took
+        is kept in ``narration_seconds``)."""
         if self.narrator is not None:
-            for shown, spoken in self.rehearse():
+            started = time.perf_counter()
+            lines = self.rehearse()
+            rehearsed = time.perf_counter()
+            synthesis, speech = (self.narrator.synthesis_seconds,
+                                 self.narrator.synthesized_seconds)
+            for shown, spoken in lines:
                 for sentence in self._sentences(shown, spoken):
                     self.narrator.speak(sentence[1])
+            self.narration_seconds = {
+                "rehearsal": rehearsed - started,
+                "synthesis": self.narrator.synthesis_seconds - synthesis,
+                "speech_synthesised": self.narrator.synthesized_seconds - speech,
+            }
         return super().render(preview)
 
     def rehearse(self) -> list[tuple[str, str | None]]:
