@@ -50,24 +50,53 @@ def synthesis_rtf(sentences: Sequence[str]) -> dict[str, Any]:
             "speech_seconds": speech, "rtf": seconds / speech if speech else float("nan")}
 
 
-def narration_renders(copy: ProjectCopy, quality: str) -> dict[str, CliRun]:
+def narration_renders(copy: ProjectCopy, quality: str
+                      ) -> tuple[dict[str, CliRun], dict[str, dict[str, Any]]]:
     """All lessons at ``quality``: silent, narrated from an empty speech cache, narrated with
-    the cache warm (each ``render --force --jobs 1``)."""
+    the cache warm (each ``render --force --jobs 1``); and, per lesson, the manifest's figures
+    of each run (duration, render seconds, the narrated renders' breakdown)."""
     runs: dict[str, CliRun] = {}
+    lessons: dict[str, dict[str, Any]] = {}
     base = ("render", "--quality", quality, "--force", "--jobs", "1")
     with tempfile.TemporaryDirectory(prefix="bench-speech-") as cache:
         saved = copy.extra_env.get(CACHE_ENV)
         copy.extra_env[CACHE_ENV] = cache
         try:
-            runs["silent"] = copy.cli(*base, "--no-narration")
-            runs["narrated, empty speech cache"] = copy.cli(*base)
-            runs["narrated, speech cached"] = copy.cli(*base)
+            for label, extra in (("silent", ("--no-narration",)),
+                                 ("narrated, empty speech cache", ()),
+                                 ("narrated, speech cached", ())):
+                runs[label] = copy.cli(*base, *extra)
+                for name, e in copy.entries(quality).items():
+                    lessons.setdefault(name, {})[label] = {
+                        "duration": e["duration"], "render_seconds": e["render_seconds"],
+                        "seconds": (e.get("audio") or {}).get("seconds", {})}
         finally:
             if saved is None:
                 copy.extra_env.pop(CACHE_ENV, None)
             else:
                 copy.extra_env[CACHE_ENV] = saved
-    return runs
+    return runs, lessons
+
+
+def _breakdown(quality: str, lessons: dict[str, dict[str, Any]]) -> Table:
+    table = Table(f"Where a narrated render's time goes, per lesson at {quality}",
+                  ["lesson", "video silent / narrated", "render silent", "render narrated "
+                   "(empty cache)", "rehearsal", "synthesis", "sound (mix, AAC)",
+                   "render narrated (cached)"])
+    cold, warm = "narrated, empty speech cache", "narrated, speech cached"
+    for name, runs in sorted(lessons.items()):
+        if not {"silent", cold, warm} <= set(runs):
+            continue
+        parts = runs[cold]["seconds"]
+        table.add(name, f"{fmt_time(runs['silent']['duration'])} / "
+                        f"{fmt_time(runs[cold]['duration'])}",
+                  fmt_time(runs["silent"]["render_seconds"]),
+                  fmt_time(runs[cold]["render_seconds"]),
+                  fmt_time(parts.get("rehearsal", 0.0)), fmt_time(parts.get("synthesis", 0.0)),
+                  fmt_time(parts.get("sound", 0.0)), fmt_time(runs[warm]["render_seconds"]))
+    table.notes.append("From the manifests: the worker's time per lesson, and the parts of a "
+                       "narrated render the kit and the sound step record (audio.seconds).")
+    return table
 
 
 def _sentences(copy: ProjectCopy, quality: str) -> list[str]:
@@ -86,7 +115,7 @@ def run_narration(copy: ProjectCopy, quality: str, section: Section, *, renders:
     """The narration tables of section 2 (see the module docstring)."""
     data: dict[str, Any] = {}
     if renders:
-        runs = narration_renders(copy, quality)
+        runs, lessons = narration_renders(copy, quality)
         table = Table(f"All lessons at {quality}, with and without narration "
                       "(`render --force --jobs 1`)", ["render", "wall time", "exit",
                                                       "ratio to silent"])
@@ -101,6 +130,8 @@ def run_narration(copy: ProjectCopy, quality: str, section: Section, *, renders:
         section.tables.append(table)
         data["renders"] = {k: {"seconds": r.seconds, "returncode": r.returncode}
                            for k, r in runs.items()}
+        data["lessons"] = lessons
+        section.tables.append(_breakdown(quality, lessons))
     said = _sentences(copy, quality) or list(SAMPLE_SENTENCES)
     figures = synthesis_rtf(said)
     table = Table("Piper synthesis (default voice, one thread, no cache)",

@@ -78,3 +78,20 @@ def test_the_narration_benchmark_times_synthesis_against_the_speech_it_makes() -
     assert got["sentences"] == 1 and got["speech_seconds"] > 1.0
     assert got["rtf"] == got["synthesis_seconds"] / got["speech_seconds"] > 0
     assert got["load_seconds"] > 0
+
+
+def test_the_narration_breakdown_shows_each_lessons_parts_from_the_manifests() -> None:
+    from benchmarks.narration_bench import _breakdown
+    from benchmarks.report_model import fmt_time
+
+    parts = {"rehearsal": 4.0, "synthesis": 6.5, "sound": 1.2}
+    runs = {"silent": {"duration": 60.0, "render_seconds": 20.0, "seconds": {}},
+            "narrated, empty speech cache": {"duration": 74.0, "render_seconds": 40.0,
+                                             "seconds": parts},
+            "narrated, speech cached": {"duration": 74.0, "render_seconds": 31.0,
+                                        "seconds": {**parts, "synthesis": 0.0}}}
+    table = _breakdown("preview", {"a": runs, "partial": {"silent": runs["silent"]}})
+    assert len(table.rows) == 1 and table.rows[0][0] == "a"
+    assert table.rows[0] == ["a", f"{fmt_time(60.0)} / {fmt_time(74.0)}", fmt_time(20.0),
+                             fmt_time(40.0), fmt_time(4.0), fmt_time(6.5), fmt_time(1.2),
+                             fmt_time(31.0)]
