@@ -7,8 +7,12 @@ moves finished outputs into place (:mod:`collision_lessons.pipeline.render`).
 
 Protocol (JSON, one object a line)
 -----------------------------------
-stdin, from the main process: ``{"type": "render", "lesson", "quality", "table", "workdir"}`` or
-``{"type": "stop"}``; end of input also stops the worker.
+stdin, from the main process: ``{"type": "render", "lesson", "quality", "table", "workdir",
+"narration"}`` or ``{"type": "stop"}``; end of input also stops the worker. ``narration`` is
+None (silent) or the voice's files and the speech cache
+(:mod:`collision_lessons.pipeline.narration`): a scene class that takes a ``narration``
+keyword gets them, and the soundtrack it ends with is muxed into the MP4 as AAC, with a
+transcript beside it (:mod:`collision_lessons.pipeline.audio`).
 Events, on the descriptor that was stdout when it started (anything else that prints to stdout
 goes to stderr instead): ``ready``, ``started``, ``progress`` (video seconds drawn), ``done``
 (with everything the manifest needs) and ``failed`` (one-line cause and the traceback).
@@ -45,7 +49,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TextIO
 
+from collision_lessons.pipeline.audio import publish_sound
 from collision_lessons.pipeline.captions import srt_to_vtt
+from collision_lessons.pipeline.narration import scene_narration
 from collision_lessons.pipeline.plan import sha256_file
 from collision_lessons.pipeline.poster import PosterPicker, frame_at, save_png
 from collision_lessons.pipeline.project import (
@@ -146,6 +152,7 @@ class Worker:
             workdir = Path(task["workdir"])
             try:
                 result = self.render(name, task["quality"], task["table"], workdir,
+                                     task.get("narration"),
                                      constant_frame_rate=task.get("constant_frame_rate", False))
             except (SystemExit, KeyboardInterrupt):
                 # Stopped (SIGTERM: by the main process, or because it died): no half files.
@@ -159,7 +166,8 @@ class Worker:
             result["render_seconds"] = round(time.perf_counter() - started, 3)
             self.send("done", lesson=name, quality=task["quality"], result=result)
 
-    def render(self, name: str, quality: str, table: dict[str, Any], workdir: Path, *,
+    def render(self, name: str, quality: str, table: dict[str, Any], workdir: Path,
+               narration: dict[str, Any] | None = None, *,
                constant_frame_rate: bool = False) -> dict[str, Any]:
         from manim import tempconfig
 
@@ -203,7 +211,7 @@ class Worker:
             cls = getattr(module, lesson.scene)
             frames = contextlib.nullcontext() if constant_frame_rate else holding_frames()
             with tempconfig(settings), frames:
-                scene = cls(lesson=lesson)
+                scene = cls(lesson=lesson, **scene_narration(cls, narration))
                 self._watch_frames(scene, name, picker)
                 scene.render()
             movie = Path(scene.renderer.file_writer.movie_file_path)
@@ -238,6 +246,8 @@ class Worker:
         frames = getattr(scene, "frames", None)  # the scene's own count, when it keeps one
         fps = float(scene.renderer.camera.frame_rate)  # nominal: a still lasts many periods
         faststart(movie, files["video"], frames if isinstance(frames, int) else None)
+        # The scene's soundtrack, if it has one, goes in after the video exists (audio.py).
+        sound = publish_sound(scene, files["video"], out, name, lesson.title)
         srt = movie.with_suffix(".srt")
         srt_text = srt.read_text(encoding="utf-8") if srt.is_file() else ""
         files["srt"].write_text(srt_text, encoding="utf-8")
@@ -282,6 +292,7 @@ class Worker:
             "files": sorted(published),
             "bytes": {file: path.stat().st_size for file, path in published.items()},
             "poster_time": round(poster_time, 3),
+            "audio": sound,
             "manim_version": self.manim_version,
             "deps": {
                 "roots": [list(root) for root in dict.fromkeys(roots)
@@ -292,6 +303,7 @@ class Worker:
                 "system": {
                     "fonts": sorted({f for f in map(font_file, recorder.fonts) if f}),
                     "tex": tex_files(recorder.tex_compilers),
+                    "voice": [] if sound is None else sound["voice_files"],
                 },
             },
         }

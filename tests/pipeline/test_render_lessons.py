@@ -41,11 +41,13 @@ def test_every_lesson_renders_a_web_ready_video_with_captions_poster_and_track(
         rendered_repo: Path, lesson: str) -> None:
     folder = rendered_repo / "media" / "lessons" / lesson / "preview"
     names = {p.name for p in folder.iterdir()}
-    assert names == {f"{lesson}{s}" for s in (".mp4", ".srt", ".vtt", ".png", ".track.json")}
+    assert names == {f"{lesson}{s}" for s in (".mp4", ".srt", ".vtt", ".png", ".track.json",
+                                              ".transcript.txt")}
     info = probe(folder / f"{lesson}.mp4")
     assert problems(info) == []
-    assert (info.codec, info.pix_fmt, info.audio, info.faststart) == ("h264", "yuv420p", (),
-                                                                      True)
+    # Narrated (tests/pipeline/test_narration.py measures the sound).
+    assert (info.codec, info.pix_fmt, info.audio, info.faststart) == ("h264", "yuv420p",
+                                                                      ("aac",), True)
     assert (info.width, info.height, info.fps) == (854, 480, 15)
     item = entry(rendered_repo, lesson)
     assert item["duration"] == pytest.approx(info.duration)
@@ -144,6 +146,7 @@ _CHECK_EVERY_VIDEO = """async (posterTimes) => {
     }
     out.push({src: video.currentSrc, duration: video.duration, width: video.videoWidth,
               cues: element.track.cues.length, decoded: video.webkitDecodedFrameCount,
+              audio: video.webkitAudioDecodedByteCount,
               lit: lit, poster: video.poster, kind: element.kind, lang: element.srclang});
   }
   return out;
@@ -170,6 +173,7 @@ def test_the_page_plays_every_video_with_its_captions_in_chromium(rendered_repo:
         vtt = (rendered_repo / "media" / "lessons" / name / "preview" / f"{name}.vtt")
         assert video["cues"] == len(parse_vtt(vtt.read_text(encoding="utf-8"))) > 0
         assert video["decoded"] > 0 and video["lit"] > 0  # frames really decode and show
+        assert video["audio"] > 0  # and so does the narration
         assert video["poster"].endswith(f"/lessons/{name}/preview/{name}.png")
         assert (video["kind"], video["lang"]) == ("captions", "en")
     assert problems_seen == []
