@@ -12,14 +12,23 @@ Video frame ``k`` is shown at video time ``k / fps``. In a segment ``(video_t0, 
 phys_t1)`` with ``k0 = video_t0 fps`` and ``k1 = video_t1 fps`` (whole numbers: the scene counts
 frames), frame ``k0 <= k <= k1`` shows ``phys_t0 + (phys_t1 - phys_t0) (k - k0) / (k1 - k0)``; the
 frame ``k1`` is the first one after the play, showing the state the play ended in. In a hold
-``(video_t0, video_t1, phys_t)`` frames ``k0 <= k < k1`` show ``phys_t`` at rest. Other frames
-have no tracked body (titles, derivations, fades).
+``(video_t0, video_t1, phys_t)`` frames ``k0 <= k < k1`` show ``phys_t`` at rest. Segments and
+holds are per run: a frame may show several runs at once (lanes side by side, one moving while
+another rests), each at its own physical time. Frames that show no run have no tracked body
+(titles, derivations, fades).
+
+Which part of the frame a run is drawn in
+-----------------------------------------
+Every run has a region, the rectangle of the frame its bodies stay in (the whole frame, unless
+the scene drew it beside others): verify looks for a run's bodies inside its region only, so
+that lanes drawn at once may reuse the ball colours. Regions of runs shown in the same frame
+must not overlap.
 
 Format (``FORMAT``, checked by :func:`check_format` against :data:`SCHEMA`)
 --------------------------------------------------------------------------
 One JSON object::
 
-    format, lesson, scene            "collision-lessons-track/1", the lesson, the scene class
+    format, lesson, scene            "collision-lessons-track/2", the lesson, the scene class
     width, height, fps, n_frames     the render: pixels, frames per second, frames in all
     background                       the background colour
     runs: {key: {                    every Run the scene drew, by its key
@@ -27,14 +36,19 @@ One JSON object::
         restitution: [e, ...]        e of each neighbour pair (k, k + 1), in pair order
         gravity, t_end, t_final      g (m/s^2), the stop time asked for (or null), the end
         events: [{time, i, j, u_i, u_j, v_i, v_j}]}}   every collision
-    bodies: {key: [{name, mass, radius, colour, index, origin, axis, scale, radius_px}]}
-                                     every body drawn, and its world-to-scene mapping
+    bodies: {key: [{name, mass, radius, colour, index, origin, axis, scale, radius_px,
+                    shape, across_px}]}
+                                     every body drawn, its world-to-scene mapping, its shape
+                                     ("disc", or "block" with half-size across_px across its
+                                     line; a disc's across_px is its radius_px)
+    regions: {key: [x0, y0, x1, y1]} where each run is drawn, in pixels (x0 < x1, y0 < y1)
     faces: {key: [{index, neighbour, x, colour, px, py}]}   walls and floors as drawn
     pixels_per_unit, frame_center    the scene-to-pixel mapping
     segments: [[video_t0, video_t1, phys_t0, phys_t1, key]]   the pieces of motion
     holds: [[video_t0, video_t1, phys_t, key]]                the rests
-    frames: [{frame, t_video, run, kind, t_phys,              per frame: its run ("moving",
-              bodies: [{name, mass, radius, colour, x, v, px, py}]}]   "hold", or null)
+    frames: [{frame, t_video,        per frame, every run it shows (none: an empty list),
+              shown: [{run, kind, t_phys,                  "moving" or "hold",
+                       bodies: [{name, mass, radius, colour, x, v, px, py}]}]}]
 
 Lengths in metres, times in seconds, ``px, py`` in pixels (device coordinates, see
 :mod:`collision_lessons.verify.detect`); an infinite mass (a wall or floor) is the string
@@ -66,7 +80,7 @@ __all__ = [
     "write_track",
 ]
 
-FORMAT = "collision-lessons-track/1"
+FORMAT = "collision-lessons-track/2"
 
 
 _NUM = (int, float)
@@ -76,6 +90,7 @@ _MASS = (int, float, str)
 #: with exactly these keys; ``None`` in a tuple allows null.
 _BODY = {"name": str, "mass": _MASS, "radius": _NUM, "colour": str, "x": _NUM, "v": _NUM,
          "px": _NUM, "py": _NUM}
+_SHOWN = {"run": str, "kind": str, "t_phys": _NUM, "bodies": [_BODY]}
 SCHEMA: dict[str, Any] = {
     "format": str, "lesson": str, "scene": str, "width": int, "height": int, "fps": _NUM,
     "n_frames": int, "background": str,
@@ -86,14 +101,14 @@ SCHEMA: dict[str, Any] = {
         "events": [{"time": _NUM, "i": int, "j": int, "u_i": _NUM, "u_j": _NUM, "v_i": _NUM,
                     "v_j": _NUM}]}},
     "bodies": {"*": [{"name": str, "mass": _MASS, "radius": _NUM, "colour": str, "index": int,
-                      "origin": [_NUM], "axis": [_NUM], "scale": _NUM, "radius_px": _NUM}]},
+                      "origin": [_NUM], "axis": [_NUM], "scale": _NUM, "radius_px": _NUM,
+                      "shape": str, "across_px": _NUM}]},
+    "regions": {"*": [_NUM]},
     "faces": {"*": [{"index": int, "neighbour": str, "x": _NUM, "colour": str, "px": _NUM,
                      "py": _NUM}]},
     "pixels_per_unit": _NUM, "frame_center": [_NUM],
     "segments": [[(int, float, str)]], "holds": [[(int, float, str)]],
-    "frames": [{"frame": int, "t_video": _NUM, "run": (str, type(None)),
-                "kind": (str, type(None)), "t_phys": (int, float, type(None)),
-                "bodies": [_BODY]}],
+    "frames": [{"frame": int, "t_video": _NUM, "shown": [_SHOWN]}],
 }
 
 
@@ -191,17 +206,30 @@ def _faces(scene: Any, key: str) -> list[dict[str, Any]]:
     return out
 
 
+def _region_px(scene: Any, key: str) -> list[float]:
+    """The run's region in pixels (the whole frame when the scene gave none)."""
+    camera = scene.camera
+    region = getattr(scene, "track_regions", {}).get(key)
+    if region is None:
+        return [0.0, 0.0, float(camera.pixel_width), float(camera.pixel_height)]
+    corners = np.asarray(scene.scene_to_pixel(np.array([[region[0], region[1], 0.0],
+                                                        [region[2], region[3], 0.0]])))
+    xs, ys = sorted(corners[:, 0]), sorted(corners[:, 1])
+    return [float(xs[0]), float(ys[0]), float(xs[1]), float(ys[1])]
+
+
 def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
     """The frame track of a rendered ``LessonScene`` (call after ``construct``/``render``)."""
     camera = scene.camera
     fps = float(scene.frame_rate)
     n_frames = int(scene.frames)
-    per_frame: dict[int, dict[str, Any]] = {}
+    # (frame, run) -> what that frame shows of that run.
+    shown: dict[tuple[int, str], dict[str, Any]] = {}
 
     def add(frames: np.ndarray, times: np.ndarray, key: str, kind: str) -> None:
         # Segments are added first; a hold's frame already claimed (a segment's last frame is
         # also the next hold's first, showing the same state) keeps its segment entry.
-        free = np.array([int(k) not in per_frame for k in frames], dtype=bool)
+        free = np.array([(int(k), key) not in shown for k in frames], dtype=bool)
         frames, times = frames[free], times[free]
         if len(frames) == 0:
             return
@@ -209,8 +237,7 @@ def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
         x = run.positions(times)
         v = run.velocities(times)
         entries: list[dict[str, Any]] = [
-            {"frame": int(k), "t_video": int(k) / fps, "run": key, "kind": kind,
-             "t_phys": float(t), "bodies": []} for k, t in zip(frames, times, strict=True)]
+            {"run": key, "kind": kind, "t_phys": float(t), "bodies": []} for t in times]
         for position, body in enumerate(scene.track_bodies[key]):
             pix = np.atleast_2d(scene.world_to_pixel(key, position, x[:, body.index]))
             for row, entry in enumerate(entries):
@@ -220,8 +247,8 @@ def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
                     "v": float(v[row, body.index]), "px": float(pix[row, 0]),
                     "py": float(pix[row, 1]),
                 })
-        for entry in entries:
-            per_frame[entry["frame"]] = entry
+        for k, entry in zip(frames, entries, strict=True):
+            shown[(int(k), key)] = entry
 
     for seg in scene.track_segments:
         frames, times = frame_times(seg, False, fps, n_frames)
@@ -232,8 +259,13 @@ def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
 
     px_per_unit = camera.pixel_width / camera.frame_width
     faces = {key: _faces(scene, key) for key in scene.track_runs}
-    frames_out = [per_frame.get(k, {"frame": k, "t_video": k / fps, "run": None, "kind": None,
-                                    "t_phys": None, "bodies": []}) for k in range(n_frames)]
+    order = {key: n for n, key in enumerate(scene.track_runs)}
+    per_frame: dict[int, list[dict[str, Any]]] = {}
+    for (k, _), entry in sorted(shown.items(), key=lambda item: (item[0][0],
+                                                                  order[item[0][1]])):
+        per_frame.setdefault(k, []).append(entry)
+    frames_out = [{"frame": k, "t_video": k / fps, "shown": per_frame.get(k, [])}
+                  for k in range(n_frames)]
     return {
         "format": FORMAT,
         "lesson": lesson if lesson is not None else scene.lesson.name,
@@ -248,9 +280,13 @@ def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
                           "colour": b.colour, "index": int(b.index),
                           "origin": [float(c) for c in b.origin],
                           "axis": [float(c) for c in b.axis], "scale": float(b.scale),
-                          "radius_px": float(b.radius * b.scale * px_per_unit)}
+                          "radius_px": float(b.radius * b.scale * px_per_unit),
+                          "shape": str(getattr(b, "shape", "disc")),
+                          "across_px": float(getattr(b, "half_across", b.radius) * b.scale
+                                             * px_per_unit)}
                          for b in bodies]
                    for key, bodies in scene.track_bodies.items()},
+        "regions": {key: _region_px(scene, key) for key in scene.track_runs},
         "pixels_per_unit": float(px_per_unit),
         "frame_center": [float(c) for c in camera.frame_center],
         "faces": {key: value for key, value in faces.items() if value},
@@ -313,7 +349,14 @@ class Track:
         return list(self.data["frames"])
 
     def tracked_frames(self) -> list[dict[str, Any]]:
-        return [f for f in self.data["frames"] if f["bodies"]]
+        """The frames that show at least one run."""
+        return [f for f in self.data["frames"] if f["shown"]]
+
+    def shown(self, run: str | None = None) -> list[tuple[int, dict[str, Any]]]:
+        """``(frame, entry)`` for every run shown in every frame (of ``run`` only, if given),
+        in frame order."""
+        return [(f["frame"], entry) for f in self.data["frames"] for entry in f["shown"]
+                if run is None or entry["run"] == run]
 
 
 def read_track(path: str | os.PathLike[str]) -> Track:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from manim import RIGHT, FadeIn, FadeOut
+from manim import DOWN, FadeIn, FadeOut
 
 from scenes.kit import theme
 from scenes.kit.numbers import quantity
@@ -72,8 +72,7 @@ class EqualMassExchange(TwoBallScene):
         first, second = self.first, self.second
         s1, s2 = first.closing_scale, second.closing_scale
         title = self.title_card()
-        slowed = theme.text(slowed_text(first.slowdown), theme.SMALL, theme.MUTED)
-        slowed.move_to((theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0.0), aligned_edge=RIGHT)
+        slowed = theme.slowed_label(slowed_text(first.slowdown))
         track = theme.track()
         self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
         self.say(f"Two identical balls, each of mass {quantity(self.m, 'kg')}, collide "
@@ -89,14 +88,15 @@ class EqualMassExchange(TwoBallScene):
                   "They have swapped velocities.",
             agree="Momentum and kinetic energy are the same before and after.",
         )
+        # The swap, said in symbols, where the bars were: the balls stay in view above.
         swap1 = theme.text(self._swap("first"), theme.BODY, theme.HIGHLIGHT)
         swap1.move_to((0, theme.TAKEAWAY_Y, 0.0))
-        self.play(FadeIn(swap1), run_time=0.8)
+        assert shown.readouts is not None
+        self.play(FadeOut(shown.readouts), FadeIn(swap1), run_time=0.8)
         self.wait(1.5)
 
         if second.slowdown != first.slowdown:
-            new_slowed = theme.text(slowed_text(second.slowdown), theme.SMALL, theme.MUTED)
-            new_slowed.move_to(slowed, aligned_edge=RIGHT)
+            new_slowed = theme.slowed_label(slowed_text(second.slowdown))
             self.clear_part(shown, swap1, slowed)
             self.play(FadeIn(new_slowed), run_time=0.5)
         else:
@@ -113,14 +113,14 @@ class EqualMassExchange(TwoBallScene):
             agree="Momentum and kinetic energy are again the same before and after.",
         )
         swap2 = theme.text(self._swap("second"), theme.BODY, theme.HIGHLIGHT)
-        swap2.move_to((0, theme.TAKEAWAY_Y + 0.05, 0.0))
-        takeaway = theme.text("Equal masses, elastic collision: v₁ = u₂ and v₂ = u₁. "
-                              "They swap velocities.", theme.BODY)
-        theme.fit_width(takeaway)
-        self.play(FadeIn(swap2), run_time=0.8)
+        swap2.move_to((0, theme.TAKEAWAY_Y + 0.65, 0.0))
+        takeaway = theme.lines(["Equal masses, elastic collision: v₁ = u₂ and v₂ = u₁.",
+                                "They swap velocities."])
+        assert shown.readouts is not None
+        self.play(FadeOut(shown.readouts), FadeIn(swap2), run_time=0.8)
         self.wait(1.5)
-        takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
-        self.play(FadeOut(swap2), FadeIn(takeaway), run_time=0.8,
+        takeaway.next_to(swap2, DOWN, buff=0.25)
+        self.play(FadeIn(takeaway), run_time=0.8,
                   subcaption="Whatever their velocities, two equal balls in an elastic "
                              "collision swap velocities.")
         self.finish_caption(extra=1.0)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from manim import RIGHT, UP, FadeIn, FadeOut, VGroup
+from manim import UP, FadeIn, FadeOut, VGroup
 
 from collision_core import collide
 from scenes.kit import theme
@@ -49,8 +49,7 @@ class HeavyOnLightTwiceU(TwoBallScene):
         v1, v2 = hit.v
         s = hit.closing_scale
         title = self.title_card()
-        slowed = theme.text(slowed_text(hit.slowdown), theme.SMALL, theme.MUTED)
-        slowed.move_to((theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0.0), aligned_edge=RIGHT)
+        slowed = theme.slowed_label(slowed_text(hit.slowdown))
         track = theme.track()
         self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
         shown = self.collision_part(
@@ -68,19 +67,18 @@ class HeavyOnLightTwiceU(TwoBallScene):
         t = theme.text
         panel = grid([
             [t(f"m₁/m₂ = {fmt(self.m1 / self.m2)}", theme.SMALL), VGroup(), VGroup()],
+            # The exact velocities in m/s are on the arrows above; here as multiples of u₁.
             [t("exact:", theme.SMALL, theme.HIGHLIGHT),
-             t(f"v₁ = {quantity(v1, 'm/s', signed=True, scale=s)} = "
-               f"{fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
-             t(f"v₂ = {quantity(v2, 'm/s', signed=True, scale=s)} = "
-               f"{fmt(v2 / u1, signed=True)} u₁", theme.SMALL)],
+             t(f"v₁ = {fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
+             t(f"v₂ = {fmt(v2 / u1, signed=True)} u₁", theme.SMALL)],
             [t("limit m₁/m₂ → ∞:", theme.SMALL, theme.LIMIT),
              t(f"v₁ → u₁ = {quantity(lim1, 'm/s', signed=True, scale=s)}", theme.SMALL),
              t(f"v₂ → 2u₁ = {quantity(lim2, 'm/s', signed=True, scale=s)}", theme.SMALL)],
         ], equations=False)
         theme.fit_width(panel)
-        panel.move_to((0, theme.READOUT_Y, 0.0), aligned_edge=UP)
-        assert shown.table is not None  # collision_part drew the readouts
-        self.play(FadeOut(shown.table), run_time=0.6)
+        panel.move_to((0, theme.READOUT_TOP, 0.0), aligned_edge=UP)
+        assert shown.readouts is not None  # collision_part drew the readouts
+        self.play(FadeOut(shown.readouts), run_time=0.6)
         self.play(FadeIn(panel[0]), FadeIn(panel[1]), run_time=0.8,
                   subcaption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁ and v₂ = "
                              f"{fmt(v2 / u1, signed=True)} u₁: close "
@@ -91,11 +89,10 @@ class HeavyOnLightTwiceU(TwoBallScene):
                              "ball 2 off at exactly 2u₁.")
         self.finish_caption(extra=0.5)
 
-        takeaway = theme.text("Heavy on light: the heavy ball keeps almost u₁; the light one "
-                              "leaves at almost 2u₁.", theme.BODY)
-        theme.fit_width(takeaway)
+        takeaway = theme.lines(["Heavy on light: the heavy ball keeps almost u₁;",
+                                "the light one leaves at almost 2u₁."])
         takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
-        self.play(FadeIn(takeaway), run_time=0.8,
+        self.play(FadeOut(panel), FadeIn(takeaway), run_time=0.8,
                   subcaption="The heavy ball hardly notices the light one, which leaves at "
                              "almost twice the heavy ball's speed.")
         self.finish_caption(extra=1.0)

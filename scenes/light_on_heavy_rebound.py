@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from manim import RIGHT, UP, FadeIn, FadeOut, VGroup
+from manim import UP, FadeIn, FadeOut, VGroup
 
 from collision_core import collide, kinetic_energy
 from scenes.kit import theme
@@ -47,11 +47,14 @@ class LightOnHeavyRebound(TwoBallScene):
         self.m1, self.m2, self.u1 = float(p.m1), float(p.m2), float(p.u1)
         self.hit = plan_collision("balls", self.m1, self.m2, self.u1, 0.0)
         self.limit = collide(self.m1, math.inf, self.u1, 0.0)
+        # The same ball as in the first part: the same drawn size.
         self.wall_hit = plan_collision("wall", self.m1, math.inf, self.u1, 0.0, wall=True,
-                                       contact_x=self.hit.origin_x, slowdown=self.hit.slowdown)
+                                       contact_x=self.hit.origin_x, slowdown=self.hit.slowdown,
+                                       radii=(self.hit.bodies[0].radius_scene, 0.0))
 
     def _panel(self) -> VGroup:
-        """Exact values, the limit, and the wall, one row each, columns aligned."""
+        """Exact values, the limit, and the wall, one row each, columns aligned. The exact
+        velocities in m/s are on the arrows above; here they are written as multiples of u₁."""
         hit, u1, s = self.hit, self.u1, self.hit.closing_scale
         v1, v2 = hit.v
         lim1, lim2 = self.limit
@@ -62,18 +65,15 @@ class LightOnHeavyRebound(TwoBallScene):
         return grid([
             [t(f"m₂/m₁ = {fmt(self.m2 / self.m1)}", theme.SMALL), VGroup(), VGroup()],
             [t("exact:", theme.SMALL, theme.HIGHLIGHT),
-             t(f"v₁ = {quantity(v1, 'm/s', signed=True, scale=s)} = "
-               f"{fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
-             t(f"v₂ = {quantity(v2, 'm/s', signed=True, scale=s)} = "
-               f"{fmt(v2 / u1, signed=True)} u₁", theme.SMALL)],
+             t(f"v₁ = {fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
+             t(f"v₂ = {fmt(v2 / u1, signed=True)} u₁", theme.SMALL)],
             [t("limit m₂/m₁ → ∞:", theme.SMALL, theme.LIMIT),
              t(f"v₁ → −u₁ = {quantity(lim1, 'm/s', signed=True, scale=s)}", theme.SMALL),
              t(f"v₂ → {quantity(lim2, 'm/s', signed=True, scale=s)}", theme.SMALL)],
             [t("wall, m₂ = ∞:", theme.SMALL, theme.LIMIT),
-             t(f"v₁ = {quantity(w1, 'm/s', signed=True)} = {fmt(w1 / u1, signed=True)} u₁",
+             t(f"v₁ = {fmt(w1 / u1, signed=True)} u₁ = {quantity(w1, 'm/s', signed=True)}",
                theme.SMALL),
-             t(f"K = {quantity(k_before, 'J')} before, {quantity(k_after, 'J')} after",
-               theme.SMALL)],
+             t(f"K: {quantity(k_before, 'J')} → {quantity(k_after, 'J')}", theme.SMALL)],
         ], equations=False)
 
     def construct(self) -> None:
@@ -81,8 +81,7 @@ class LightOnHeavyRebound(TwoBallScene):
         v1, v2 = hit.v
         s = hit.closing_scale
         title = self.title_card()
-        slowed = theme.text(slowed_text(hit.slowdown), theme.SMALL, theme.MUTED)
-        slowed.move_to((theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0.0), aligned_edge=RIGHT)
+        slowed = theme.slowed_label(slowed_text(hit.slowdown))
         track = theme.track()
         self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
 
@@ -98,9 +97,9 @@ class LightOnHeavyRebound(TwoBallScene):
         )
 
         panel = theme.fit_width(self._panel())
-        panel.move_to((0, theme.READOUT_Y, 0.0), aligned_edge=UP)
-        assert shown.table is not None  # collision_part drew the readouts
-        self.play(FadeOut(shown.table), run_time=0.5)
+        panel.move_to((0, theme.READOUT_TOP, 0.0), aligned_edge=UP)
+        assert shown.readouts is not None  # collision_part drew the readouts
+        self.play(FadeOut(shown.readouts), run_time=0.5)
         self.play(FadeIn(panel[0]), FadeIn(panel[1]), FadeIn(panel[2]), run_time=0.8,
                   subcaption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁: close to −u₁, but not "
                              "equal. Only an infinitely heavy ball gives exactly −u₁.")
@@ -116,15 +115,16 @@ class LightOnHeavyRebound(TwoBallScene):
             after=f"It comes back at {quantity(wall_hit.v[0], 'm/s', signed=True)}: exactly "
                   "−u₁, with all its kinetic energy.",
             agree=None,
-            table=False,
+            readouts=False,
             extra=[short_track, wall],
         )
-        self.play(FadeIn(panel[3]), run_time=0.8)
-        takeaway = theme.text("Light on heavy: the light ball comes back at almost −u₁. "
-                              "A wall (m₂ → ∞) is the limit.", theme.BODY)
-        theme.fit_width(takeaway)
+        self.play(FadeIn(panel[3]), run_time=0.8,
+                  subcaption="The wall sends the ball back with all its kinetic energy.")
+        self.finish_caption(extra=0.5)
+        takeaway = theme.lines(["Light on heavy: the light ball comes back at almost −u₁.",
+                                "A wall (m₂ → ∞) is the limit."])
         takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
-        self.play(FadeIn(takeaway), run_time=0.8,
+        self.play(FadeOut(panel), FadeIn(takeaway), run_time=0.8,
                   subcaption="A light ball hitting a much heavier one bounces back with almost "
                              "its own speed.")
         self.finish_caption(extra=1.0)

@@ -73,16 +73,22 @@ class ReboundHeightDerivationParams(LessonParams):
 
 BALL_MASS = 0.057  # kg, a tennis ball; e and h' do not depend on it
 SLOWDOWN = 2.0
-FLOOR_Y = -2.3
-AXIS_X = -5.8
-BALL_X = -5.0
+#: The height axis fills the stage from the floor (just above the captions' band) to under
+#: the title; the derivation fills the right half.
+FLOOR_Y = -2.4
+AXIS_X = -5.7
+BALL_X = -4.75
+#: Drawn radius of the ball (scene units): large enough to see at 480p.
+BALL_RADIUS = 0.3
 #: Scene height of the drop height h (the top of the axis).
-AXIS_HEIGHT = 4.3
-PANEL_LEFT = -0.6
-PANEL_TOP = 2.75
-ROW_GAP = 0.28
-MATH_SIZE = 44
-LABEL_GAP = 0.34
+AXIS_HEIGHT = 4.75
+PANEL_LEFT = 0.15
+PANEL_TOP = 2.45
+#: Kept clear of the frame's right edge.
+PANEL_WIDTH = theme.FRAME_RIGHT - PANEL_LEFT - 0.2
+ROW_GAP = 0.32
+MATH_SIZE = theme.MATH
+LABEL_GAP = 0.4
 #: Show the bounces until the ball rests if that comes soon after the last marked apex.
 REST_SHOWN_WITHIN_T0 = 4.0
 _SUPERSCRIPT = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
@@ -98,8 +104,8 @@ PAGES = (
          "Energy gives the speeds: down at √(2gh) before the bounce, up at √(2gh′) after it."),
     ),
     (
-        ((("substituted",), ("roots",)), "Put them into e. The two minus signs cancel."),
-        ((("e from heights",), ("h'",)),
+        ((("substituted", "roots"),), "Put them into e. The two minus signs cancel."),
+        ((("e from heights", "h'"),),
          "2g cancels, so e = √(h′/h). Squared: each bounce reaches e² of the height before."),
     ),
 )
@@ -132,8 +138,7 @@ class ReboundHeightDerivation(LessonScene):
             # Nearly elastic: stop when the ball lands after the last marked bounce.
             self.t_show = float(self.schedule.impact_times[self.n])
         self.scale = AXIS_HEIGHT / self.h
-        radius_scene = theme.ball_radius(BALL_MASS)
-        self.radius = radius_scene / self.scale
+        self.radius = BALL_RADIUS / self.scale
         floor = Body(math.inf, 0.0, 0.0, radius=0.0, name="floor")
         ball = Body(BALL_MASS, self.h + self.radius, 0.0, radius=self.radius, name="ball")
         # e < 1: the run ends by itself when the ball comes to rest (exact at any later time).
@@ -163,7 +168,7 @@ class ReboundHeightDerivation(LessonScene):
             ticks.add(tick, label)
             k += 1
         unit = theme.text("height / m", theme.SMALL, theme.MUTED)
-        unit.next_to(axis, UP, buff=0.12).align_to(axis, LEFT).shift(LEFT * 0.6)
+        unit.next_to(axis, UP, buff=0.1).align_to(axis, LEFT).shift(LEFT * 0.6)
         return VGroup(axis, ticks, unit)
 
     def _apex_marks(self) -> list[VGroup]:
@@ -180,10 +185,10 @@ class ReboundHeightDerivation(LessonScene):
             label = theme.text(f"{name} = {quantity(height, 'm')}", theme.SMALL)
             label_y = min(y, label_y - LABEL_GAP)
             x0 = BALL_X + self.body.radius_scene + 0.15
-            label.move_to((x0 + 0.55, label_y, 0.0), aligned_edge=LEFT)
-            line = DashedLine((AXIS_X, y, 0.0), (x0 + 0.4, y, 0.0), color=theme.MUTED,
+            label.move_to((x0 + 0.45, label_y, 0.0), aligned_edge=LEFT)
+            line = DashedLine((AXIS_X, y, 0.0), (x0 + 0.3, y, 0.0), color=theme.MUTED,
                               stroke_width=2, dash_length=0.08)
-            leader = Line((x0 + 0.4, y, 0.0), (x0 + 0.5, label_y, 0.0), color=theme.MUTED,
+            leader = Line((x0 + 0.3, y, 0.0), (x0 + 0.4, label_y, 0.0), color=theme.MUTED,
                           stroke_width=2)
             marks.append(VGroup(line, leader, label))
         return marks
@@ -192,9 +197,8 @@ class ReboundHeightDerivation(LessonScene):
         ball = theme.ball(self.body.radius_scene, self.body.colour)
         self.add_run("bounce", self.run, [self.body], [ball], slowdown=SLOWDOWN)
         floor = theme.floor(FLOOR_Y, AXIS_X, PANEL_LEFT - 1.0)
-        given = theme.text(f"g = {quantity(self.g, 'acceleration')}    {slowed_text(SLOWDOWN)}",
-                           theme.SMALL, theme.MUTED)
-        given.move_to((theme.TRACK_HALF_WIDTH, theme.SLOWED_Y, 0.0), aligned_edge=RIGHT)
+        given = theme.slowed_label(f"g = {quantity(self.g, 'acceleration')}    "
+                                   f"{slowed_text(SLOWDOWN)}")
         marks = self._apex_marks()
         # Marks go behind the ball: a dashed line never covers it.
         self.play(FadeIn(self._axis()), FadeIn(floor), FadeIn(marks[0]), FadeIn(ball),
@@ -220,14 +224,19 @@ class ReboundHeightDerivation(LessonScene):
     def _row(self, keys: tuple[str, ...]) -> VGroup:
         parts = [MathTex(self.derivation.step(k).latex, font_size=MATH_SIZE, color=theme.TEXT)
                  for k in keys]
-        return VGroup(*parts).arrange(RIGHT, buff=0.9)
+        row = VGroup(*parts).arrange(RIGHT, buff=0.8)
+        theme.fit_width(row, PANEL_WIDTH)
+        return row
 
     def _page(self, rows: list[VGroup]) -> VGroup:
         page = VGroup(*rows).arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
         page.move_to((PANEL_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
         return page
 
-    def _derive(self) -> None:
+    def _derive(self) -> VGroup:
+        """The derivation page by page; returns what stays on screen of the last page (its
+        last beat and the numbers)."""
+        kept = VGroup()
         for p, page_beats in enumerate(PAGES):
             beats = [[self._row(keys) for keys in rows] for rows, _ in page_beats]
             last = p == len(PAGES) - 1
@@ -236,31 +245,36 @@ class ReboundHeightDerivation(LessonScene):
                 self.play(*[Write(row) for row in rows], run_time=1.5, subcaption=caption)
                 self.finish_caption()
             if last:
-                # The numbers go into e = sqrt(h'/h), beside it.
                 target = next(row for (rows, _), beat in zip(page_beats, beats, strict=True)
                               for keys, row in zip(rows, beat, strict=True)
                               if NUMBERS_INTO in keys)
+                # The numbers go into e = sqrt(h'/h), under it.
                 numbers = MathTex(self.numbers.latex, font_size=MATH_SIZE, color=theme.HIGHLIGHT)
-                numbers.next_to(target, RIGHT, buff=0.8)
-                theme.fit_width(numbers, theme.FRAME_RIGHT - numbers.get_left()[0])
-                numbers.next_to(target, RIGHT, buff=0.8)
+                theme.fit_width(numbers, PANEL_WIDTH)
+                numbers.next_to(target, DOWN, buff=ROW_GAP).align_to(target, LEFT)
                 self.play(FadeIn(numbers), run_time=0.8,
                           subcaption=f"With h = {quantity(self.h, 'm')} and "
                                      f"h′ = {quantity(self.h_rebound, 'm')}: e ≈ {fmt(self.e)}.")
                 self.mark_poster()
                 self.finish_caption()
+                # The result stays, moved to the top; the steps before it make room for the
+                # takeaway.
+                kept = VGroup(*beats[-1], numbers)
+                earlier = [row for beat in beats[:-1] for row in beat]
+                self.play(*[FadeOut(row) for row in earlier],
+                          kept.animate.shift(UP * (PANEL_TOP - kept.get_top()[1])), run_time=0.8)
             else:
                 self.play(FadeOut(page), run_time=0.6)
+        return kept
 
     def construct(self) -> None:
         title = self.title_card()
         self.play(FadeIn(title), run_time=0.8)
         self._bounce()
-        self._derive()
-        takeaway = theme.text("Each bounce rises to e² of the height before: h′ = e²h, "
-                              "so e = √(h′/h).", theme.BODY)
-        theme.fit_width(takeaway)
-        takeaway.move_to((0, theme.TAKEAWAY_Y - 0.2, 0.0))
+        kept = self._derive()
+        takeaway = theme.lines(["Each bounce rises to e² of the height",
+                                "before: h′ = e²h, so e = √(h′/h)."], width=PANEL_WIDTH)
+        takeaway.next_to(kept, DOWN, buff=0.6).align_to(kept, LEFT)
         self.play(FadeIn(takeaway), run_time=0.8,
                   subcaption="So a rebound height tells us e, and e tells us every rebound.")
         self.finish_caption(extra=1.0)

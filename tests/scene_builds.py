@@ -46,8 +46,9 @@ class Advance:
 def build(lesson: Any, media_dir: Path, profile: cProfile.Profile | None = None) -> Any:
     """Run ``construct`` of ``lesson``'s scene without encoding video (under ``profile``).
 
-    The scene gets two test-only attributes: ``test_advances`` (an :class:`Advance` per call of
-    ``advance``) and ``test_tex_calls`` (how many formulas it asked LaTeX for).
+    The scene gets two test-only attributes: ``test_advances`` (an :class:`Advance` per run
+    each ``advance`` or ``advance_together`` moved) and ``test_tex_calls`` (how many formulas
+    it asked LaTeX for).
     """
     import manim.mobject.text.tex_mobject as tex_mobject
     from manim import tempconfig
@@ -57,14 +58,15 @@ def build(lesson: Any, media_dir: Path, profile: cProfile.Profile | None = None)
 
     advances: list[Advance] = []
     tex_calls: list[str] = []
-    advance = LessonScene.advance
+    advance = LessonScene.advance_together  # advance() moves one run through it
     to_svg = tex_mobject.tex_to_svg_file
 
-    def spy_advance(self: Any, key: str, phys_t1: float, **kwargs: Any) -> float:
-        t = advance(self, key, phys_t1, **kwargs)
-        drawn = self.track_mobjects[key]
-        advances.append(Advance(key, t, [m.get_center().copy() for m in drawn],
-                                [m.width / 2 for m in drawn]))
+    def spy_advance(self: Any, keys: Any, phys_t1: float, **kwargs: Any) -> float:
+        t = advance(self, keys, phys_t1, **kwargs)
+        for key in keys:
+            drawn = self.track_mobjects[key]
+            advances.append(Advance(key, t, [m.get_center().copy() for m in drawn],
+                                    [m.width / 2 for m in drawn]))
         return t
 
     def spy_tex(expression: str, *args: Any, **kwargs: Any) -> Any:
@@ -73,7 +75,7 @@ def build(lesson: Any, media_dir: Path, profile: cProfile.Profile | None = None)
 
     cls = getattr(importlib.import_module(scene_modules()[lesson.scene]), lesson.scene)
     with tempconfig({**LOW, "media_dir": str(media_dir), "dry_run": True}), \
-            patch.object(LessonScene, "advance", spy_advance), \
+            patch.object(LessonScene, "advance_together", spy_advance), \
             patch.object(tex_mobject, "tex_to_svg_file", spy_tex):
         scene = cls(lesson=lesson, skip_animations=True)
         if profile is not None:

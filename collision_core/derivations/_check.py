@@ -151,8 +151,10 @@ def _check_numeric(d: Derivation, step: Step, resolve: Resolver) -> None:
         raise DerivationError(f"{_where(d, step)}: writes its inputs to different numbers of "
                               f"figures {sorted(shown_figures)}")
     (input_figures,) = shown_figures
-    written = sorted(_decimal(f) for f in floats)
-    rounded = sorted(_decimal(decimal_float(x, input_figures)) for x in inputs.values())
+    # An input may be written more than once (m1 + m2 under two fractions): compare the numbers
+    # written with the inputs as sets; where each one is written is checked by the value below.
+    written = sorted({_decimal(f) for f in floats})
+    rounded = sorted({_decimal(decimal_float(x, input_figures)) for x in inputs.values()})
     if written != rounded:
         raise DerivationError(f"{_where(d, step)}: writes the numbers {written}, but its inputs "
                               f"to {input_figures} figures are {rounded}")

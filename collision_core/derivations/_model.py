@@ -116,6 +116,23 @@ class _LessonLatexPrinter(LatexPrinter):  # type: ignore[misc]  # sympy ships no
             return f"{self._print(first)} {self.parenthesize(tail, PRECEDENCE['Mul'], strict=True)}"
         return str(super()._print_Mul(expr))
 
+    def _print_Add(self, expr: Any, order: Any = None) -> str:
+        # sympy's own, except that a negative number after an operator is bracketed:
+        # "-1.25 - (-6.25)", never "-1.25 - -6.25".
+        tex = ""
+        for i, term in enumerate(self._as_ordered_terms(expr, order=order)):
+            if i > 0:
+                if term.could_extract_minus_sign():
+                    tex += " - "
+                    term = -term
+                else:
+                    tex += " + "
+            term_tex = str(self._print(term))
+            if self._needs_add_brackets(term) or (i > 0 and term_tex.startswith("-")):
+                term_tex = rf"\left({term_tex}\right)"
+            tex += term_tex
+        return tex
+
     def _print_Float(self, expr: Any) -> str:
         if expr.is_zero:
             return "0"

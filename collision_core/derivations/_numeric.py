@@ -56,15 +56,19 @@ def substitute(
     reason: str | None = None,
     key: str | None = None,
 ) -> Step:
-    """The numeric step that puts *inputs* into *step* (an ``Eq`` with one symbol on the left).
+    """The numeric step that puts *inputs* into *step* (an ``Eq`` whose left side, a symbol or
+    a ratio such as Delta K / K_i, holds none of the inputs).
 
     Each input is written rounded to *input_digits* (default *digits*) significant figures,
     times its unit when *units* gives one (e.g. the symbol ``metre``); the value after
     ``\\approx`` is the right-hand side at the exact inputs, rounded to *digits*. The result is
     a NUMERIC step that the checker verifies against *step*.
     """
-    if not isinstance(step.expr, sympy.Eq) or not isinstance(step.expr.lhs, sympy.Symbol):
-        raise ValueError(f"step {step.key!r} must be 'symbol = expression' to substitute into")
+    # The left side names what is computed (v1, or the fraction Delta K / K_i): it keeps its
+    # symbols, so none of them may be an input.
+    if not isinstance(step.expr, sympy.Eq) or step.expr.lhs.free_symbols & set(inputs):
+        raise ValueError(f"step {step.key!r} must be 'quantity = expression', the quantity "
+                         "without any of the inputs, to substitute into")
     units = dict(units or {})
     missing = step.expr.rhs.free_symbols - set(inputs)
     if missing:

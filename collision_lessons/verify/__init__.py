@@ -36,7 +36,7 @@ def verify_lesson(video: Path, track_file: Path, *, lesson: str, quality: str,
 
     from collision_lessons.track import read_track
     from collision_lessons.verify.compare import apex_checks, collision_checks, position_stats
-    from collision_lessons.verify.measure import observe
+    from collision_lessons.verify.measure import observe, region_conflicts
     from collision_lessons.verify.physics import check_physics
 
     started = time.perf_counter()
@@ -63,6 +63,7 @@ def verify_lesson(video: Path, track_file: Path, *, lesson: str, quality: str,
     if n_frames and n_frames != track.data["n_frames"]:
         result.failures.append(f"the video has {n_frames} frames, the track "
                                f"{track.data['n_frames']}: they are not from one render")
+    result.failures.extend(region_conflicts(track))
     obs, faces = observe(video, track)
     result.positions = position_stats(obs)
     result.collisions = collision_checks(track, obs, faces)

@@ -486,8 +486,8 @@ def apex_checks(track: Track, obs: Sequence[Observation], faces: Sequence[FaceSi
 def _track_along_at(track: Track, run: str, ball: str, t: float) -> float | None:
     """The ball's track centre at physical time ``t`` along its axis (pixels), by the track's
     own mapping: linear in the world position, so two tracked frames fix it."""
-    pts = [(f["t_phys"], b) for f in track.data["frames"] if f["run"] == run
-           for b in f["bodies"] if b["name"] == ball]
+    pts = [(entry["t_phys"], b) for _, entry in track.shown(run)
+           for b in entry["bodies"] if b["name"] == ball]
     if len(pts) < 2:
         return None
     body = next(b for b in track.data["bodies"][run] if b["name"] == ball)

@@ -1,9 +1,13 @@
 """Read a rendered MP4 against its frame track: where each tracked body is seen in each frame.
 
-Only the frames the track lists with bodies are measured; each tracked body is looked for by its
-drawn colour with :func:`collision_lessons.verify.detect.detect_discs`, and the fixed faces (a wall,
-the floor) by their colour with :func:`find_face`. Nothing of the track's pixel positions is used
-to find a body: the track only says which colours to look for and how big the balls are.
+Only the frames the track lists with bodies are measured. A frame may show several runs (lanes
+side by side); each run's bodies are looked for inside the run's region of the frame only, by
+their drawn colour: a ball with :func:`collision_lessons.verify.detect.detect_discs`, a block with
+:func:`collision_lessons.verify.blocks.detect_blocks`; the fixed faces (a wall, the floor) by their
+colour with :func:`find_face`. Nothing of the track's pixel positions is used to find a body: the
+track only says which colours to look for, how big the bodies are and in which rectangle of the
+frame their run is drawn. Runs shown in one frame must have regions that do not overlap
+(:func:`region_conflicts`), so that no ball can be taken for another lane's.
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ import numpy as np
 from scipy import ndimage
 
 from collision_lessons.track import Track
+from collision_lessons.verify.blocks import BlockSpec, detect_blocks
 from collision_lessons.verify.detect import (
     DiscSpec,
     Sighting,
@@ -27,7 +32,8 @@ from collision_lessons.verify.detect import (
     sample_rgb,
 )
 
-__all__ = ["FACE_SEARCH_PX", "FaceSighting", "Observation", "find_face", "observe"]
+__all__ = ["FACE_SEARCH_PX", "FaceSighting", "Observation", "find_face", "observe",
+           "region_conflicts"]
 
 #: How far from the track's face position the drawn face line is looked for, in pixels.
 FACE_SEARCH_PX = 12.0
@@ -85,49 +91,111 @@ class FaceSighting:
     track_along: float
 
 
+def region_conflicts(track: Track) -> list[str]:
+    """Frames that show two runs whose regions overlap (their balls could be confused), one
+    message per pair of runs."""
+    regions = track.data["regions"]
+    found: dict[tuple[str, str], int] = {}
+    for f in track.tracked_frames():
+        runs = [entry["run"] for entry in f["shown"]]
+        for i, a in enumerate(runs):
+            for b in runs[i + 1:]:
+                ra, rb = regions[a], regions[b]
+                if ra[0] < rb[2] and rb[0] < ra[2] and ra[1] < rb[3] and rb[1] < ra[3]:
+                    found.setdefault((a, b), f["frame"])
+    return [f"runs {a} and {b} are shown together (first in frame {k}) in overlapping "
+            "regions of the frame: draw them apart" for (a, b), k in found.items()]
+
+
+def _crop(img: np.ndarray, region: list[float]) -> tuple[np.ndarray, int, int]:
+    """The part of ``img`` inside ``region`` (pixels, whole pixels that touch it) and the
+    offset of its top-left pixel."""
+    h, w = img.shape[:2]
+    c0, r0 = max(math.floor(region[0]), 0), max(math.floor(region[1]), 0)
+    c1, r1 = min(math.ceil(region[2]), w), min(math.ceil(region[3]), h)
+    return img[r0:r1, c0:c1], c0, r0
+
+
+def _detect(img: np.ndarray, bodies: list[dict[str, Any]], meta: dict[str, dict[str, Any]],
+            region: list[float]) -> list[Sighting]:
+    """Every body of one run in ``img``, looked for inside ``region``, in device coordinates
+    of the whole frame; a block's ``radius`` is its half-size along its line."""
+    crop, dx, dy = _crop(img, region)
+    discs = [b for b in bodies if meta[b["name"]]["shape"] == "disc"]
+    blocks = [b for b in bodies if meta[b["name"]]["shape"] == "block"]
+    found: dict[str, Sighting] = {}
+    if discs:
+        specs = [DiscSpec(b["name"], hex_to_rgb(b["colour"]), meta[b["name"]]["radius_px"])
+                 for b in discs]
+        for seen in detect_discs(crop, specs):
+            found[seen.name] = seen
+    if blocks:
+        specs_b = []
+        for b in blocks:
+            m = meta[b["name"]]
+            along_x = abs(float(m["axis"][0])) >= abs(float(m["axis"][1]))
+            half = (m["radius_px"], m["across_px"]) if along_x else (m["across_px"],
+                                                                     m["radius_px"])
+            specs_b.append(BlockSpec(b["name"], hex_to_rgb(b["colour"]), *half,
+                                     along_x=along_x))
+        for seen in detect_blocks(crop, specs_b):
+            found[seen.name] = seen
+    out = []
+    for b in bodies:
+        seen = found[b["name"]]
+        if seen.status == "seen":
+            seen = Sighting(seen.name, seen.status, seen.x + dx, seen.y + dy, seen.radius,
+                            seen.edge_fraction, seen.rms_px)
+        out.append(seen)
+    return out
+
+
 def observe(video: Path, track: Track, *, frames: Iterable[int] | None = None
             ) -> tuple[list[Observation], list[FaceSighting]]:
-    """Every tracked body (and fixed face) in every tracked frame (or in ``frames`` only)."""
+    """Every tracked body (and fixed face) of every run in every tracked frame (or in
+    ``frames`` only)."""
     by_frame = {f["frame"]: f for f in track.tracked_frames()}
     wanted = set(by_frame) if frames is None else set(frames) & set(by_frame)
     meta = {key: {b["name"]: b for b in bodies} for key, bodies in track.data["bodies"].items()}
+    regions = track.data["regions"]
     faces = track.data.get("faces", {})
     ppu = float(track.data["pixels_per_unit"])
     out: list[Observation] = []
     seen_faces: list[FaceSighting] = []
     if not wanted:
         return out, seen_faces
-    last: tuple[np.ndarray, str, list[Sighting]] | None = None
+    # Per run, the last frame measured: a held frame decodes to the same pixels as the one
+    # before it, so it gives the same measurement.
+    last: dict[str, tuple[np.ndarray, list[Sighting]]] = {}
     for index, _pts, img in iter_frames(video, wanted):
-        entry = by_frame[index]
-        run = entry["run"]
-        specs = [DiscSpec(b["name"], hex_to_rgb(b["colour"]), meta[run][b["name"]]["radius_px"])
-                 for b in entry["bodies"]]
-        # A held frame decodes to the same pixels as the one before it: same measurement.
-        if last is not None and last[1] == run and np.array_equal(last[0], img):
-            sightings = last[2]
-        else:
-            sightings = detect_discs(img, specs)
-            last = (img, run, sightings)
-        for b, seen in zip(entry["bodies"], sightings, strict=True):
-            m = meta[run][b["name"]]
-            out.append(Observation(
-                frame=index, run=run, kind=entry["kind"], t_phys=float(entry["t_phys"]),
-                name=b["name"], x=float(b["x"]), v=float(b["v"]), track_px=float(b["px"]),
-                track_py=float(b["py"]), seen=seen, axis_px=_axis_px(m),
-                px_per_m=float(m["scale"]) * ppu,
-            ))
-        for face in faces.get(run, ()):
-            m = meta[run][face["neighbour"]]
-            axis = _axis_px(m)
-            r = float(m["radius_px"])
-            offsets = [sign * (r + 3.0 + 3.0 * k) for k in range(4) for sign in (-1.0, 1.0)]
-            point = (float(face["px"]), float(face["py"]))
-            shift = find_face(img, face["colour"], point, axis, offsets)
-            track_along = point[0] * axis[0] + point[1] * axis[1]
-            seen_faces.append(FaceSighting(index, run, int(face["index"]),
-                                           None if shift is None else track_along + shift,
-                                           track_along))
+        for entry in by_frame[index]["shown"]:
+            run = entry["run"]
+            part = _crop(img, regions[run])[0]
+            previous = last.get(run)
+            if previous is not None and np.array_equal(previous[0], part):
+                sightings = previous[1]
+            else:
+                sightings = _detect(img, entry["bodies"], meta[run], regions[run])
+                last[run] = (part, sightings)
+            for b, seen in zip(entry["bodies"], sightings, strict=True):
+                m = meta[run][b["name"]]
+                out.append(Observation(
+                    frame=index, run=run, kind=entry["kind"], t_phys=float(entry["t_phys"]),
+                    name=b["name"], x=float(b["x"]), v=float(b["v"]), track_px=float(b["px"]),
+                    track_py=float(b["py"]), seen=seen, axis_px=_axis_px(m),
+                    px_per_m=float(m["scale"]) * ppu,
+                ))
+            for face in faces.get(run, ()):
+                m = meta[run][face["neighbour"]]
+                axis = _axis_px(m)
+                r = float(m["across_px"])
+                offsets = [sign * (r + 3.0 + 3.0 * k) for k in range(4) for sign in (-1.0, 1.0)]
+                point = (float(face["px"]), float(face["py"]))
+                shift = find_face(img, face["colour"], point, axis, offsets)
+                track_along = point[0] * axis[0] + point[1] * axis[1]
+                seen_faces.append(FaceSighting(index, run, int(face["index"]),
+                                               None if shift is None else track_along + shift,
+                                               track_along))
     return out, seen_faces
 
 

@@ -141,7 +141,7 @@ def check_physics(track: Track, scene: str, params: Any) -> PhysicsCheck:
     max_dx = max_dv = 0.0
     n = 0
     for key, record in runs.items():
-        frames = [f for f in track.data["frames"] if f["run"] == key]
+        frames = [entry for _, entry in track.shown(key)]
         if not frames:
             continue
         t_end = record.get("t_end")

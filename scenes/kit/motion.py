@@ -5,9 +5,14 @@ track.
   ball's updater places it at ``Run.positions([t])`` through its :class:`TrackBody` mapping.
   The core's trajectory is closed-form, so nothing is stepped. Updaters exist only during
   ``advance``; a wait with an updater attached is refused, so every wait is one frozen frame.
-* Rest holds are recorded by the kit: after every ``play`` or ``wait``, each run whose drawn
-  bodies were all on screen and none of them animated (faded, moved) is recorded as held at
-  rest at its current physical time.
+  :meth:`LessonScene.advance_together` moves several runs in one play (lanes side by side),
+  each at its own pace.
+* Rest holds are recorded by the kit: after every ``play``, ``wait`` or ``advance``, each run
+  whose drawn bodies were all on screen and none of them animated (faded, moved, advanced) is
+  recorded as held at rest at its current physical time.
+* Regions: a run drawn beside others (a lane, a column) names the rectangle of the frame its
+  bodies stay in (``add_run(..., region=...)``), so that verify looks for its balls there and
+  lanes may reuse the ball colours.
 * Timeline and captions: :class:`scenes.kit.timeline.TimelineScene`.
 
 The frame track (read by the pipeline to write ``<lesson>.track.json``)
@@ -26,8 +31,12 @@ After ``construct`` (or during it) a scene exposes:
     ``run_key -> Run`` (the very ``Run`` the scene sampled).
 ``track_bodies``
     ``run_key -> tuple[TrackBody, ...]``, every finite-mass body drawn: name, mass, radius (the
-    physics radius in metres, equal to the drawn radius / scale), colour, its column in
-    ``Run.positions`` and its world-to-scene mapping.
+    physics radius in metres, equal to the drawn radius / scale), colour, shape (a disc, or a
+    block with its half-size across the line), its column in ``Run.positions`` and its
+    world-to-scene mapping.
+``track_regions``
+    ``run_key -> (x0, y0, x1, y1)`` in scene units, or None for the whole frame: where the
+    run's bodies are drawn.
 ``track_mobjects``
     ``run_key -> tuple[Mobject, ...]``, the mobject drawing each of ``track_bodies[run_key]``.
 ``world_to_scene(run_key, index, x)``, ``scene_to_pixel(points)``, ``world_to_pixel(...)``
@@ -48,11 +57,18 @@ from manim.camera.camera import Camera
 from scenes.kit.timeline import TimelineScene
 
 __all__ = [
+    "SHAPES",
     "LessonScene",
+    "Region",
     "TrackBody",
     "TrackHold",
     "TrackSegment",
 ]
+
+#: The shapes verify can find: a flat-coloured disc, or an axis-aligned block.
+SHAPES = ("disc", "block")
+#: A rectangle of the frame in scene units: (x0, y0, x1, y1).
+Region = tuple[float, float, float, float]
 
 
 class TrackSegment(NamedTuple):
@@ -80,7 +96,9 @@ class TrackBody:
 
     ``to_scene(x) = origin + axis * scale * x``: ``origin`` is the scene point of world position
     0, ``axis`` the unit scene vector of the world's +x direction (right for a track, up for a
-    vertical drop) and ``scale`` the scene units per metre.
+    vertical drop) and ``scale`` the scene units per metre. ``shape`` is ``"disc"`` (a ball of
+    radius ``radius``) or ``"block"`` (half-length ``radius`` along the line, half-size
+    ``across`` metres across it; 0 means ``radius``).
     """
 
     name: str
@@ -91,6 +109,8 @@ class TrackBody:
     origin: tuple[float, float, float]
     axis: tuple[float, float, float]
     scale: float
+    shape: str = "disc"
+    across: float = 0.0
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.mass) and self.mass > 0):
@@ -99,6 +119,17 @@ class TrackBody:
             raise ValueError(f"scale must be > 0 scene units per metre, got {self.scale!r}")
         if not math.isclose(float(np.linalg.norm(self.axis)), 1.0, rel_tol=1e-12):
             raise ValueError(f"axis must be a unit vector, got {self.axis!r}")
+        if self.shape not in SHAPES:
+            raise ValueError(f"shape must be one of {SHAPES}, got {self.shape!r}")
+        if self.shape == "disc" and self.across not in (0.0, self.radius):
+            raise ValueError("a disc is as wide across the line as along it: leave across 0")
+        if not (math.isfinite(self.across) and self.across >= 0):
+            raise ValueError(f"across must be >= 0 m, got {self.across!r}")
+
+    @property
+    def half_across(self) -> float:
+        """Half the body's size across its line, m."""
+        return self.across or self.radius
 
     @property
     def radius_scene(self) -> float:
@@ -145,6 +176,7 @@ class LessonScene(TimelineScene):
         self.track_runs: dict[str, Any] = {}
         self.track_bodies: dict[str, tuple[TrackBody, ...]] = {}
         self.track_mobjects: dict[str, tuple[Mobject, ...]] = {}
+        self.track_regions: dict[str, Region | None] = {}
         self._slowdown: dict[str, float] = {}
         self._phys_now: dict[str, float] = {}
         super().__init__(*args, **kwargs)
@@ -152,12 +184,18 @@ class LessonScene(TimelineScene):
     def after_frames(self, frame0: int, animations: Sequence[Animation]) -> None:
         """Record a rest hold for every run whose bodies were all on screen, untouched by the
         play (a fade changes their opacity, a move their place)."""
+        self._record_holds(frame0, {id(m) for a in animations for m in a.mobject.get_family()})
+
+    def _record_holds(self, frame0: int, animated: set[int], moved: Iterable[str] = ()) -> None:
+        """Holds for frames ``frame0 ..`` of every run on screen that was neither animated
+        (mobject ids in ``animated``) nor advanced (``moved``)."""
         on_screen = set(self.get_mobject_family_members())
-        animated = {id(m) for a in animations for m in a.mobject.get_family()}
+        skip = set(moved)
         t0, t1 = frame0 / self.frame_rate, self.frames / self.frame_rate
         for key, drawn in self.track_mobjects.items():
             family = [m for d in drawn for m in d.get_family()]
-            if not all(d in on_screen for d in drawn) or any(id(m) in animated for m in family):
+            if key in skip or not all(d in on_screen for d in drawn) \
+                    or any(id(m) in animated for m in family):
                 continue
             phys = self._phys_now[key]
             last = next((h for h in reversed(self.track_holds) if h.run_key == key), None)
@@ -169,17 +207,25 @@ class LessonScene(TimelineScene):
     # -- runs and motion -------------------------------------------------------------------
 
     def add_run(self, key: str, run: Any, bodies: Sequence[TrackBody],
-                drawn: Sequence[Mobject], *, slowdown: float, phys_t: float = 0.0) -> None:
-        """Register ``run`` and the mobjects that draw its bodies (placed at ``phys_t``)."""
+                drawn: Sequence[Mobject], *, slowdown: float, phys_t: float = 0.0,
+                region: Region | None = None) -> None:
+        """Register ``run`` and the mobjects that draw its bodies (placed at ``phys_t``).
+
+        ``region`` is the rectangle of the frame (scene units) its bodies stay in, when the run
+        is drawn beside others; None is the whole frame."""
         if key in self.track_runs:
             raise ValueError(f"run key {key!r} is already used")
         if len(bodies) != len(drawn):
             raise ValueError("one drawn mobject per tracked body")
         if not slowdown > 0:
             raise ValueError(f"slowdown must be > 0, got {slowdown!r}")
+        if region is not None and not (region[0] < region[2] and region[1] < region[3]):
+            raise ValueError(f"region must be (x0, y0, x1, y1) with x0 < x1 and y0 < y1, "
+                             f"got {region!r}")
         self.track_runs[key] = run
         self.track_bodies[key] = tuple(bodies)
         self.track_mobjects[key] = tuple(drawn)
+        self.track_regions[key] = region
         self._slowdown[key] = slowdown
         self.place(key, phys_t)
 
@@ -208,17 +254,41 @@ class LessonScene(TimelineScene):
         ``followers`` are ``(mobject, body position, offset)``: labels that ride with a body.
         Returns the physical time reached.
         """
-        t0 = self._phys_now[key]
-        slowdown = self._slowdown[key]
+        return self.advance_together(
+            [key], phys_t1, followers=[(m, key, i, off) for m, i, off in followers],
+            subcaption=subcaption)
+
+    def advance_together(
+        self,
+        keys: Sequence[str],
+        phys_t1: float,
+        *,
+        followers: Iterable[tuple[Mobject, str, int, np.ndarray]] = (),
+        subcaption: str | None = None,
+    ) -> float:
+        """Move the bodies of every run in ``keys`` in one play, from their common physical
+        time to about ``phys_t1`` (lanes side by side; they must share a pace).
+
+        As :meth:`advance`; ``followers`` are ``(mobject, run key, body position, offset)``.
+        Returns the physical time reached.
+        """
+        if not keys or len(set(keys)) != len(keys):
+            raise ValueError(f"advance_together needs distinct run keys, got {list(keys)!r}")
+        t0 = self._phys_now[keys[0]]
+        slowdown = self._slowdown[keys[0]]
+        for key in keys[1:]:
+            if self._phys_now[key] != t0 or self._slowdown[key] != slowdown:
+                raise ValueError(f"runs {keys[0]!r} and {key!r} are at different times or "
+                                 "paces; advance them apart")
         fps = self.frame_rate
         n = round((phys_t1 - t0) * slowdown * fps)
         if n < 1:
-            raise ValueError(f"advance of run {key!r} from t = {t0} s to {phys_t1} s is "
+            raise ValueError(f"advance of run {keys[0]!r} from t = {t0} s to {phys_t1} s is "
                              "shorter than one frame")
         t1 = t0 + n / (fps * slowdown)
-        run = self.track_runs[key]
         # A run stopped at t_end knows nothing later: never step past it.
-        limit = run.t_final if run.t_end is not None else math.inf
+        limit = min(self.track_runs[k].t_final if self.track_runs[k].t_end is not None
+                    else math.inf for k in keys)
         if t1 > limit:
             if t1 - limit <= 1e-9 * max(1.0, limit):
                 t1 = limit
@@ -226,41 +296,48 @@ class LessonScene(TimelineScene):
                 n -= 1
                 t1 = t0 + n / (fps * slowdown)
                 if n < 1:
-                    raise ValueError(f"run {key!r} ends at t = {limit} s, less than a frame "
-                                     f"after t = {t0} s")
+                    raise ValueError(f"run {keys[0]!r} ends at t = {limit} s, less than a "
+                                     f"frame after t = {t0} s")
         tracker = ValueTracker(t0)
-        drawn = self.track_mobjects[key]
-        bodies = self.track_bodies[key]
 
-        def follow(index: int) -> Callable[[Mobject], None]:
-            body = bodies[index]
+        def follow(key: str, index: int) -> Callable[[Mobject], None]:
+            run, body = self.track_runs[key], self.track_bodies[key][index]
             def updater(mobject: Mobject) -> None:
                 row = run.positions(np.array([tracker.get_value()]))[0]
                 mobject.move_to(body.to_scene(row[body.index]))
             return updater
 
-        def ride(index: int, offset: np.ndarray) -> Callable[[Mobject], None]:
+        def ride(key: str, index: int, offset: np.ndarray) -> Callable[[Mobject], None]:
             def updater(mobject: Mobject) -> None:
-                mobject.move_to(drawn[index].get_center() + offset)
+                mobject.move_to(self.track_mobjects[key][index].get_center() + offset)
             return updater
 
-        for i, mobject in enumerate(drawn):
-            mobject.add_updater(follow(i))
-        riders = list(followers)
-        for mobject, index, offset in riders:
-            mobject.add_updater(ride(index, np.asarray(offset, dtype=float)))
+        for key in keys:
+            for i, mobject in enumerate(self.track_mobjects[key]):
+                mobject.add_updater(follow(key, i))
+        riders = [(m, k, i, np.asarray(off, dtype=float)) for m, k, i, off in followers]
+        for mobject, key, index, offset in riders:
+            mobject.add_updater(ride(key, index, offset))
         frame0 = self.frames
         # Scene.play itself: the frames of an advance are counted here, and they are a
         # segment of the track, not a hold.
         Scene.play(self, _AdvancePhysicalTime(tracker, t0, t1, n, fps))
         self.frames = frame0 + n
-        for mobject in (*drawn, *(r[0] for r in riders)):
+        for key in keys:
+            for mobject in self.track_mobjects[key]:
+                mobject.clear_updaters()
+        for mobject, *_ in riders:
             mobject.clear_updaters()
         self.remove(tracker)
-        self.place(key, t1)
-        for mobject, index, offset in riders:
-            mobject.move_to(drawn[index].get_center() + np.asarray(offset, dtype=float))
-        self.track_segments.append(TrackSegment(frame0 / fps, self.frames / fps, t0, t1, key))
+        for key in keys:
+            self.place(key, t1)
+        for mobject, key, index, offset in riders:
+            mobject.move_to(self.track_mobjects[key][index].get_center() + offset)
+        for key in keys:
+            self.track_segments.append(
+                TrackSegment(frame0 / fps, self.frames / fps, t0, t1, key))
+        # The runs on screen that did not move were held at rest meanwhile.
+        self._record_holds(frame0, set(), moved=keys)
         if subcaption:
             self.say(subcaption, at_frame=frame0)
         return t1

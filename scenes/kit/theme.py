@@ -9,29 +9,48 @@ the other colours.
 
 Sizes
 -----
-The frame is Manim's 14.2 x 8 units. At 854 x 480 one unit is 60 px, so the smallest text size
-used (``SMALL``, 24) is about 16 px high: the floor for legibility at 480p.
+The frame is Manim's 14.2 x 8 units. At 854 x 480 one unit is 60 px. A learner watches on a phone
+at 360-480p, so the smallest text (``SMALL``, 28) has capitals 17 px and a lowercase x-height of
+13 px high at 480p (measured with DejaVu Sans), and formulas are set at ``MATH`` (56).
 
-Layout bands (scene units, top to bottom): title above ``TITLE_Y``; readouts between the title and
-the track; the track at ``TRACK_Y``; labels under it; the takeaway at ``TAKEAWAY_Y``. The strip
-below ``CAPTION_SAFE_Y`` stays empty because players draw the captions there.
+Layout bands (scene units, top to bottom), the same in every lesson:
+
+* the title above ``TITLE_BOTTOM``, and the pace ("slowed 10×") and g at ``SLOWED_Y``, right;
+* the stage, from ``STAGE_TOP`` down to ``STAGE_BOTTOM``: the objects of the physics, large and
+  central (the track at ``TRACK_Y``, its velocity arrows above the balls and masses below them);
+* the readouts, from ``READOUT_TOP`` down to ``CAPTION_SAFE_Y``: bars of momentum and energy, the
+  limits, the takeaway (``TAKEAWAY_Y``), just under what they describe;
+* nothing essential below ``CAPTION_SAFE_Y``, the bottom sixth of the frame: the player draws its
+  captions and controls there.
 
 Balls
 -----
-A ball's drawn radius grows with the cube root of its mass, as for balls of one material:
-``r = BALL_RADIUS_1KG * (m / 1 kg)^(1/3)``, clamped to ``[BALL_RADIUS_MIN, BALL_RADIUS_MAX]``
-scene units so that a 1e-3 kg ball stays visible and a 1e3 kg ball stays on screen. Only the drawn
-size is clamped; the scene then gives the physics the same radius (drawn radius divided by the
-scene's scale), so contact on screen is contact in the simulation.
+A lesson's balls are drawn with radii that grow with the cube root of their mass, as for balls
+of one material, the heaviest of the lesson at ``BALL_RADIUS_BIG``
+(:func:`ball_radii`): ``r = BALL_RADIUS_BIG * (m / m_max)^(1/3)``, at least ``BALL_RADIUS_MIN``
+so that a light ball stays visible. :func:`ball_radius` is the same law for one mass against
+1 kg. Only the drawn size is chosen so; the scene then gives the physics the same radius (drawn
+radius divided by the scene's scale), so contact on screen is contact in the simulation.
+
+Colours reserved for what verify finds
+--------------------------------------
+The ball colours (``BALL_COLOURS``) and the plot marker's colour (``MARKER``) are used for
+nothing else. A bar standing for a ball's share of a total uses a dimmed ball colour
+(``BALL_SHARE_COLOURS``), far enough from the ball's own (more than 100 in 8-bit RGB, against the
+checker's tolerance of 40) never to be taken for it.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 from manim import (
+    DOWN,
+    RIGHT,
     Circle,
     Line,
+    MathTex,
     Mobject,
     Rectangle,
     Text,
@@ -43,33 +62,47 @@ __all__ = [
     "BACKGROUND",
     "BALL_COLOURS",
     "BALL_RADIUS_1KG",
+    "BALL_RADIUS_BIG",
     "BALL_RADIUS_MAX",
     "BALL_RADIUS_MIN",
+    "BALL_SHARE_COLOURS",
     "BODY",
     "CAPTION_SAFE_Y",
     "FLOOR",
     "FONT",
+    "FRAME_LEFT",
     "FRAME_RIGHT",
     "HIGHLIGHT",
     "LABEL",
     "LIMIT",
+    "LOST",
+    "MARKER",
+    "MATH",
     "MUTED",
-    "READOUT_Y",
+    "READOUT_TOP",
     "SLOWED_Y",
     "SMALL",
+    "STAGE_BOTTOM",
+    "STAGE_TOP",
     "TAKEAWAY_WIDTH",
     "TAKEAWAY_Y",
     "TEXT",
     "TITLE",
+    "TITLE_BOTTOM",
     "TITLE_Y",
     "TRACK",
     "TRACK_HALF_WIDTH",
     "TRACK_Y",
     "WALL_THICKNESS",
     "ball",
+    "ball_radii",
     "ball_radius",
+    "block",
     "fit_width",
     "floor",
+    "formula",
+    "lines",
+    "slowed_label",
     "text",
     "track",
     "wall",
@@ -89,6 +122,10 @@ TEXT = "#F2F2F2"
 MUTED = "#A8A8A8"
 #: Ball colours, in body order (ball 1, ball 2). Reserved for balls.
 BALL_COLOURS = (ORANGE, SKY_BLUE)
+#: A ball's share of a total in a bar chart: its colour dimmed (RGB distance 112 and 118).
+BALL_SHARE_COLOURS = ("#8A5F00", "#33708F")
+#: The dot that moves along a plot. Reserved for it (verify finds it by this colour).
+MARKER = VERMILLION
 # White arrows: their antialiased and chroma-subsampled edges stay grey, never ball-coloured
 # (yellow edges decode close to orange in H.264).
 ARROW = TEXT
@@ -97,27 +134,37 @@ LIMIT = REDDISH_PURPLE
 TRACK = "#6E7681"
 FLOOR = "#8B949E"
 WALL_FILL = "#262C33"
+#: Kinetic energy lost, in the energy bars.
+LOST = "#4A4F57"
 
 FONT = "DejaVu Sans"
 TITLE = 40
-BODY = 28
-LABEL = 26
-SMALL = 24
+BODY = 32
+LABEL = 30
+SMALL = 28
+MATH = 56
 
-TITLE_Y = 3.45
-TRACK_Y = -0.55
-READOUT_Y = 2.6
-SLOWED_Y = 3.02
-TAKEAWAY_Y = -2.75
-CAPTION_SAFE_Y = -3.25
-TRACK_HALF_WIDTH = 6.6
-TAKEAWAY_WIDTH = 13.4
-#: Right edge of the usable frame (the frame itself ends at 7.11).
+TITLE_Y = 3.5
+TITLE_BOTTOM = 3.15
+SLOWED_Y = 2.9
+STAGE_TOP = 3.1
+TRACK_Y = 0.9
+STAGE_BOTTOM = -0.85
+READOUT_TOP = -0.95
+#: The bottom sixth of the frame (y from -4 to -4 + 8/6): the player's captions and controls.
+CAPTION_SAFE_Y = -4.0 + 8.0 / 6.0
+TAKEAWAY_Y = -1.75
+TRACK_HALF_WIDTH = 6.7
+TAKEAWAY_WIDTH = 13.6
+#: Left and right edges of the usable frame (the frame itself ends at +-7.11).
+FRAME_LEFT = -7.0
 FRAME_RIGHT = 7.0
 
-BALL_RADIUS_1KG = 0.40
-BALL_RADIUS_MIN = 0.16
-BALL_RADIUS_MAX = 0.95
+BALL_RADIUS_1KG = 0.55
+#: Drawn radius of the heaviest ball of a lesson.
+BALL_RADIUS_BIG = 0.62
+BALL_RADIUS_MIN = 0.2
+BALL_RADIUS_MAX = 1.1
 
 ARROW_STROKE = 6
 WALL_THICKNESS = 0.3
@@ -132,14 +179,46 @@ def ball_radius(m: float) -> float:
     return float(min(max(r, BALL_RADIUS_MIN), BALL_RADIUS_MAX))
 
 
+def ball_radii(*masses: float, big: float = BALL_RADIUS_BIG) -> tuple[float, ...]:
+    """Drawn radii in scene units of a lesson's balls: the heaviest ``big``, the others by the
+    cube root of their mass ratio to it, at least ``BALL_RADIUS_MIN``."""
+    for m in masses:
+        if not (math.isfinite(m) and m > 0):
+            raise ValueError(f"every mass must be finite and > 0 kg, got {m!r}")
+    if not masses:
+        raise ValueError("ball_radii needs at least one mass")
+    heaviest = max(masses)
+    return tuple(max(big * (float(m) / heaviest) ** (1.0 / 3.0), BALL_RADIUS_MIN)
+                 for m in masses)
+
+
 def ball(radius: float, colour: str) -> Circle:
     """A filled ball without outline: its drawn edge is exactly ``radius`` from its centre."""
     return Circle(radius=radius, fill_color=colour, fill_opacity=1.0, stroke_width=0)
 
 
+def block(half_width: float, height: float, colour: str) -> Rectangle:
+    """A filled block without outline (a body that is not a ball): its drawn faces are exactly
+    ``half_width`` from its centre along the track."""
+    return Rectangle(width=2 * half_width, height=height, fill_color=colour, fill_opacity=1.0,
+                     stroke_width=0)
+
+
 def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -> Text:
     """Text in the lesson font (Pango, no LaTeX)."""
     return Text(content, font=FONT, font_size=size, color=colour, **kwargs)  # type: ignore[arg-type]
+
+
+def formula(latex: str, colour: str = TEXT, size: int = MATH) -> MathTex:
+    """A formula: the LaTeX of a checked derivation step (never typed in a scene)."""
+    return MathTex(latex, font_size=size, color=colour)
+
+
+def slowed_label(content: str) -> Text:
+    """The pace (and g) in the top right corner, under the title."""
+    label = text(content, SMALL, MUTED)
+    label.move_to((FRAME_RIGHT, SLOWED_Y, 0.0), aligned_edge=RIGHT)
+    return label
 
 
 def track(y: float = TRACK_Y, x0: float = -TRACK_HALF_WIDTH,
@@ -182,3 +261,12 @@ def fit_width(mobject: Mobject, width: float = TAKEAWAY_WIDTH) -> Mobject:
     if mobject.width > width:
         mobject.scale_to_fit_width(width)
     return mobject
+
+
+def lines(content: Sequence[str], size: int = BODY, colour: str = TEXT,
+          width: float = TAKEAWAY_WIDTH) -> VGroup:
+    """Lines of text stacked and centred, shrunk only if one is wider than ``width``."""
+    group = VGroup(*[text(line, size, colour) for line in content])
+    group.arrange(DOWN, buff=0.18)
+    fit_width(group, width)
+    return group

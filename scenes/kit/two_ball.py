@@ -1,5 +1,5 @@
-"""What the three two-ball scenes share: a collision laid out on the track, velocity arrows and
-the momentum / kinetic-energy readouts.
+"""What the two-ball scenes share: a collision laid out on the track, velocity arrows and the
+momentum / kinetic-energy bars under it (:mod:`scenes.kit.bars`).
 
 Layout of a collision
 ---------------------
@@ -23,8 +23,9 @@ from manim import LEFT, RIGHT, UP, Arrow, FadeIn, FadeOut, Mobject, VGroup, VMob
 
 from collision_core import Body, collide, kinetic_energy, momentum, simulate
 from scenes.kit import theme
-from scenes.kit.motion import LessonScene, TrackBody
-from scenes.kit.numbers import MINUS, fmt, quantity
+from scenes.kit.bars import Ledger, LedgerRow, ledger
+from scenes.kit.motion import LessonScene, Region, TrackBody
+from scenes.kit.numbers import fmt, quantity
 
 __all__ = [
     "AFTER_VIDEO_S",
@@ -35,7 +36,11 @@ __all__ = [
     "Collision",
     "Shown",
     "TwoBallScene",
+    "grid",
+    "plan_collision",
+    "readout_ledgers",
     "slowed_text",
+    "symbol_of",
 ]
 
 #: Scene units per metre on the track.
@@ -50,8 +55,15 @@ ARROW_MAX = 2.0
 #: Free track kept at each end (scene units).
 TRACK_MARGIN = 0.3
 #: Half the width of a velocity label such as "v₂ = +3.96 m/s", and of the usable frame.
-LABEL_HALF_WIDTH = 1.5
+LABEL_HALF_WIDTH = 1.6
 FRAME_HALF_WIDTH = 7.0
+#: Gaps between a ball and its arrow, and between its bottom and its mass label (scene units);
+#: the mass labels of the two balls in two rows, so that neighbours never overlap.
+ARROW_GAP = 0.3
+LABEL_GAP = 0.3
+LABEL_ROW = 0.42
+#: The momentum and energy ledgers side by side under the track: their left edges.
+LEDGER_LEFT = (-6.95, 0.25)
 _FIT_ATTEMPTS = 8
 _CONTACT_TIME_RTOL = 1e-9
 _SUBSCRIPTS = "₁₂"
@@ -60,18 +72,6 @@ _SUBSCRIPTS = "₁₂"
 def symbol_of(letter: str, index: int) -> str:
     """``u₁``, ``v₂``, ``m₁``: the symbol of body ``index`` (0 or 1)."""
     return letter + _SUBSCRIPTS[index]
-
-
-def terms(values: Sequence[float], *, signed: bool, scale: float) -> str:
-    """``−0.196 + 0.396``: a sum written with one operator between terms."""
-    out = fmt(values[0], signed=signed, scale=scale)
-    for x in values[1:]:
-        written = fmt(x, scale=scale)
-        if written.startswith(MINUS):
-            out += f" {MINUS} {written[1:]}"
-        else:
-            out += f" + {written}"
-    return out
 
 
 def slowed_text(slowdown: float) -> str:
@@ -97,6 +97,7 @@ class Collision:
     origin_x: float
     bodies: tuple[TrackBody, ...]
     wall_x: float | None
+    region: Region | None = None
 
     @property
     def closing_scale(self) -> float:
@@ -130,32 +131,53 @@ def plan_collision(
     wall: bool = False,
     contact_x: float | None = None,
     slowdown: float | None = None,
+    radii: tuple[float, float] | None = None,
+    track_y: float = theme.TRACK_Y,
+    region: Region | None = None,
+    approach_s: float = APPROACH_VIDEO_S,
+    after_s: float = AFTER_VIDEO_S,
+    shapes: tuple[str, str] = ("disc", "disc"),
+    across: float = 0.0,
+    track_x: tuple[float, float] = (-theme.TRACK_HALF_WIDTH, theme.TRACK_HALF_WIDTH),
+    arrows: bool = True,
+    fit: bool = True,
 ) -> Collision:
     """Lay out a collision of ball 1 (left) with ball 2 or, with ``wall``, a fixed wall, with
     coefficient of restitution ``e`` (1 elastic, 0 the balls move on together).
 
     ``contact_x`` is the scene x of the contact point (default: centre the motion on the track).
+    ``radii`` are the drawn radii in scene units (default :func:`scenes.kit.theme.ball_radii`
+    of the two masses; a lesson that shows the same ball twice passes them). ``track_y``,
+    ``region`` place the track (a lane) and ``track_x`` its ends; ``approach_s`` and
+    ``after_s`` are the video seconds before and after the contact, shortened until the motion
+    fits the track unless ``fit`` is False (lanes that must keep one another's timing: then a
+    motion that does not fit is an error); ``arrows`` says whether velocity arrows and labels
+    are drawn (they must fit in the frame too); ``shapes`` and ``across`` draw body 2 as a
+    block (half-size ``across`` scene units across the track).
     """
-    r1 = theme.ball_radius(m1) / SCALE
-    r2 = 0.0 if wall else theme.ball_radius(m2) / SCALE
+    drawn = radii if radii is not None else (
+        (theme.ball_radius(m1), 0.0) if wall else theme.ball_radii(m1, m2))
+    r1 = drawn[0] / SCALE
+    r2 = 0.0 if wall else drawn[1] / SCALE
     m2_eff = math.inf if wall else m2
     v1, v2 = collide(m1, m2_eff, u1, u2, e)
     if slowdown is None:
         slowdown = choose_slowdown(max(abs(u1), abs(u2), abs(v1), abs(v2)))
-    t_c, t_after = APPROACH_VIDEO_S / slowdown, AFTER_VIDEO_S / slowdown
+    t_c, t_after = approach_s / slowdown, after_s / slowdown
     per_mps = arrow_scale(u1, u2, v1, v2)
-    half = theme.TRACK_HALF_WIDTH - TRACK_MARGIN
+    centre = (track_x[0] + track_x[1]) / 2
+    half = (track_x[1] - track_x[0]) / 2 - TRACK_MARGIN
     finite = 1 if wall else 2
-    for _ in range(_FIT_ATTEMPTS):
+    for _ in range(_FIT_ATTEMPTS if fit else 1):
         # World x = 0 is the contact point; the balls start where they reach it at t_c.
         bodies = [Body(m1, -r1 - u1 * t_c, u1, radius=r1, name="ball 1"),
                   Body(m2_eff, r2 - u2 * t_c, u2, radius=r2, name="wall" if wall else "ball 2")]
         run = simulate(bodies, restitution=e, t_end=t_c + t_after)
         times = np.linspace(0.0, t_c + t_after, 241)
         x = run.positions(times)
-        radii = np.array([r1, r2])
-        lo = float(np.min(x - radii))
-        hi = float(np.max(x + radii)) + (theme.WALL_THICKNESS / SCALE if wall else 0.0)
+        extent = np.array([r1, r2])
+        lo = float(np.min(x - extent))
+        hi = float(np.max(x + extent)) + (theme.WALL_THICKNESS / SCALE if wall else 0.0)
         # The arrows and their labels at the start and the end must stay in the frame too.
         ends = run.positions(np.array([0.0, t_c + t_after]))[:, :finite]
         vel = np.array([[u1, u2][:finite], [v1, v2][:finite]])
@@ -163,32 +185,37 @@ def plan_collision(
         mids = (ends + tips) / 2
         label_lo = float(min(tips.min(), (mids - LABEL_HALF_WIDTH / SCALE).min()))
         label_hi = float(max(tips.max(), (mids + LABEL_HALF_WIDTH / SCALE).max()))
-        origin_x = -SCALE * (lo + hi) / 2 if contact_x is None else contact_x
-        if (SCALE * lo + origin_x >= -half and SCALE * hi + origin_x <= half
-                and SCALE * label_lo + origin_x >= -FRAME_HALF_WIDTH
-                and SCALE * label_hi + origin_x <= FRAME_HALF_WIDTH):
+        origin_x = centre - SCALE * (lo + hi) / 2 if contact_x is None else contact_x
+        on_track = (SCALE * lo + origin_x >= centre - half
+                    and SCALE * hi + origin_x <= centre + half)
+        labels_fit = not arrows or (SCALE * label_lo + origin_x >= -FRAME_HALF_WIDTH
+                                    and SCALE * label_hi + origin_x <= FRAME_HALF_WIDTH)
+        if on_track and labels_fit:
             break
         t_c, t_after = t_c * 0.8, t_after * 0.8
     else:
-        raise ValueError(f"collision {key!r} does not fit on the track")
+        raise ValueError(f"collision {key!r} does not fit on the track from x = "
+                         f"{track_x[0]} to {track_x[1]}" + ("" if fit else
+                                                           " in the time it was given"))
     events = run.events
     if not events or not math.isclose(events[0].time, t_c, rel_tol=_CONTACT_TIME_RTOL):
         raise RuntimeError(f"collision {key!r}: the core's contact time "
                            f"{events[0].time if events else None} is not the planned {t_c}")
     tracked = [TrackBody(name="ball 1", mass=m1, radius=r1, colour=theme.BALL_COLOURS[0],
-                         index=0, origin=(origin_x, theme.TRACK_Y, 0.0), axis=(1.0, 0.0, 0.0),
-                         scale=SCALE)]
+                         index=0, origin=(origin_x, track_y, 0.0), axis=(1.0, 0.0, 0.0),
+                         scale=SCALE, shape=shapes[0])]
     if not wall:
         tracked.append(TrackBody(name="ball 2", mass=m2, radius=r2,
                                  colour=theme.BALL_COLOURS[1], index=1,
-                                 origin=(origin_x, theme.TRACK_Y, 0.0), axis=(1.0, 0.0, 0.0),
-                                 scale=SCALE))
+                                 origin=(origin_x, track_y, 0.0), axis=(1.0, 0.0, 0.0),
+                                 scale=SCALE, shape=shapes[1],
+                                 across=across / SCALE if shapes[1] == "block" else 0.0))
     after = run.velocities(np.array([t_c + t_after]))[0]
     return Collision(
         key=key, run=run, e=e, masses=(m1, m2_eff), u=(u1, u2),
         v=(float(after[0]), float(after[1])), t_contact=float(events[0].time),
         t_end=t_c + t_after, slowdown=slowdown, origin_x=origin_x, bodies=tuple(tracked),
-        wall_x=origin_x if wall else None,
+        wall_x=origin_x if wall else None, region=region,
     )
 
 
@@ -199,13 +226,30 @@ class Shown:
     balls: list[Mobject]
     masses: list[tuple[Mobject, np.ndarray]]
     arrows: VGroup
-    table: VGroup | None
+    readouts: VGroup | None
 
     def all(self) -> list[Mobject]:
         out: list[Mobject] = [*self.balls, *(m for m, _ in self.masses), self.arrows]
-        if self.table is not None:
-            out.append(self.table)
+        if self.readouts is not None:
+            out.append(self.readouts)
         return out
+
+
+def readout_ledgers(c: Collision, *, lost: float | None = None) -> VGroup:
+    """Momentum and kinetic energy before and after ``c`` as two ledgers side by side, under
+    the track (each body's share from the core's ``momentum`` and ``kinetic_energy``); ``lost``
+    is the kinetic energy the collision loses, when the bars are to show it (the scene asks the
+    core for it: only the scenes that show it reach that function)."""
+    rows_p, rows_k = [], []
+    for name, vel in (("before", c.u), ("after", c.v)):
+        finite = [(m, x) for m, x in zip(c.masses, vel, strict=True) if math.isfinite(m)]
+        rows_p.append(LedgerRow(name, tuple(momentum(m, x) for m, x in finite)))
+        rows_k.append(LedgerRow(name, tuple(kinetic_energy(m, x) for m, x in finite)))
+    p = ledger("total momentum, kg·m/s", rows_p, "momentum", signed=True)
+    k = ledger("total kinetic energy, J", rows_k, "energy", signed=False, lost=lost)
+    for chart, left in zip((p, k), LEDGER_LEFT, strict=True):
+        chart.move_to((left, theme.READOUT_TOP, 0.0), aligned_edge=UP + LEFT)
+    return VGroup(p, k)
 
 
 class TwoBallScene(LessonScene):
@@ -219,25 +263,33 @@ class TwoBallScene(LessonScene):
         motion: str,
         after: str,
         agree: str | None,
-        table: bool = True,
+        readouts: bool = True,
+        lost: float | None = None,
         extra: Sequence[Mobject] = (),
+        mass_names: Sequence[str] | None = None,
+        before_names: Sequence[str | None] | None = None,
+        after_names: Sequence[str | None] | None = None,
     ) -> Shown:
-        """The standard sequence: balls and 'before' arrows and readouts; the motion through the
-        collision; 'after' arrows and readouts. Captions: ``intro`` (before), ``motion``
-        (during), ``after`` (velocities after), ``agree`` (readouts after)."""
+        """The standard sequence: balls, 'before' arrows and the 'before' bars; the motion
+        through the collision; 'after' arrows and bars. Captions: ``intro`` (before),
+        ``motion`` (during), ``after`` (velocities after), ``agree`` (bars after).
+        ``lost`` is the kinetic energy lost, for the energy bars to show it;
+        ``mass_names`` replace m₁, m₂ under the bodies; ``before_names`` and ``after_names``
+        replace u₁, u₂ and v₁, v₂ on the arrows (None: no arrow for that body, as for a dart
+        stuck in a block, which moves with it)."""
         balls = self.balls_for(c)
-        masses = self.mass_labels(c, balls)
+        masses = self.mass_labels(c, balls, names=mass_names)
         per_mps = arrow_scale(*c.u, *c.v)
         finite = [v for m, v in zip(c.masses, c.u, strict=True) if math.isfinite(m)]
-        arrows = self.velocity_arrows(c, balls, finite, "u", per_mps)
+        arrows = self.velocity_arrows(c, balls, finite, "u", per_mps, names=before_names)
         # Extras (a wall) first, so that labels riding with a ball stay on top of them.
         self.play(*[FadeIn(m) for m in (*extra, *balls, *(m for m, _ in masses))], run_time=1.0)
         self.say(intro)
         self.play(FadeIn(arrows), run_time=0.8)
-        rows = self.readout_table(c) if table else None
-        if rows is not None:
-            rows.move_to((0, theme.READOUT_Y, 0.0), aligned_edge=UP)
-            self.play(FadeIn(rows[0]), FadeIn(rows[1]), run_time=0.8)
+        charts = readout_ledgers(c, lost=lost) if readouts else None
+        if charts is not None:
+            self.play(*[FadeIn(m) for chart in charts for m in cast(Ledger, chart).first()],
+                      run_time=0.8)
         self.finish_caption()
         self.play(FadeOut(arrows), run_time=0.5)
         self.advance(c.key, c.t_end,
@@ -245,51 +297,64 @@ class TwoBallScene(LessonScene):
                      subcaption=motion)
         self.finish_caption()
         finite_v = [v for m, v in zip(c.masses, c.v, strict=True) if math.isfinite(m)]
-        arrows = self.velocity_arrows(c, balls, finite_v, "v", per_mps)
+        arrows = self.velocity_arrows(c, balls, finite_v, "v", per_mps, names=after_names)
         self.play(FadeIn(arrows), run_time=0.8, subcaption=after)
         self.finish_caption()
-        if rows is not None:
-            self.play(FadeIn(rows[2]), run_time=0.8, subcaption=agree)
+        if charts is not None:
+            ledgers = [cast(Ledger, chart) for chart in charts]
+            after_parts = [m for chart in ledgers for m in chart.rows[1:]]
+            after_parts += [chart.lost for chart in ledgers if chart.lost is not None]
+            self.play(*[FadeIn(m) for m in after_parts], run_time=0.8, subcaption=agree)
             self.mark_poster()
             self.finish_caption(extra=0.5)
-        return Shown(balls, masses, arrows, rows)
+        return Shown(balls, masses, arrows, charts)
 
     def clear_part(self, shown: Shown, *extra: Mobject) -> None:
-        # FadeOut adds its mobject back for the fade: a part already faded out (the table a
+        # FadeOut adds its mobject back for the fade: a part already faded out (the bars a
         # scene replaced by its limit panel) would flash back on screen.
         on_screen = [m for m in (*shown.all(), *extra) if self.shows(m)]
         self.play(*[FadeOut(m) for m in on_screen], run_time=0.8)
 
     def balls_for(self, c: Collision) -> list[Mobject]:
-        balls: list[Mobject] = [theme.ball(b.radius_scene, b.colour) for b in c.bodies]
-        self.add_run(c.key, c.run, c.bodies, balls, slowdown=c.slowdown)
-        return balls
+        drawn: list[Mobject] = [
+            theme.block(b.radius_scene, 2 * b.half_across * b.scale, b.colour)
+            if b.shape == "block" else theme.ball(b.radius_scene, b.colour)
+            for b in c.bodies]
+        self.add_run(c.key, c.run, c.bodies, drawn, slowdown=c.slowdown, region=c.region)
+        return drawn
 
-    def mass_labels(self, c: Collision,
-                    balls: Sequence[Mobject]) -> list[tuple[Mobject, np.ndarray]]:
-        """Mass under each ball, in two rows so that neighbours never overlap; returns
-        ``(label, offset from the ball centre)``."""
-        lowest = theme.TRACK_Y - max(b.radius_scene for b in c.bodies)
+    def mass_labels(self, c: Collision, balls: Sequence[Mobject], *,
+                    names: Sequence[str] | None = None,
+                    size: int = theme.SMALL) -> list[tuple[Mobject, np.ndarray]]:
+        """Mass under each body, in two rows so that neighbours never overlap; returns
+        ``(label, offset from the body centre)``. ``names`` replace ``m₁``, ``m₂``."""
+        lowest = c.bodies[0].to_scene(0.0)[1] - max(b.half_across * b.scale for b in c.bodies)
         out: list[tuple[Mobject, np.ndarray]] = []
         for i, (b, ball) in enumerate(zip(c.bodies, balls, strict=True)):
-            label = theme.text(f"{symbol_of('m', i)} = {quantity(b.mass, 'mass')}", theme.SMALL)
-            y = lowest - 0.32 - 0.42 * i
+            name = names[i] if names is not None else symbol_of("m", i)
+            label = theme.text(f"{name} = {quantity(b.mass, 'mass')}", size)
+            y = lowest - LABEL_GAP - label.height / 2 - LABEL_ROW * i
             offset = np.array([0.0, y - ball.get_center()[1], 0.0])
             label.move_to(ball.get_center() + offset)
             out.append((label, offset))
         return out
 
     def velocity_arrows(self, c: Collision, balls: Sequence[Mobject], velocities: Sequence[float],
-                        letter: str, per_mps: float) -> VGroup:
-        """An arrow (length per_mps × v) and a signed label above each ball."""
-        top = theme.TRACK_Y + max(b.radius_scene for b in c.bodies)
-        y_arrow = top + 0.32
+                        letter: str, per_mps: float, *, size: int = theme.LABEL,
+                        names: Sequence[str | None] | None = None) -> VGroup:
+        """An arrow (length per_mps × v) and a signed label above each ball (``names``
+        replace u₁, u₂ or v₁, v₂; a None name draws no arrow for that body)."""
+        top = c.bodies[0].to_scene(0.0)[1] + max(b.half_across * b.scale for b in c.bodies)
+        y_arrow = top + ARROW_GAP
         groups = []
         for i, (ball, v) in enumerate(zip(balls, velocities, strict=True)):
             x = ball.get_center()[0]
-            name = symbol_of(letter, i)
+            given = names[i] if names is not None else symbol_of(letter, i)
+            if given is None:
+                continue
+            name = given
             value = quantity(v, "velocity", signed=True, scale=c.closing_scale)
-            label = theme.text(f"{name} = {value}", theme.LABEL)
+            label = theme.text(f"{name} = {value}", size)
             if fmt(v, scale=c.closing_scale) == "0":
                 label.move_to((x, y_arrow + 0.1, 0.0))
                 groups.append(VGroup(label))
@@ -305,42 +370,6 @@ class TwoBallScene(LessonScene):
             if a.get_right()[0] + 0.2 > b.get_left()[0]:
                 b.shift(UP * (a.get_top()[1] - b.get_bottom()[1] + 0.1))
         return VGroup(*groups)
-
-    def readout_table(self, c: Collision, *, energy: bool = True) -> VGroup:
-        """Momentum (and kinetic energy) before and after, totals aligned under each other."""
-        cols = {}
-        for name, vel in (("before", c.u), ("after", c.v)):
-            cols[name] = (
-                [momentum(m, x) for m, x in zip(c.masses, vel, strict=True)],
-                [kinetic_energy(m, x) for m, x in zip(c.masses, vel, strict=True)],
-            )
-        # A term counts as zero when it is rounding residue next to the other terms.
-        scale_p = max(abs(x) for p, _ in cols.values() for x in p)
-        scale_k = max(x for _, k in cols.values() for x in k)
-        header: list[Mobject] = [
-            VGroup(),
-            theme.text("total momentum p", theme.SMALL, theme.MUTED),
-            VGroup(),
-        ]
-        if energy:
-            header += [theme.text("total kinetic energy K", theme.SMALL, theme.MUTED),
-                       VGroup()]
-        rows = [header]
-        for name, (p, k) in cols.items():
-            row: list[Mobject] = [
-                theme.text(name, theme.SMALL),
-                theme.text(f"{terms(p, signed=True, scale=scale_p)} =", theme.SMALL),
-                theme.text(quantity(p[0] + p[1], "momentum", signed=True, scale=scale_p),
-                           theme.SMALL, theme.HIGHLIGHT),
-            ]
-            if energy:
-                row += [
-                    theme.text(f"{terms(k, signed=False, scale=scale_k)} =", theme.SMALL),
-                    theme.text(quantity(k[0] + k[1], "energy", scale=scale_k), theme.SMALL,
-                               theme.HIGHLIGHT),
-                ]
-            rows.append(row)
-        return grid(rows)
 
 
 def grid(rows: list[list[Mobject]], row_gap: float = 0.42, col_gap: float = 0.22,

@@ -259,6 +259,44 @@ def test_a_wrong_shown_value_fails_the_checker() -> None:
         check_with("rebound_height", mixed)
 
 
+def test_the_worked_example_in_7_writes_each_mass_twice_and_a_swap_of_them_fails() -> None:
+    d = derivation("elastic_velocities")
+    given = {S.m1: Fraction("0.01"), S.m2: Fraction("0.03"), S.u1: Fraction(5),
+             S.u2: Fraction(-5)}
+    step = substitute(d.step("(7)"), given, key="(7) with numbers")
+    assert step.latex == (r"v_1 = 5.00 \frac{0.0100 - 0.0300}{0.0100 + 0.0300} + "
+                          r"\frac{2 \times 0.0300 \left(-5.00\right)}{0.0100 + 0.0300} "
+                          r"\approx -10.0")
+    check_with("elastic_velocities", step)
+    # The same numbers, the masses swapped in the expression: written once or twice, each is
+    # an input, but the value they give is not the one shown.
+    swapped = substitute(d.step("(7)"), {**given, S.m1: given[S.m2], S.m2: given[S.m1]},
+                         key="(7) with numbers")
+    wrong = dataclasses.replace(swapped, value=step.value, inputs=step.inputs,
+                                latex=step_latex(swapped.expr, step.value))
+    with pytest.raises(DerivationError, match="numbers written in give"):
+        check_with("elastic_velocities", wrong)
+
+
+def test_a_negative_number_after_a_minus_is_bracketed() -> None:
+    d = derivation("restitution_general")
+    step = substitute(d.step("e"), {S.u1: 5, S.u2: -5, S.v1: -6.25, S.v2: -1.25},
+                      key="e with numbers")
+    assert step.latex == (r"e = \frac{-1.25 - \left(-6.25\right)}{5.00 - \left(-5.00\right)} "
+                          r"\approx 0.500")
+    check_with("restitution_general", step)
+
+
+def test_a_ratio_on_the_left_keeps_its_symbols_and_takes_the_numbers_on_the_right() -> None:
+    d = derivation("dart_and_block")
+    step = substitute(d.step("answer"), {S.M: Fraction(1), S.m: Fraction("0.02")},
+                      key="answer with numbers")
+    assert step.latex.startswith(r"\frac{\Delta K}{K_{\mathrm{i}}} = \frac{1.00}{0.0200 + 1.00}")
+    check_with("dart_and_block", step)
+    with pytest.raises(ValueError, match="without any of the inputs"):
+        substitute(d.step("momentum"), {S.m: 1, S.v: 2, S.M: 3, S.V: 4})
+
+
 @pytest.mark.parametrize(
     ("h_drop", "h_rebound", "word"),
     [

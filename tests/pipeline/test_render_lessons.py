@@ -239,12 +239,17 @@ def test_every_function_a_lesson_calls_is_in_its_depfile(rendered_repo: Path,
 
 def _core_functions(root: Path) -> Iterator[tuple[Path, str, int, int]]:
     """Every top-level function of the core with a body of its own lines: (file, name, line
-    where its body ends, indentation of its body). Overload stubs (``def f(...): ...``) have
-    none and are left out."""
+    where its body ends, indentation of its body). Overload stubs (``def f(...): ...``, on one
+    line or with the signature over several) have none and are left out: a statement after a
+    stub's ``...`` would not parse."""
     for path in sorted((root / "collision_core").rglob("*.py")):
         for node in ast.parse(path.read_bytes()).body:
-            if (isinstance(node, ast.FunctionDef) and node.end_lineno is not None
-                    and node.body[0].lineno > node.lineno):
+            if not isinstance(node, ast.FunctionDef) or node.end_lineno is None:
+                continue
+            first = node.body[0]
+            stub = (len(node.body) == 1 and isinstance(first, ast.Expr)
+                    and isinstance(first.value, ast.Constant) and first.value.value is Ellipsis)
+            if not stub and first.lineno > node.lineno:
                 yield path, node.name, node.end_lineno, node.body[0].col_offset
 
 

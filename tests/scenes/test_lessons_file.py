@@ -52,11 +52,24 @@ def test_the_checked_in_file_holds_the_courses_numbers_for_every_lesson() -> Non
 
 def test_the_scenes_are_the_classes_that_name_their_parameters_and_nothing_else() -> None:
     assert {name: info.module for name, info in SCENES.items()} == {
+        "ElasticCollisionFormulas": "scenes.elastic_collision_formulas",
         "EqualMassExchange": "scenes.equal_mass_exchange",
         "LightOnHeavyRebound": "scenes.light_on_heavy_rebound",
         "HeavyOnLightTwiceU": "scenes.heavy_on_light_twice_u",
+        "RestitutionCompared": "scenes.restitution_compared",
         "ReboundHeightDerivation": "scenes.rebound_height_derivation",
+        "DartAndBlock": "scenes.dart_and_block",
     }
+
+
+def test_the_lessons_are_listed_in_the_modules_order() -> None:
+    # Sections 8-9 (the formulas, then special cases 1-3), 10 (restitution, the rebound),
+    # 11 (the dart): the course page shows them in this order.
+    assert list(load_lessons()) == [
+        "elastic-collision-formulas", "equal-mass-exchange", "light-on-heavy-rebound",
+        "heavy-on-light-twice-u", "restitution-compared", "rebound-height-derivation",
+        "dart-and-block",
+    ]
 
 
 def test_every_lesson_is_checked_without_importing_manim() -> None:

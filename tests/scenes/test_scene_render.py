@@ -77,11 +77,23 @@ def test_an_srt_with_timed_cues_is_written_beside_the_mp4(rendered_repo: Path, n
     assert all(c.content.strip() for c in cues)
 
 
-def _centroid(frame: np.ndarray, colour: str) -> tuple[np.ndarray, int]:
+def _centroid(frame: np.ndarray, colour: str, region: list[float]) -> tuple[np.ndarray, int]:
+    """Centroid (pixel indices) and count of the pixels near ``colour`` inside ``region``."""
     rgb = np.array([int(colour[i:i + 2], 16) for i in (1, 3, 5)], dtype=float)
-    close = np.linalg.norm(frame.astype(float) - rgb, axis=2) < COLOUR_DISTANCE
+    c0, r0 = max(int(region[0]), 0), max(int(region[1]), 0)
+    part = frame[r0:int(np.ceil(region[3])), c0:int(np.ceil(region[2]))]
+    close = np.linalg.norm(part.astype(float) - rgb, axis=2) < COLOUR_DISTANCE
     ys, xs = np.nonzero(close)
-    return np.array([xs.mean(), ys.mean()]) if len(xs) else np.array([np.nan, np.nan]), len(xs)
+    if not len(xs):
+        return np.array([np.nan, np.nan]), 0
+    return np.array([xs.mean() + c0, ys.mean() + r0]), len(xs)
+
+
+def _area(body: dict[str, Any]) -> float:
+    """Drawn area in pixels of a tracked body: a disc, or a block."""
+    if body["shape"] == "block":
+        return 4.0 * body["radius_px"] * body["across_px"]
+    return float(np.pi * body["radius_px"] ** 2)
 
 
 @pytest.mark.parametrize("name", LESSONS)
@@ -91,30 +103,32 @@ def test_each_ball_in_the_video_is_where_the_track_puts_it(
 ) -> None:
     frames, _, _ = decoded[name]
     _, track = _outputs(rendered_repo, name)
-    tracked = [f for f in track["frames"] if f["bodies"]]
-    # The first, middle and last frame of every piece of motion and of every rest.
-    pieces: dict[tuple[str, str, int], list[dict[str, Any]]] = {}
-    piece = 0
-    for previous, frame in itertools.pairwise([None, *tracked]):
-        if previous is None or (frame["frame"] != previous["frame"] + 1
-                                or frame["kind"] != previous["kind"]):
-            piece += 1
-        pieces.setdefault((frame["run"], frame["kind"], piece), []).append(frame)
+    # The first, middle and last frame of every piece of motion and of every rest, per run.
+    pieces: dict[tuple[str, int], list[tuple[int, dict[str, Any]]]] = {}
+    open_piece: dict[str, tuple[int, str, tuple[str, int]]] = {}
+    for frame in track["frames"]:
+        for entry in frame["shown"]:
+            run, k = entry["run"], frame["frame"]
+            current = open_piece.get(run)
+            if current is None or current[:2] != (k - 1, entry["kind"]):
+                piece = (run, len(pieces))
+            else:
+                piece = current[2]
+            pieces.setdefault(piece, []).append((k, entry))
+            open_piece[run] = (k, entry["kind"], piece)
     checked = 0
-    for run_frames in pieces.values():
-        for frame in {id(f): f for f in (run_frames[0], run_frames[len(run_frames) // 2],
-                                         run_frames[-1])}.values():
-            radii = {b["name"]: b["radius_px"] for b in track["bodies"][frame["run"]]}
-            colours = [b["colour"] for b in frame["bodies"]]
-            for body in frame["bodies"]:
-                if colours.count(body["colour"]) > 1:
-                    continue
-                seen, count = _centroid(frames[frame["frame"]], body["colour"])
-                area = np.pi * radii[body["name"]] ** 2
-                assert 0.6 * area <= count <= 1.2 * area, (name, frame["frame"], body, count)
+    for (run, _), run_frames in pieces.items():
+        meta = {b["name"]: b for b in track["bodies"][run]}
+        region = track["regions"][run]
+        for k, entry in {f: e for f, e in (run_frames[0], run_frames[len(run_frames) // 2],
+                                           run_frames[-1])}.items():
+            for body in entry["bodies"]:
+                seen, n = _centroid(frames[k], body["colour"], region)
+                area = _area(meta[body["name"]])
+                assert 0.6 * area <= n <= 1.2 * area, (name, k, body, n)
                 expected = np.array([body["px"], body["py"]]) - 0.5
                 assert np.hypot(*(seen - expected)) <= CENTROID_TOLERANCE_PX, \
-                    (name, frame["frame"], body["name"], seen, expected)
+                    (name, k, body["name"], seen, expected)
                 checked += 1
     assert checked >= 6
 

@@ -87,6 +87,19 @@ def test_the_derivation_steps_appear_in_the_cores_order(
     assert tex == order
 
 
+@pytest.mark.parametrize("changed", [False, True], ids=["defaults", "changed"])
+@pytest.mark.parametrize("name", LESSONS)
+def test_every_formula_shown_is_a_step_the_checker_proves(
+    built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
+) -> None:
+    # The oracle derives each formula from the core's derivations and the parameters, and
+    # proves the numeric ones with check_with (every derivation itself: tests/core).
+    lesson = _lesson(name, changed, tmp_path)
+    scene = built(lesson)
+    exp = expected(lesson, slowdowns(scene))
+    assert set(shown(scene).tex) == exp.tex
+
+
 @pytest.mark.parametrize("name", TWO_BALL)
 def test_a_scene_without_a_formula_asks_latex_for_nothing(
     built: Callable[[Lesson], LessonScene], name: str
@@ -109,4 +122,6 @@ def test_every_scene_shows_its_title_and_a_takeaway(
     lesson = load_lessons()[name]
     texts = shown(built(lesson)).texts
     assert lesson.title in texts
-    assert any(":" in t and len(t) > 40 for t in texts[-3:]), texts[-3:]
+    # The takeaway, the last text shown (a sentence of one or two lines), says what it means.
+    ending = " ".join(texts[-2:])
+    assert ":" in ending and len(ending) > 40, texts[-2:]

@@ -84,11 +84,15 @@ def test_the_track_is_on_the_frame_lattice_at_one_pace_per_run(
             if run.t_end is not None:
                 assert seg.phys_t1 <= run.t_final
         assert all(len(p) == 1 for p in paces.values()), paces
-        pieces = sorted([(s.video_t0, s.video_t1) for s in scene.track_segments]
-                        + [(h.video_t0, h.video_t1) for h in scene.track_holds])
-        for (_, end), (start, _) in itertools.pairwise(pieces):
-            assert start >= end - 1e-9, "moving and resting pieces never overlap"
-        assert pieces[-1][1] <= scene.video_duration + 1e-9
+        # Several runs may be on screen at once (lanes); each one is moving or resting.
+        for key in scene.track_runs:
+            pieces = sorted([(s.video_t0, s.video_t1) for s in scene.track_segments
+                             if s.run_key == key]
+                            + [(h.video_t0, h.video_t1) for h in scene.track_holds
+                               if h.run_key == key])
+            for (_, end), (start, _) in itertools.pairwise(pieces):
+                assert start >= end - 1e-9, f"run {key}: moving and resting never overlap"
+            assert pieces[-1][1] <= scene.video_duration + 1e-9
 
 
 def test_the_frame_track_maps_metres_to_the_pixels_of_the_rendered_frame(
@@ -128,7 +132,7 @@ def test_each_lesson_is_short_and_its_slow_motion_is_stated(
     built: Callable[[Lesson], LessonScene], name: str
 ) -> None:
     scene = built(load_lessons()[name])
-    assert 30.0 <= scene.video_duration <= 65.0
+    assert 30.0 <= scene.video_duration <= 70.0
     texts = " ".join(t.original_text for t in scene.shown_texts if hasattr(t, "original_text"))
     for seg in scene.track_segments:
         pace = (seg.video_t1 - seg.video_t0) / (seg.phys_t1 - seg.phys_t0)

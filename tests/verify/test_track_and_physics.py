@@ -44,12 +44,15 @@ def test_every_frame_is_in_the_track_and_a_held_frame_shows_the_state_at_rest():
     data = build_track(fake(run, tracked))
     frames = data["frames"]
     assert [f["frame"] for f in frames] == list(range(40))
-    assert [f["kind"] for f in frames] == ["hold"] * 5 + ["moving"] * 31 + ["hold"] * 4
-    assert frames[35]["t_phys"] == frames[36]["t_phys"] == 2.0
-    x = run.positions(np.array([f["t_phys"] for f in frames]))
-    for f, row in zip(frames, x, strict=True):
-        assert [b["x"] for b in f["bodies"]] == [row[0], row[1]]
-        assert [b["colour"] for b in f["bodies"]] == ["#E69F00", "#56B4E9"]
+    assert all(len(f["shown"]) == 1 and f["shown"][0]["run"] == "r" for f in frames)
+    shown = [f["shown"][0] for f in frames]
+    assert [s["kind"] for s in shown] == ["hold"] * 5 + ["moving"] * 31 + ["hold"] * 4
+    assert shown[35]["t_phys"] == shown[36]["t_phys"] == 2.0
+    x = run.positions(np.array([s["t_phys"] for s in shown]))
+    for s, row in zip(shown, x, strict=True):
+        assert [b["x"] for b in s["bodies"]] == [row[0], row[1]]
+        assert [b["colour"] for b in s["bodies"]] == ["#E69F00", "#56B4E9"]
+    assert data["regions"]["r"] == [0.0, 0.0, 854.0, 480.0]  # the whole frame by default
 
 
 def test_a_wall_is_written_as_infinite_mass_and_its_face_where_the_ball_touches_it(tmp_path):
@@ -97,7 +100,7 @@ def test_a_run_that_is_not_the_lessons_is_reported():
 def test_track_positions_a_micrometre_off_the_core_are_reported():
     run, tracked, params = two_ball_lesson()
     data = build_track(fake(run, tracked))
-    data["frames"][17]["bodies"][1]["x"] += 1e-6
+    data["frames"][17]["shown"][0]["bodies"][1]["x"] += 1e-6
     check = check_physics(Track(data), "HeavyOnLightTwiceU", params)
     assert not check.ok
     assert check.max_dx_m == pytest.approx(1e-6, rel=1e-6)

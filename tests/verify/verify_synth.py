@@ -259,3 +259,82 @@ def bounce_lesson(h: float = 1.0, h_rebound: float = 0.6, g: float = 9.8, t_end:
     return run, tracked, face, params
 
 
+
+
+# -- several runs at once (lanes), and blocks ---------------------------------------------------
+
+@dataclass(frozen=True)
+class Lane:
+    """One run of a synthetic render: drawn in ``region`` (scene units, None: the whole
+    frame) with its bodies mapped as ``bodies`` say."""
+
+    key: str
+    run: object
+    bodies: tuple
+    region: tuple[float, float, float, float] | None
+
+
+class FakeLaneScene(FakeScene):
+    def __init__(self, name: str, lanes: Sequence[Lane], segments: list, holds: list,
+                 n_frames: int) -> None:
+        super().__init__(name, {lane.key: lane.run for lane in lanes},
+                         {lane.key: lane.bodies for lane in lanes}, segments, holds, n_frames)
+        self.track_regions = {lane.key: lane.region for lane in lanes}
+
+
+def render_lanes(folder: Path, name: str, lanes: Sequence[Lane], *, t_end: float,
+                 hold_frames: int = 4) -> tuple[Path, Path]:
+    """Draw every lane's run at once (one segment each over ``[0, t_end]``, real time, held
+    ``hold_frames`` before and after) and write ``<name>.mp4`` and its track. A body with
+    shape "block" is drawn as a rectangle."""
+    from collision_lessons.track import frame_times, write_track
+    from scenes.kit.motion import TrackHold, TrackSegment
+
+    n_move = round(t_end * FPS)
+    k0, k1 = hold_frames, hold_frames + n_move
+    t1 = n_move / FPS
+    segments = [TrackSegment(k0 / FPS, k1 / FPS, 0.0, t1, lane.key) for lane in lanes]
+    holds = [h for lane in lanes for h in (TrackHold(0.0, k0 / FPS, 0.0, lane.key),
+                                           TrackHold(k1 / FPS, (k1 + hold_frames) / FPS, t1,
+                                                     lane.key))]
+    n_frames = k1 + hold_frames
+    scene = FakeLaneScene(name, lanes, segments, holds, n_frames)
+    t_of: dict[int, float] = {}
+    for seg, is_hold in ((holds[0], True), (segments[0], False), (holds[1], True)):
+        frames, times = frame_times(seg, is_hold, FPS, n_frames)
+        for k, t in zip(frames, times, strict=True):
+            t_of.setdefault(int(k), float(t))
+    ppu = W / FRAME_WIDTH
+
+    def frame(k: int) -> np.ndarray:
+        discs, boxes = [], []
+        for lane in lanes:
+            row = lane.run.positions(np.array([t_of[k]]))[0]
+            for pos, b in enumerate(lane.bodies):
+                px, py = scene.world_to_pixel(lane.key, pos, row[b.index])
+                if b.shape == "block":
+                    hw, hh = b.radius * b.scale * ppu, b.half_across * b.scale * ppu
+                    boxes.append(Box(px - hw, py - hh, px + hw, py + hh, _rgb(b.colour)))
+                else:
+                    discs.append(Disc(px, py, b.radius_scene * ppu, _rgb(b.colour)))
+        return draw(W, H, BACKGROUND, discs, under=boxes)
+
+    video = write_mp4(folder / f"{name}.mp4", (frame(k) for k in range(n_frames)), FPS)
+    track = write_track(scene, folder / f"{name}.track.json")
+    return video, track
+
+
+def lane_of(key: str, y: float, m1: float, m2: float, u1: float, u2: float, e: float,
+            *, t_c: float = 0.9, t_end: float = 1.8, block: bool = False) -> Lane:
+    """A two-body collision drawn on a track at scene height ``y``, in the lane
+    ``y -+ 1.15``; with ``block`` body 2 is a block (half-size across 1.5 times its half-width)."""
+    r1, r2 = theme.ball_radius(m1) / SCALE, theme.ball_radius(m2) / SCALE
+    bodies = [Body(m1, -r1 - u1 * t_c, u1, radius=r1, name="ball 1"),
+              Body(m2, r2 - u2 * t_c, u2, radius=r2, name="ball 2")]
+    run = simulate(bodies, restitution=e, t_end=t_end)
+    shape = {"shape": "block", "across": 1.5 * r2} if block else {}
+    tracked = (TrackBody("ball 1", m1, r1, theme.BALL_COLOURS[0], 0, (0.0, y, 0.0),
+                         (1.0, 0.0, 0.0), SCALE),
+               TrackBody("ball 2", m2, r2, theme.BALL_COLOURS[1], 1, (0.0, y, 0.0),
+                         (1.0, 0.0, 0.0), SCALE, **shape))
+    return Lane(key, run, tracked, (-7.0, y - 1.15, 7.0, y + 1.15))

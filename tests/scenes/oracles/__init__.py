@@ -15,6 +15,7 @@ import importlib
 import math
 from dataclasses import dataclass, field
 from types import ModuleType
+from typing import Any
 
 from manim import MathTex, Text
 
@@ -118,3 +119,28 @@ def slowdowns(scene: LessonScene) -> set[float]:
     """The real pace of every moving piece of the video (video seconds per physical second)."""
     return {round((s.video_t1 - s.video_t0) / (s.phys_t1 - s.phys_t0), 9)
             for s in scene.track_segments}
+
+
+def equation_labels(exp: Expected, d: Any) -> None:
+    """The equation numbers of derivation ``d`` ("(7)" beside a step, "(7)" in a caption) are
+    names of equations, not values: they may be shown."""
+    for step in d:
+        if step.label:
+            exp.add(step.label.strip("()"))
+
+
+def ledgers(exp: Expected, masses: tuple[float, float], before: tuple[float, float],
+            after: tuple[float, float], *, lost: float | None = None) -> None:
+    """The totals of the momentum and kinetic-energy bars before and after (and the energy
+    lost, when the bars show it), each under the scale of its own bars."""
+    p = [[momentum(m, x) for m, x in zip(masses, vel, strict=True)] for vel in (before, after)]
+    k = [[kinetic_energy(m, x) for m, x in zip(masses, vel, strict=True)]
+         for vel in (before, after)]
+    sp = max(abs(x) for row in p for x in row)
+    sk = max(x for row in k for x in row)
+    for row in p:
+        exp.add(fmt(math.fsum(row), signed=True, scale=sp), required=True)
+    for row in k:
+        exp.add(fmt(math.fsum(row), scale=sk), required=True)
+    if lost is not None:
+        exp.add(fmt(lost, scale=sk), required=True)

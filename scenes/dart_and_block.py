@@ -1,0 +1,162 @@
+"""DartAndBlock: a dart sticks in a block at rest; V = m v/(m + M), and the fraction of kinetic
+energy lost is M/(m + M) (the module's section 11, which stops before this answer).
+
+The collision is ``collision_core.simulate`` with e = 0 (the dart and the block move on
+together), the block drawn as a block (verify finds it by its faces); momentum and kinetic
+energy before and after as bars, the energy lost in grey. Then the core's verified derivation
+``dart_and_block``, step by step, with the lesson's numbers put into V and into the fraction
+lost, and that fraction checked against the readouts (``fractional_energy_loss``).
+
+Render: ``manim -ql scenes/dart_and_block.py DartAndBlock``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from manim import DOWN, RIGHT, FadeIn, VGroup
+
+from collision_core import fractional_energy_loss, kinetic_energy, kinetic_energy_lost
+from collision_core.derivations import derivation, substitute
+from collision_core.derivations import symbols as sym
+from scenes.kit import theme
+from scenes.kit.derive import Beat, as_given, play_pages, step_row
+from scenes.kit.numbers import SIG_FIGS, fmt, quantity
+from scenes.kit.params import ExpectedRun, LessonParams, param
+from scenes.kit.two_ball import TwoBallScene, plan_collision, slowed_text
+
+__all__ = ["DartAndBlock", "DartAndBlockParams", "numeric_steps"]
+
+
+@dataclass(frozen=True)
+class DartAndBlockParams(LessonParams):
+    """A dart of mass m at speed v sticks in a block of mass M at rest."""
+
+    m: float = param("kg", "mass of the dart")
+    v: float = param("m/s", "velocity of the dart before it hits the block")
+    M: float = param("kg", "mass of the block, at rest")
+
+    def __post_init__(self) -> None:
+        self.require_positive("m")
+        self.require_positive("M")
+        if self.require_number("v") <= 0:
+            raise self.fail("v", "> 0 m/s (the block is at rest on the dart's right; otherwise "
+                                 "they never meet)")
+
+    def expected_runs(self) -> list[ExpectedRun]:
+        return [ExpectedRun("the dart sticking in the block", (self.m, self.M), (self.v, 0.0),
+                            e=0.0)]
+
+
+#: The block is drawn as tall as it is wide.
+BLOCK_ASPECT = 1.0
+#: The derivation's area: the whole frame under the title, above the captions' band.
+AREA_LEFT = -6.7
+AREA_TOP = theme.TITLE_BOTTOM - 0.25
+AREA_BOTTOM = theme.CAPTION_SAFE_Y + 0.2
+AREA_WIDTH = 13.4
+TAKEAWAY_GAP = 0.6
+#: Keys of the numeric steps (numeric_steps) in the pages.
+SPEED, LOST = "V with numbers", "answer with numbers"
+PAGES = (
+    (Beat((("momentum", "V"),),
+          "Momentum: m v before, (m + M) V after, as they move together."),
+     Beat(((SPEED,),), "With the numbers: the speed the collision showed.")),
+    (Beat((("K_i", "K_f"),), "Kinetic energy before, and after."),
+     Beat((("K_f of K_i",),), "Put in V: only m / (m + M) of it is left."),
+     Beat((("Delta K", "fraction"), ("answer",)),
+          "So the fraction lost is M / (m + M). The module stops before this answer.")),
+)
+
+
+def numeric_steps(m: float, v: float, M: float) -> tuple[Any, Any]:
+    """V and the fraction lost with the lesson's numbers put in, as checked numeric steps."""
+    d = derivation("dart_and_block")
+    given = {sym.m: as_given(m), sym.M: as_given(M)}
+    speed = substitute(d.step("V"), {**given, sym.v: as_given(v)}, digits=SIG_FIGS, key=SPEED)
+    lost = substitute(d.step("answer"), given, digits=SIG_FIGS, key=LOST)
+    return speed, lost
+
+
+class DartAndBlock(TwoBallScene):
+    """A 0.0200 kg dart at +15.0 m/s into a 1.00 kg block (lessons.toml)."""
+
+    Params = DartAndBlockParams
+
+    def prepare(self) -> None:
+        p = self.params
+        self.m, self.v, self.M = float(p.m), float(p.v), float(p.M)
+        radii = theme.ball_radii(self.m, self.M)
+        self.hit = plan_collision("dart", self.m, self.M, self.v, 0.0, e=0.0,
+                                  radii=(radii[0], radii[1]), shapes=("disc", "block"),
+                                  across=BLOCK_ASPECT * radii[1])
+        self.derivation = derivation("dart_and_block")
+        self.numbers = numeric_steps(self.m, self.v, self.M)
+        # As the bars add them: each body's kinetic energy.
+        self.k_before = kinetic_energy(self.m, self.v)
+        self.k_after = math.fsum(kinetic_energy(m, x) for m, x in zip((self.m, self.M),
+                                                                     self.hit.v, strict=True))
+        self.k_lost = kinetic_energy_lost(self.m, self.M, self.v, 0.0, 0.0)
+        self.lost = fractional_energy_loss(self.m, self.M, self.v, 0.0, 0.0)
+
+    def _check(self) -> VGroup:
+        """The fraction lost read off the collision's own numbers."""
+        s = self.k_before
+        return theme.lines([
+            f"K before = {quantity(self.k_before, 'J')},   K after = "
+            f"{quantity(self.k_after, 'J', scale=s)}",
+            f"lost: {quantity(self.k_lost, 'J', scale=s)}, which is "
+            f"{fmt(self.lost)} of it",
+        ], theme.BODY)
+
+    def construct(self) -> None:
+        hit = self.hit
+        s = hit.closing_scale
+        V = hit.v[1]
+        title = self.title_card()
+        slowed = theme.slowed_label(slowed_text(hit.slowdown))
+        track = theme.track()
+        self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
+        shown = self.collision_part(
+            hit,
+            intro=f"A {quantity(self.m, 'kg')} dart flies at "
+                  f"{quantity(self.v, 'm/s', signed=True)} into a {quantity(self.M, 'kg')} "
+                  "block at rest.",
+            motion="The dart sticks in the block.",
+            after=f"Together they move on slowly, at V = "
+                  f"{quantity(V, 'm/s', signed=True, scale=s)}.",
+            agree="Momentum is the same as before, but almost all the kinetic energy is lost: "
+                  "the grey bar.",
+            lost=self.k_lost,
+            mass_names=("dart m", "block M"),
+            before_names=("v", None),
+            after_names=(None, "V"),
+        )
+        self.clear_part(shown, track, slowed)
+        play_pages(self, self.derivation, PAGES, left=AREA_LEFT, top=AREA_TOP,
+                   bottom=AREA_BOTTOM, width=AREA_WIDTH, keep_last=False,
+                   extra={SPEED: self.numbers[0]})
+        # The answer with the numbers, checked against the collision's readouts.
+        answer = step_row([self.derivation.step("answer")], width=AREA_WIDTH)
+        numbers = step_row([self.numbers[1]], width=AREA_WIDTH)
+        check = self._check()
+        takeaway = theme.lines(["A heavy block (M ≫ m) stops the dart: almost all",
+                                "its kinetic energy is lost, M/(m + M) of it."])
+        page = VGroup(VGroup(answer, numbers).arrange(RIGHT, buff=0.9), check, takeaway)
+        page.arrange(DOWN, buff=TAKEAWAY_GAP)
+        page.move_to((0.0, (AREA_TOP + AREA_BOTTOM) / 2, 0.0))
+        self.play(FadeIn(answer), run_time=0.6)
+        self.play(FadeIn(numbers), run_time=0.8,
+                  subcaption=f"With the numbers, about {fmt(self.lost)} of the kinetic energy "
+                             "is lost.")
+        self.finish_caption()
+        self.play(FadeIn(check), run_time=0.8,
+                  subcaption="The collision's own readouts agree.")
+        self.mark_poster()
+        self.finish_caption()
+        self.play(FadeIn(takeaway), run_time=0.8,
+                  subcaption="A much heavier block turns almost all the dart's kinetic energy "
+                             "into heat and sound.")
+        self.finish_caption(extra=1.0)

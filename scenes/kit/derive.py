@@ -1,0 +1,110 @@
+"""Derivations on screen: the core's checked steps (``collision_core.derivations``), page by
+page, each written from its own LaTeX (never typed in a scene) with its equation number beside
+it.
+
+A derivation is shown as pages of beats; a beat is written at once with one caption and is a
+list of rows, each row the keys of the steps shown side by side. A beat without a caption
+repeats, faded in at once, steps of an earlier page that this page builds on. Numbers put into
+a step come from :func:`collision_core.derivations.substitute` (a NUMERIC step the checker
+verifies), with the lesson's parameters taken as the decimals they were written as
+(:func:`as_given`); they are shown in the highlight colour, under their own keys. Each page is
+centred in the area it is given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+from manim import DOWN, LEFT, RIGHT, UP, FadeIn, FadeOut, VGroup, VMobject, Write
+
+from collision_core.derivations import Rule
+from scenes.kit import theme
+from scenes.kit.timeline import TimelineScene
+
+__all__ = [
+    "LABEL_GAP",
+    "STEP_GAP",
+    "Beat",
+    "as_given",
+    "play_pages",
+    "step_row",
+]
+
+#: Between steps shown side by side, between a step and its equation number, between rows.
+STEP_GAP = 0.9
+LABEL_GAP = 0.3
+ROW_GAP = 0.34
+#: How long writing one beat takes, and fading a page out (seconds of video).
+WRITE_S = 1.5
+TURN_S = 0.6
+RECALL_S = 0.6
+
+
+@dataclass(frozen=True)
+class Beat:
+    """Rows of step keys written at once, and the caption said meanwhile ("": steps shown
+    before, faded in again as the start of a new page)."""
+
+    rows: tuple[tuple[str, ...], ...]
+    caption: str = ""
+
+
+def as_given(x: float) -> Fraction:
+    """A parameter as the decimal it was written as in lessons.toml (``0.01`` is 1/100, not
+    the nearest binary fraction), for putting into a formula: what the screen shows as
+    "0.0100" is then exactly the number the step computes with."""
+    return Fraction(repr(float(x)))
+
+
+def step_row(steps: Sequence[Any], *, width: float, colour: str = theme.TEXT,
+             size: int = theme.MATH) -> VGroup:
+    """``steps`` (of a derivation, or numeric steps) side by side, each followed by its
+    equation number ("(3)") if it has one; shrunk to ``width`` if wider."""
+    parts: list[VMobject] = []
+    for step in steps:
+        tex = theme.formula(step.latex, theme.HIGHLIGHT if step.rule is Rule.NUMERIC else colour,
+                            size)
+        if step.label:
+            label = theme.text(step.label, theme.SMALL, theme.MUTED)
+            label.next_to(tex, RIGHT, buff=LABEL_GAP)
+            parts.append(VGroup(tex, label))
+        else:
+            parts.append(tex)
+    row = VGroup(*parts).arrange(RIGHT, buff=STEP_GAP)
+    theme.fit_width(row, width)
+    return row
+
+
+def play_pages(scene: TimelineScene, d: Any, pages: Sequence[Sequence[Beat]], *,
+               left: float, top: float, bottom: float, width: float, keep_last: bool = True,
+               size: int = theme.MATH, extra: Mapping[str, Any] | None = None) -> VGroup:
+    """Write ``pages`` of derivation ``d`` in ``scene``: each beat's rows with its caption, a
+    page faded out before the next; each page centred in the area from ``left`` (``width``
+    wide) and between ``top`` and ``bottom``.
+    ``extra`` holds steps made outside ``d`` (numeric steps) by key. Returns the last page
+    (still on screen if ``keep_last``)."""
+    extra = extra or {}
+    page = VGroup()
+    for n, beats in enumerate(pages):
+        rows = [[step_row([extra[k] if k in extra else d.step(k) for k in keys], width=width,
+                          size=size) for keys in beat.rows]
+                for beat in beats]
+        page = VGroup(*[row for beat_rows in rows for row in beat_rows])
+        page.arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
+        # Centred in the area (its rows aligned left); a page taller than the area starts at
+        # its top.
+        page_top = min(top, (top + bottom) / 2 + page.height / 2)
+        page.move_to((left + (width - page.width) / 2, page_top, 0.0), aligned_edge=UP + LEFT)
+        for beat, beat_rows in zip(beats, rows, strict=True):
+            if not beat.caption:
+                scene.play(*[FadeIn(row) for row in beat_rows], run_time=RECALL_S)
+                continue
+            scene.play(*[Write(row) for row in beat_rows], run_time=WRITE_S,
+                       subcaption=beat.caption)
+            scene.finish_caption()
+        if n < len(pages) - 1 or not keep_last:
+            scene.play(FadeOut(page), run_time=TURN_S)
+    return page
