@@ -6,6 +6,8 @@ plain functions there. Commands::
     collision-lessons list [--quality Q] [--deps]
     collision-lessons render [LESSON ...] [--quality preview|720p|1080p|4k] [--jobs N]
                              [--force] [--dry-run] [--verbose] [--no-wait]
+                             [--scheduler tls://HOST:PORT --tls-ca-file F --tls-cert F
+                              --tls-key F] [--insecure]     (collision_lessons/cluster/)
     collision-lessons verify [LESSON ...] [--quality Q] [--json FILE]   (verify/cli.py)
 
 Global options (before the command): ``--root`` (the project, default
@@ -31,6 +33,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from collision_lessons.cluster.settings import ENV, settings_from
 from collision_lessons.pipeline.lock import LockBusy
 from collision_lessons.pipeline.project import (
     DEFAULT_QUALITY,
@@ -138,11 +141,19 @@ def run_render(args: argparse.Namespace) -> int:
     from collision_lessons.pipeline.progress import make_reporter
     from collision_lessons.pipeline.render import RenderOptions, render
 
+    cluster = settings_from(scheduler=args.scheduler, tls_ca_file=args.tls_ca_file,
+                            tls_cert=args.tls_cert, tls_key=args.tls_key,
+                            insecure=args.insecure)
+    if cluster is not None and args.jobs is not None:
+        raise ProjectError(f"--jobs {args.jobs} sets the local worker processes; with "
+                           f"--scheduler {cluster.address} the cluster's workers render "
+                           "(their number and `dask worker --nthreads` decide): leave --jobs "
+                           "out")
     project = _project(args)
     reporter = make_reporter(verbose=args.verbose)
     options = RenderOptions(lessons=args.lessons, quality=args.quality, jobs=args.jobs,
                             force=args.force, dry_run=args.dry_run, verbose=args.verbose,
-                            wait=not args.no_wait)
+                            wait=not args.no_wait, cluster=cluster)
     result = render(project, options, reporter)
     if args.dry_run:
         return result.exit_code
@@ -169,6 +180,22 @@ def add_render(commands: Any) -> None:
                         help="every lesson in the plan, Manim's log, full tracebacks")
     parser.add_argument("--no-wait", action="store_true",
                         help="if another render holds media/, stop at once instead of waiting")
+    cluster = parser.add_argument_group(
+        "rendering on a Dask cluster (docs/CLUSTER.md)",
+        "Each lesson renders as a task on the workers of a Dask scheduler started with "
+        "`dask scheduler`; the outputs come back to this machine's media/.")
+    cluster.add_argument("--scheduler", metavar="ADDRESS",
+                         help=f"tls://HOST:PORT, or tcp://127.0.0.1:PORT on this machine "
+                              f"(default: ${ENV['scheduler']}; without it the render is local)")
+    cluster.add_argument("--tls-ca-file", metavar="FILE",
+                         help=f"CA certificate of the cluster (default: ${ENV['tls_ca_file']})")
+    cluster.add_argument("--tls-cert", metavar="FILE",
+                         help=f"this client's certificate (default: ${ENV['tls_cert']})")
+    cluster.add_argument("--tls-key", metavar="FILE",
+                         help=f"this client's private key (default: ${ENV['tls_key']})")
+    cluster.add_argument("--insecure", action="store_true",
+                         help="accept a plain tcp:// scheduler that is not on this machine "
+                              "(anyone who reaches its port can run code on the cluster)")
     parser.set_defaults(handler=run_render)
 
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set-up behind `make lessons` and `make test`: the Debian packages Manim needs, a virtual
-# environment in .venv and the project installed into it in editable mode.
+# environment in .venv and the project installed into it in editable mode. Every machine of a
+# render cluster (docs/CLUSTER.md) is set up by this same script, from the same commit.
 #
 # Usage: tools/bootstrap.sh [--system-only]
 #
@@ -95,9 +96,9 @@ main() {
         say "creating the virtual environment in $VENV"
         "$PYTHON" -m venv "$VENV"
     fi
-    say "installing the project into $VENV (editable, with the test and bench extras)"
+    say "installing the project into $VENV (editable, with the test, bench and cluster extras)"
     "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
-    "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -e '.[test,bench]'
+    "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -e '.[test,bench,cluster]'
     kpsewhich standalone.cls >/dev/null 2>&1 || die "LaTeX is installed but standalone.cls is \
 missing; install texlive-latex-extra"
     touch "$STAMP"

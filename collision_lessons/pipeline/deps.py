@@ -94,6 +94,10 @@ class ModuleGraph:
             for path in (self.project.root / package).rglob("*.py"):
                 self._sources.setdefault(path, path.read_bytes())
 
+    def source(self, path: Path) -> bytes:
+        """The bytes of project file ``path``: as :meth:`freeze` read them, if it did."""
+        return self._sources[path] if path in self._sources else path.read_bytes()
+
     # -- modules ------------------------------------------------------------------------------
 
     def is_project(self, module: str) -> bool:
@@ -141,7 +145,7 @@ class ModuleGraph:
         path = self.path(name)
         if path is None:
             return None
-        source = self._sources[path] if path in self._sources else path.read_bytes()
+        source = self.source(path)
         key = (name, str(path), self.project.packages, self.project.exclude,
                hashlib.sha256(source).digest())
         cached = _ANALYSED.get(key)

@@ -27,13 +27,17 @@ class Reporter:
     def line(self, text: str) -> None:
         print(text, file=self.stream, flush=True)
 
-    def begin(self, total: int, workers: int) -> None:
+    def begin(self, total: int, workers: int, where: str | None = None) -> None:
+        """``where``: the cluster, for a render that is not local."""
         self.total, self.finished = total, 0
         self.line(f"rendering {total} lesson{'s' * (total != 1)} with {workers} "
-                  f"worker{'s' * (workers != 1)}")
+                  f"worker{'s' * (workers != 1)}" + (f" {where}" if where else ""))
 
-    def started(self, lesson: str, quality: str, expected_s: float | None) -> None:
-        self.line(f"  started  {lesson} ({quality})")
+    def started(self, lesson: str, quality: str, expected_s: float | None,
+                where: str | None = None) -> None:
+        """``where``: the worker's address, for a render on a cluster (a lesson may start
+        again there, on another worker, when the first was lost)."""
+        self.line(f"  started  {lesson} ({quality})" + (f" on {where}" if where else ""))
 
     def progress(self, lesson: str, video_s: float) -> None:
         """Seconds of video drawn so far (plain output stays quiet: one line per event)."""
@@ -83,12 +87,18 @@ class RichReporter(Reporter):
     def line(self, text: str) -> None:
         self.console.print(text, markup=False, highlight=False)
 
-    def begin(self, total: int, workers: int) -> None:
-        super().begin(total, workers)
+    def begin(self, total: int, workers: int, where: str | None = None) -> None:
+        super().begin(total, workers, where)
         self._progress.start()
         self._overall = self._progress.add_task("all lessons", total=total, note="")
 
-    def started(self, lesson: str, quality: str, expected_s: float | None) -> None:
+    def started(self, lesson: str, quality: str, expected_s: float | None,
+                where: str | None = None) -> None:
+        old = self._tasks.pop(lesson, None)
+        if old is not None:  # started again on another worker: one bar per lesson
+            self._progress.remove_task(old)
+        if where:
+            self.line(f"  started  {lesson} ({quality}) on {where}")
         self._tasks[lesson] = self._progress.add_task(
             f"  {lesson}", total=expected_s or None, note="")
 

@@ -25,7 +25,6 @@
 
 from __future__ import annotations
 
-import datetime
 import os
 import queue
 import shutil
@@ -33,25 +32,34 @@ import time
 from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from collision_lessons.pipeline.deps import ModuleGraph
 from collision_lessons.pipeline.lock import MediaLock
 from collision_lessons.pipeline.manifest import read_manifest, write_json_atomic
 from collision_lessons.pipeline.page import write_page
-from collision_lessons.pipeline.plan import LessonPlan, Plan, make_plan, new_inputs
+from collision_lessons.pipeline.plan import LessonPlan, Plan, make_plan
 from collision_lessons.pipeline.pool import Interrupts, WorkerProcess
 from collision_lessons.pipeline.progress import Reporter
 from collision_lessons.pipeline.project import (
     DEFAULT_QUALITY,
-    OUTPUT_SUFFIXES,
     Project,
     ProjectError,
     RawLesson,
     check_name,
     read_lessons,
 )
+from collision_lessons.pipeline.publish import (
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    Publisher,
+    RenderResult,
+)
 from collision_lessons.pipeline.system import SystemPiecesMissing, missing_pieces
+
+if TYPE_CHECKING:
+    from collision_lessons.cluster.settings import ClusterSettings
 
 __all__ = [
     "EXIT_FAILED",
@@ -69,9 +77,14 @@ __all__ = [
     "select",
 ]
 
-EXIT_OK, EXIT_FAILED, EXIT_UNUSABLE, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_UNUSABLE = 2
 #: Workers started again after one died, per run (then its lessons fail).
 MAX_RESTARTS = 2
+
+
+def _run_dir(project: Project) -> Path:
+    """``media/.tmp/run-<time>-<pid>``: this run's unfinished work."""
+    return project.tmp_dir / f"run-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}"
 
 
 def default_jobs() -> int:
@@ -83,6 +96,9 @@ def default_jobs() -> int:
 
 @dataclass
 class RenderOptions:
+    """What ``collision-lessons render`` was asked (``cluster``: render on a Dask cluster
+    instead of local worker processes, see :mod:`collision_lessons.cluster`)."""
+
     lessons: list[str] = field(default_factory=list)
     quality: str = DEFAULT_QUALITY
     jobs: int | None = None
@@ -90,28 +106,7 @@ class RenderOptions:
     dry_run: bool = False
     verbose: bool = False
     wait: bool = True
-
-
-@dataclass
-class RenderResult:
-    plan: Plan
-    rendered: list[str] = field(default_factory=list)
-    failed: dict[str, str] = field(default_factory=dict)
-    seconds: float = 0.0
-    interrupted: bool = False
-
-    @property
-    def exit_code(self) -> int:
-        if self.interrupted:
-            return EXIT_INTERRUPTED
-        return EXIT_FAILED if self.failed else EXIT_OK
-
-    def summary(self) -> str:
-        parts = [f"rendered {len(self.rendered)}", f"up to date {len(self.plan.up_to_date)}",
-                 f"failed {len(self.failed)}"]
-        if self.interrupted:
-            parts.append("interrupted")
-        return ", ".join(parts) + f" in {self.seconds:.1f} s"
+    cluster: ClusterSettings | None = None
 
 
 def select(lessons: dict[str, RawLesson], names: list[str]) -> list[str]:
@@ -176,14 +171,12 @@ def report_plan(plan: Plan, reporter: Reporter, *, detailed: bool) -> None:
 class _Run:
     """Renders the plan's lessons with a pool of workers and commits each as it finishes."""
 
-    def __init__(self, project: Project, lessons: dict[str, RawLesson], plan: Plan,
-                 manifest: dict[str, Any], graph: ModuleGraph, options: RenderOptions,
-                 reporter: Reporter, interrupts: Interrupts, result: RenderResult) -> None:
-        self.project, self.lessons, self.plan = project, lessons, plan
-        self.manifest, self.graph, self.options = manifest, graph, options
-        self.reporter, self.interrupts, self.result = reporter, interrupts, result
-        stamp = time.strftime("%Y%m%d-%H%M%S")
-        self.run_dir = project.tmp_dir / f"run-{stamp}-{os.getpid()}"
+    def __init__(self, publisher: Publisher, plan: Plan, options: RenderOptions,
+                 reporter: Reporter, interrupts: Interrupts) -> None:
+        self.publisher, self.project, self.lessons = publisher, publisher.project, publisher.lessons
+        self.options, self.reporter, self.interrupts = options, reporter, interrupts
+        self.result = publisher.result
+        self.run_dir = publisher.run_dir
         self.events: queue.Queue[Any] = queue.Queue()
         self.pending: deque[LessonPlan] = deque(plan.to_render)
         self.workers: list[WorkerProcess] = []
@@ -201,7 +194,7 @@ class _Run:
             return
         item = self.pending.popleft()
         worker.task = item
-        workdir = self.run_dir / f"{item.lesson}.{item.quality}"
+        workdir = self.publisher.work_dir(item.lesson, item.quality)
         sent = worker.send({"type": "render", "lesson": item.lesson, "quality": item.quality,
                             "table": self.lessons[item.lesson].table, "workdir": str(workdir)})
         if not sent:
@@ -209,7 +202,6 @@ class _Run:
             worker.task = None
 
     def execute(self) -> None:
-        self.run_dir.mkdir(parents=True, exist_ok=True)
         jobs = self.options.jobs or default_jobs()
         count = min(jobs, len(self.pending))
         self.reporter.begin(len(self.pending), count)
@@ -223,7 +215,6 @@ class _Run:
             for worker in self.workers:
                 worker.stop()
             self.reporter.end()
-            shutil.rmtree(self.run_dir, ignore_errors=True)
 
     def _alive(self) -> int:
         return sum(1 for w in self.workers if w.process.poll() is None or w.task is not None)
@@ -243,12 +234,12 @@ class _Run:
                 self.reporter.progress(event["lesson"], event["video_s"])
             elif kind == "done":
                 with self.interrupts.held():
-                    self._commit(event["lesson"], event["quality"], event["result"])
+                    self.publisher.commit(event["lesson"], event["quality"], event["result"])
                 self.reporter.done(event["lesson"], event["result"]["render_seconds"],
                                    event["result"]["duration"])
                 self._next(worker)
             elif kind == "failed":
-                self._fail(event["lesson"], event["error"], event.get("traceback"))
+                self.publisher.fail(event["lesson"], event["error"], event.get("traceback"))
                 self._next(worker)
             elif kind == "exit":
                 running -= 1
@@ -262,7 +253,7 @@ class _Run:
                         why = worker.last_words() or f"exit code {event['code']}"
                         while self.pending:
                             item = self.pending.popleft()
-                            self._fail(item.lesson, f"no worker could render it ({why})")
+                            self.publisher.fail(item.lesson, f"no worker could render it ({why})")
 
     def _worker_exited(self, worker: WorkerProcess, code: int) -> None:
         if worker.task is None:
@@ -270,60 +261,8 @@ class _Run:
         item, worker.task = worker.task, None
         words = worker.last_words()
         started = "" if worker.ready else " while starting"
-        self._fail(item.lesson, f"the worker stopped{started} (exit code {code})"
+        self.publisher.fail(item.lesson, f"the worker stopped{started} (exit code {code})"
                    + (f": {words}" if words else ""))
-
-    def _fail(self, lesson: str, error: str, details: str | None = None) -> None:
-        self.result.failed[lesson] = error
-        self.reporter.failed(lesson, error, details)
-
-    def _commit(self, lesson: str, quality: str, result: dict[str, Any]) -> None:
-        out = self.run_dir / f"{lesson}.{quality}" / "out"
-        final = self.project.lesson_dir(lesson, quality)
-        aside = final.with_name(f".{quality}.old")
-        final.parent.mkdir(parents=True, exist_ok=True)
-        shutil.rmtree(aside, ignore_errors=True)
-        if final.exists():
-            os.rename(final, aside)
-        os.rename(out, final)
-        shutil.rmtree(aside, ignore_errors=True)
-        self.manifest["lessons"].setdefault(lesson, {})[quality] = self._entry(
-            lesson, quality, result)
-        write_json_atomic(self.project.manifest_path, self.manifest)
-        self.result.rendered.append(lesson)
-
-    def _entry(self, lesson: str, quality: str, result: dict[str, Any]) -> dict[str, Any]:
-        raw = self.lessons[lesson]
-        folder = self.project.lesson_dir(lesson, quality)
-        files = {kind: self.project.relative(folder / f"{lesson}{suffix}")
-                 for kind, suffix in OUTPUT_SUFFIXES.items()}
-        standard = {Path(path).name for path in files.values()}
-        for name in result["files"]:
-            if name not in standard:
-                files[name.removeprefix(f"{lesson}.")] = self.project.relative(folder / name)
-        return {
-            "lesson": lesson,
-            "scene": result["scene"],
-            "title": raw.title,
-            "description": raw.description,
-            "parameters": raw.params,
-            "quality": quality,
-            "width": result["width"],
-            "height": result["height"],
-            "fps": result["fps"],
-            "duration": result["duration"],
-            "frames": result["frames"],
-            "files": files,
-            "bytes": result["bytes"],
-            "sha256": result["sha256"],
-            "video": result["video"],
-            "poster_time": result["poster_time"],
-            "inputs": new_inputs(self.project, raw, quality, result["deps"], self.graph),
-            "deps": result["deps"],
-            "manim_version": result["manim_version"],
-            "rendered_at": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
-            "render_seconds": result["render_seconds"],
-        }
 
 
 def render(project: Project, options: RenderOptions, reporter: Reporter) -> RenderResult:
@@ -366,8 +305,19 @@ def render(project: Project, options: RenderOptions, reporter: Reporter) -> Rend
                 problems = missing_pieces(project, fonts=families)
                 if problems:
                     raise SystemPiecesMissing("\n".join(problems))
-                _Run(project, lessons, plan, manifest, graph, options, reporter, interrupts,
-                     result).execute()
+                publisher = Publisher(project, lessons, manifest, graph, reporter, result,
+                                      _run_dir(project))
+                publisher.run_dir.mkdir(parents=True, exist_ok=True)
+                try:
+                    if options.cluster is not None:
+                        from collision_lessons.cluster.engine import ClusterRun
+
+                        ClusterRun(publisher, plan, options.cluster, reporter, interrupts,
+                                   verbose=options.verbose).execute()
+                    else:
+                        _Run(publisher, plan, options, reporter, interrupts).execute()
+                finally:
+                    shutil.rmtree(publisher.run_dir, ignore_errors=True)
             # Kept in step with the manifest, also after an interrupt.
             write_page(project, lessons, manifest)
     result.seconds = time.perf_counter() - started

@@ -1,0 +1,193 @@
+"""The task a Dask worker runs for one (lesson, quality): check, render, send the files back.
+
+:func:`render_lesson` runs in a thread of a ``dask worker`` started on a machine with the same
+set-up as the client (a checkout of the project from the same commit, installed by
+``tools/bootstrap.sh``; its root is ``$COLLISION_LESSONS_ROOT`` in the worker's environment,
+else the checkout that holds the installed ``collision_lessons``). It
+
+1. computes the worker's :class:`~collision_lessons.cluster.fingerprint.Fingerprint` and
+   compares it with the client's: if they differ it renders nothing and answers ``refused``,
+   with the differences; so does a worker that lacks LaTeX, dvisvgm or a font;
+2. renders the lesson in a fresh worker process, exactly as a local render does
+   (``python -m collision_lessons.pipeline.worker``, :class:`collision_lessons.pipeline.pool.
+   WorkerProcess`), in a folder under the Dask worker's local directory (nothing shared with
+   the client; TeX and text caches are kept there between tasks, one per concurrent task);
+3. forwards ``started`` and ``progress`` as Dask structured events on the run's topic
+   (:meth:`distributed.Worker.log_event`; the client subscribes to it);
+4. hashes the lesson's inputs with the depfile the render reported, checks that the project's
+   code did not change while it rendered, and returns the files it made, as bytes.
+
+Faults: a render process killed by a signal raises :class:`RenderProcessLost`, so that Dask's
+``retries`` render the lesson again; a lesson whose scene fails answers ``failed`` with the
+cause (rendering it again would fail again). If the Dask worker itself dies, the render
+process gets SIGTERM from the kernel (the worker process's parent-death signal) and Dask
+reschedules the task elsewhere. A task whose key is cancelled (the client's Ctrl-C, or a
+client that went away) stops its render process within :data:`POLL_S`.
+
+The answer is plain data (msgpack- and pickle-friendly), one of ``{"status": "done",
+"result", "files", "inputs", "fingerprint", "worker"}``, ``{"status": "failed", "error",
+"traceback", "worker"}``, ``{"status": "refused", "differences", "worker"}`` or
+``{"status": "cancelled", "worker"}``.
+"""
+
+from __future__ import annotations
+
+import queue
+import re
+import shutil
+import threading
+import time
+import uuid
+from pathlib import Path
+from typing import Any
+
+from collision_lessons.cluster.fingerprint import Fingerprint, differences, fingerprint
+from collision_lessons.pipeline.deps import ModuleGraph
+from collision_lessons.pipeline.plan import new_inputs
+from collision_lessons.pipeline.pool import WorkerProcess
+from collision_lessons.pipeline.project import ProjectError, RawLesson, load_project
+from collision_lessons.pipeline.system import missing_pieces
+
+__all__ = ["POLL_S", "PROGRESS_EVERY_S", "RenderProcessLost", "render_lesson"]
+
+#: Seconds between two checks that the task is still wanted.
+POLL_S = 0.5
+#: Seconds between two progress events of a lesson on the scheduler's event log.
+PROGRESS_EVERY_S = 1.0
+#: The folder under the Dask worker's local directory that holds renders and caches.
+SCRATCH = "collision-lessons"
+
+
+class RenderProcessLost(RuntimeError):
+    """The render process was killed (a signal: out of memory, an operator): Dask retries."""
+
+
+class _Slots:
+    """Small numbers for the tasks running at once in this worker: each has its own caches."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._used: set[int] = set()
+
+    def take(self) -> int:
+        with self._lock:
+            slot = next(i for i in range(len(self._used) + 1) if i not in self._used)
+            self._used.add(slot)
+            return slot
+
+    def give(self, slot: int) -> None:
+        with self._lock:
+            self._used.discard(slot)
+
+
+_SLOTS = _Slots()
+
+
+def _cancelled(worker: Any, key: Any) -> bool:
+    """Whether the scheduler no longer wants the task ``key`` (cancelled or forgotten)."""
+    state = worker.state.tasks.get(key)
+    return state is None or state.state in ("cancelled", "released", "forgotten")
+
+
+def _raw(lesson: dict[str, Any]) -> RawLesson:
+    return RawLesson(name=lesson["name"], scene=lesson["scene"], title=lesson["title"],
+                     description=lesson["description"], params=lesson["params"],
+                     table=lesson["table"])
+
+
+def render_lesson(request: dict[str, Any]) -> dict[str, Any]:
+    """Render ``request["lesson"]`` at ``request["quality"]`` on this Dask worker.
+
+    ``request``: ``lesson`` (``name``, ``scene``, ``title``, ``description``, ``params``,
+    ``table``: the lesson as the client's lessons file has it), ``quality``, ``fingerprint``
+    (the client's, :meth:`Fingerprint.to_wire`), ``fonts`` (families earlier renders used),
+    ``topic`` (where to log events), ``verbose``.
+    """
+    from distributed import get_worker
+
+    worker = get_worker()
+    key = worker.get_current_task()
+    address = str(worker.address)
+    lesson, quality = request["lesson"]["name"], request["quality"]
+
+    def tell(kind: str, **fields: Any) -> None:
+        worker.log_event(request["topic"], {"type": kind, "lesson": lesson,
+                                            "quality": quality, "key": str(key),
+                                            "worker": address, **fields})
+
+    scratch = Path(worker.local_directory) / SCRATCH
+    try:
+        project = load_project(None, scratch)
+    except ProjectError as error:
+        return {"status": "refused", "worker": address,
+                "differences": [f"its project cannot be loaded: {error}"]}
+    graph = ModuleGraph(project)
+    graph.freeze()
+    here = fingerprint(project, graph)
+    found = differences(Fingerprint.from_wire(request["fingerprint"]), here, project.category)
+    if found:
+        return {"status": "refused", "worker": address, "differences": found}
+    problems = missing_pieces(project, fonts=set(request["fonts"]))
+    if problems:
+        return {"status": "refused", "worker": address,
+                "differences": [f"it cannot render: {p}" for p in problems]}
+
+    slot = _SLOTS.take()
+    task_dir = scratch / ".tmp" / f"{re.sub(r'[^A-Za-z0-9_.-]', '_', lesson)}-{uuid.uuid4().hex}"
+    workdir = task_dir / f"{lesson}.{quality}"
+    task_dir.mkdir(parents=True)
+    events: queue.Queue[Any] = queue.Queue()
+    process = WorkerProcess(project, slot, task_dir, events, bool(request["verbose"]))
+    try:
+        process.send({"type": "render", "lesson": lesson, "quality": quality,
+                      "table": request["lesson"]["table"], "workdir": str(workdir)})
+        process.send({"type": "stop"})
+        outcome: dict[str, Any] | None = None
+        last_progress = 0.0
+        while True:
+            try:
+                _, event = events.get(timeout=POLL_S)
+            except queue.Empty:
+                if _cancelled(worker, key):
+                    process.stop()
+                    return {"status": "cancelled", "worker": address}
+                continue
+            kind = event["type"]
+            if kind == "started":
+                tell("started")
+            elif kind == "progress":
+                now = time.monotonic()
+                if now - last_progress >= PROGRESS_EVERY_S:
+                    last_progress = now
+                    tell("progress", video_s=event["video_s"])
+            elif kind in ("done", "failed"):
+                outcome = event
+            elif kind == "exit":
+                code = int(event["code"])
+                break
+        if outcome is None:
+            words = process.last_words()
+            if code < 0:
+                raise RenderProcessLost(f"the render process on {address} was killed by "
+                                        f"signal {-code}" + (f": {words}" if words else ""))
+            return {"status": "failed", "worker": address, "traceback": None,
+                    "error": f"the render process on {address} stopped (exit code {code})"
+                             + (f": {words}" if words else "")}
+        if outcome["type"] == "failed":
+            return {"status": "failed", "worker": address, "error": outcome["error"],
+                    "traceback": outcome.get("traceback")}
+        result = outcome["result"]
+        out = workdir / "out"
+        files = {name: (out / name).read_bytes() for name in result["files"]}
+        after = fingerprint(project)
+        if after != here:
+            return {"status": "refused", "worker": address, "differences": [
+                "its project code changed while it rendered: "
+                + "; ".join(differences(here, after, project.category))]}
+        inputs = new_inputs(project, _raw(request["lesson"]), quality, result["deps"], graph)
+        return {"status": "done", "worker": address, "result": result, "files": files,
+                "inputs": inputs, "fingerprint": here.to_wire()}
+    finally:
+        process.stop()
+        _SLOTS.give(slot)
+        shutil.rmtree(task_dir, ignore_errors=True)
