@@ -60,6 +60,10 @@ CLOSE_TIMEOUT_S = 10.0
 _EXTRA = "pip install -e '.[cluster]' (tools/bootstrap.sh installs it)"
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" + "s" * (n != 1)
+
+
 def connect(settings: ClusterSettings, reporter: Reporter) -> Any:
     """A :class:`distributed.Client` of the scheduler at ``settings.address``, with at least
     one worker; :class:`ClusterError` (exit 2) with what to do when that cannot be had."""
@@ -253,9 +257,10 @@ class ClusterRun:
         if name == "KilledWorker":
             allowed = getattr(error, "allowed_failures", None)
             last = getattr(getattr(error, "last_worker", None), "address", None)
-            lost = ", ".join(dict.fromkeys(pending.started_on)) or last or "unknown"
-            return (f"every worker that rendered it died ({allowed} times, Dask's "
-                    f"allowed-failures; workers lost: {lost}); their logs say why")
+            lost = list(dict.fromkeys(pending.started_on)) or ([last] if last else [])
+            return (f"every worker that rendered it died ({_count(len(lost), 'worker')} lost: "
+                    f"{', '.join(lost) or 'unknown'}; the scheduler's allowed-failures is "
+                    f"{allowed}); the workers' logs say why")
         if name == "RenderProcessLost":
             return f"{error} (tried {RENDER_RETRIES + 1} times)"
         if name in ("ModuleNotFoundError", "ImportError"):

@@ -8,10 +8,11 @@ else the checkout that holds the installed ``collision_lessons``). It
 1. computes the worker's :class:`~collision_lessons.cluster.fingerprint.Fingerprint` and
    compares it with the client's: if they differ it renders nothing and answers ``refused``,
    with the differences; so does a worker that lacks LaTeX, dvisvgm or a font;
-2. renders the lesson in a fresh worker process, exactly as a local render does
-   (``python -m collision_lessons.pipeline.worker``, :class:`collision_lessons.pipeline.pool.
+2. renders the lesson in a worker process, exactly as a local render does (``python -m
+   collision_lessons.pipeline.worker``, :class:`collision_lessons.pipeline.pool.
    WorkerProcess`), in a folder under the Dask worker's local directory (nothing shared with
-   the client; TeX and text caches are kept there between tasks, one per concurrent task);
+   the client). The process, and its TeX and text caches, are kept from task to task, one per
+   task running at once, while the worker's fingerprint is unchanged (Manim is imported once);
 3. forwards ``started`` and ``progress`` as Dask structured events on the run's topic
    (:meth:`distributed.Worker.log_event`; the client subscribes to it);
 4. hashes the lesson's inputs with the depfile the render reported, checks that the project's
@@ -45,7 +46,7 @@ from collision_lessons.cluster.fingerprint import Fingerprint, differences, fing
 from collision_lessons.pipeline.deps import ModuleGraph
 from collision_lessons.pipeline.plan import new_inputs
 from collision_lessons.pipeline.pool import WorkerProcess
-from collision_lessons.pipeline.project import ProjectError, RawLesson, load_project
+from collision_lessons.pipeline.project import Project, ProjectError, RawLesson, load_project
 from collision_lessons.pipeline.system import missing_pieces
 
 __all__ = ["POLL_S", "PROGRESS_EVERY_S", "RenderProcessLost", "render_lesson"]
@@ -81,6 +82,45 @@ class _Slots:
 
 
 _SLOTS = _Slots()
+
+
+class _RenderProcesses:
+    """One render process per slot, kept from task to task (Manim and the scenes are imported
+    once, as in a local render's worker) while the worker's fingerprint stays the one it
+    started with: a process never renders with code it imported before the files changed."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._by_slot: dict[int, tuple[Any, WorkerProcess, queue.Queue[Any]]] = {}
+
+    def get(self, slot: int, project: Project, here: Fingerprint, verbose: bool
+            ) -> tuple[WorkerProcess, queue.Queue[Any]]:
+        key = (project.root, project.media, here, verbose)
+        with self._lock:
+            current = self._by_slot.pop(slot, None)
+        if current is not None:
+            if current[0] == key and current[1].process.poll() is None:
+                with self._lock:
+                    self._by_slot[slot] = current
+                return current[1], current[2]
+            current[1].stop()
+        folder = project.media / ".processes"
+        folder.mkdir(parents=True, exist_ok=True)
+        events: queue.Queue[Any] = queue.Queue()
+        process = WorkerProcess(project, slot, folder, events, verbose)
+        with self._lock:
+            self._by_slot[slot] = (key, process, events)
+        return process, events
+
+    def drop(self, slot: int) -> None:
+        """Stop the slot's process (cancelled, lost, or its code is stale)."""
+        with self._lock:
+            current = self._by_slot.pop(slot, None)
+        if current is not None:
+            current[1].stop()
+
+
+_PROCESSES = _RenderProcesses()
 
 
 def _cancelled(worker: Any, key: Any) -> bool:
@@ -136,20 +176,19 @@ def render_lesson(request: dict[str, Any]) -> dict[str, Any]:
     task_dir = scratch / ".tmp" / f"{re.sub(r'[^A-Za-z0-9_.-]', '_', lesson)}-{uuid.uuid4().hex}"
     workdir = task_dir / f"{lesson}.{quality}"
     task_dir.mkdir(parents=True)
-    events: queue.Queue[Any] = queue.Queue()
-    process = WorkerProcess(project, slot, task_dir, events, bool(request["verbose"]))
+    process, events = _PROCESSES.get(slot, project, here, bool(request["verbose"]))
     try:
-        process.send({"type": "render", "lesson": lesson, "quality": quality,
-                      "table": request["lesson"]["table"], "workdir": str(workdir)})
-        process.send({"type": "stop"})
+        sent = process.send({"type": "render", "lesson": lesson, "quality": quality,
+                             "table": request["lesson"]["table"], "workdir": str(workdir)})
         outcome: dict[str, Any] | None = None
+        code = None if sent else -1
         last_progress = 0.0
-        while True:
+        while sent:
             try:
                 _, event = events.get(timeout=POLL_S)
             except queue.Empty:
                 if _cancelled(worker, key):
-                    process.stop()
+                    _PROCESSES.drop(slot)
                     return {"status": "cancelled", "worker": address}
                 continue
             kind = event["type"]
@@ -162,14 +201,17 @@ def render_lesson(request: dict[str, Any]) -> dict[str, Any]:
                     tell("progress", video_s=event["video_s"])
             elif kind in ("done", "failed"):
                 outcome = event
+                break
             elif kind == "exit":
                 code = int(event["code"])
                 break
         if outcome is None:
             words = process.last_words()
-            if code < 0:
-                raise RenderProcessLost(f"the render process on {address} was killed by "
-                                        f"signal {-code}" + (f": {words}" if words else ""))
+            _PROCESSES.drop(slot)
+            if code is None or code < 0:
+                raise RenderProcessLost(f"the render process on {address} was killed"
+                                        + (f" by signal {-code}" if code else "")
+                                        + (f": {words}" if words else ""))
             return {"status": "failed", "worker": address, "traceback": None,
                     "error": f"the render process on {address} stopped (exit code {code})"
                              + (f": {words}" if words else "")}
@@ -181,13 +223,16 @@ def render_lesson(request: dict[str, Any]) -> dict[str, Any]:
         files = {name: (out / name).read_bytes() for name in result["files"]}
         after = fingerprint(project)
         if after != here:
+            _PROCESSES.drop(slot)
             return {"status": "refused", "worker": address, "differences": [
                 "its project code changed while it rendered: "
                 + "; ".join(differences(here, after, project.category))]}
         inputs = new_inputs(project, _raw(request["lesson"]), quality, result["deps"], graph)
         return {"status": "done", "worker": address, "result": result, "files": files,
                 "inputs": inputs, "fingerprint": here.to_wire()}
+    except BaseException:
+        _PROCESSES.drop(slot)
+        raise
     finally:
-        process.stop()
         _SLOTS.give(slot)
         shutil.rmtree(task_dir, ignore_errors=True)

@@ -1,0 +1,244 @@
+"""Rendering on a real Dask cluster on this machine: ``dask scheduler`` and ``dask worker``
+processes on 127.0.0.1 started by each test (tests/cluster_helpers.py), the workers rendering
+from copies of the project of their own, the client publishing into its own ``media/``.
+
+The course's lessons go through a TLS cluster (certificates made by the test) and come out
+exactly as the local render of the session made them; the small fixture project is used for the
+faults: a worker killed mid-render, a worker with other code, a lesson that kills every worker
+it runs on, and Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+from cluster_helpers import Cluster, make_certificates, render_processes
+from pipeline_helpers import CLI, FIXTURE, REPO, copy_tree, run_cli, run_cli_process
+
+pytestmark = pytest.mark.render
+
+FIXTURE_LESSONS = ("dot-a", "dot-b", "formula")
+#: Manifest fields that differ between two renders of the same inputs.
+PER_RENDER = {"rendered_at", "render_seconds"}
+#: Seconds a render process may outlive its task being killed or cancelled.
+STOP_BOUND_S = 15.0
+
+
+def manifest(root: Path) -> dict[str, Any]:
+    return json.loads((root / "media" / "manifest.json").read_text(encoding="utf-8"))
+
+
+def published(root: Path) -> dict[str, str]:
+    """Every published file under ``media/lessons`` -> its SHA-256."""
+    base = root / "media" / "lessons"
+    return {p.relative_to(base).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(base.rglob("*")) if p.is_file()}
+
+
+def edit(root: Path, path: str, old: str, new: str) -> None:
+    file = root / path
+    text = file.read_text(encoding="utf-8")
+    assert old in text, (path, old)
+    file.write_text(text.replace(old, new), encoding="utf-8")
+
+
+def lines_until(process: subprocess.Popen[str], marker: str, seen: list[str],
+                timeout: float = 120.0) -> str:
+    """Read the process's output into ``seen`` until a line holds ``marker``; that line."""
+    assert process.stdout is not None
+    deadline = time.monotonic() + timeout
+    for line in process.stdout:
+        seen.append(line)
+        if marker in line:
+            return line
+        if time.monotonic() > deadline:
+            break
+    raise AssertionError(f"no line with {marker!r} in {timeout:g} s:\n" + "".join(seen))
+
+
+def wait_gone(local: Path) -> None:
+    """Wait (bounded) until no render process works for the Dask worker at ``local``."""
+    deadline = time.monotonic() + STOP_BOUND_S
+    while render_processes(local):
+        assert time.monotonic() < deadline, f"render processes {render_processes(local)} of " \
+                                            f"{local} outlived their task"
+        time.sleep(0.2)
+
+
+def render_on(cluster: Cluster, root: Path, *args: str, timeout: float = 300
+              ) -> subprocess.CompletedProcess[str]:
+    tls = cluster.certificates.options() if cluster.certificates is not None else []
+    return run_cli_process(root, "render", "--quality", "preview", "--scheduler",
+                           cluster.address, *tls, *args, timeout=timeout)
+
+
+def start_render(cluster: Cluster, root: Path, *args: str) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [str(CLI), "--root", str(root), "render", "--quality", "preview", "--scheduler",
+         cluster.address, *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        start_new_session=True)
+
+
+@pytest.fixture
+def fixture_copies(rendered_fixture: Path, tmp_path: Path) -> tuple[Path, Path]:
+    """The client's copy of the rendered fixture project, and the workers' own checkout of it
+    (no media: the workers share no folder with the client)."""
+    from pipeline_helpers import copy_rendered
+
+    return (copy_rendered(rendered_fixture, tmp_path / "client"),
+            copy_tree(FIXTURE, tmp_path / "checkout"))
+
+
+# -- the course's lessons, over TLS ---------------------------------------------------------------
+
+def test_the_preview_lessons_rendered_on_a_tls_cluster_are_the_local_render_byte_for_byte(
+        rendered_repo: Path, tmp_path: Path) -> None:
+    client_root = copy_tree(REPO, tmp_path / "client")
+    checkout = copy_tree(REPO, tmp_path / "checkout")
+    certificates = make_certificates(tmp_path / "tls")
+    with Cluster(tmp_path / "cluster", certificates) as cluster:
+        assert cluster.address.startswith("tls://127.0.0.1:")
+        for name in ("a", "b"):
+            cluster.add_worker(name, checkout)
+        cluster.wait()
+        outcome = render_on(cluster, client_root, timeout=600)
+        output = outcome.stdout + outcome.stderr
+        assert outcome.returncode == 0, output + cluster.logs()
+    lessons = list(manifest(rendered_repo)["lessons"])
+    assert f"rendering {len(lessons)} lessons with 2 workers on the Dask cluster at " \
+           f"{cluster.address}" in output
+    for lesson in lessons:
+        assert output.count(f"rendered {lesson}:") == 1, output
+    # Every file, every byte, as the local render of the same commit wrote it.
+    assert published(client_root) == published(rendered_repo)
+    local, remote = manifest(rendered_repo)["lessons"], manifest(client_root)["lessons"]
+    for lesson in lessons:
+        here, there = local[lesson]["preview"], remote[lesson]["preview"]
+        assert {k: v for k, v in there.items() if k not in PER_RENDER | {"deps"}} == {
+            k: v for k, v in here.items() if k not in PER_RENDER | {"deps"}}
+        # A fresh render process per task imports more than a pooled one that rendered another
+        # lesson first; the inputs hashed from the depfile are the same.
+        assert {k: v for k, v in there["deps"].items() if k != "imported"} == {
+            k: v for k, v in here["deps"].items() if k != "imported"}
+    assert not (checkout / "media").exists(), "the workers wrote into their checkout"
+    again = run_cli(client_root, "render", "--quality", "preview")
+    assert again.code == 0 and f"nothing to render; {len(lessons)} up to date" in again.out
+    checked = run_cli(client_root, "verify", "--quality", "preview")
+    assert checked.code == 0, checked.out + checked.err
+
+
+# -- faults, on the fixture project --------------------------------------------------------------
+
+def test_a_worker_killed_while_it_renders_has_its_lesson_rendered_elsewhere_and_published_once(
+        fixture_copies: tuple[Path, Path], tmp_path: Path) -> None:
+    client, checkout = fixture_copies
+    edit(client, "lessons.toml", "pause_s = 0.0", "pause_s = 4.0")
+    with Cluster(tmp_path / "cluster") as cluster:
+        for name in ("a", "b"):
+            cluster.add_worker(name, checkout)
+        cluster.wait()
+        process = start_render(cluster, client, "--force")
+        seen: list[str] = []
+        line = lines_until(process, "started  dot-a", seen)
+        victim = cluster.by_address(line.rsplit(" on ", 1)[1].strip())
+        time.sleep(1.0)  # inside the scene now
+        assert render_processes(victim.local_directory)
+        victim.process.kill()  # SIGKILL: the worker cannot say goodbye
+        rest, _ = process.communicate(timeout=180)
+        output = "".join(seen) + rest
+        assert process.returncode == 0, output + cluster.logs()
+        wait_gone(victim.local_directory)  # its render process died with it
+    assert f"again    dot-a: the render on {victim.address} did not finish" in output
+    assert output.count("started  dot-a") == 2
+    for lesson in FIXTURE_LESSONS:
+        assert output.count(f"rendered {lesson}:") == 1, output
+    entries = manifest(client)["lessons"]
+    assert entries["dot-a"]["preview"]["parameters"]["pause_s"] == 4.0
+    files = published(client)
+    for lesson in FIXTURE_LESSONS:
+        item = entries[lesson]["preview"]
+        assert files[f"{lesson}/preview/{lesson}.mp4"] == item["sha256"]["video"]
+        for name, size in item["bytes"].items():
+            assert (client / "media" / "lessons" / lesson / "preview" / name).stat().st_size \
+                == size
+    assert not any((client / "media" / ".tmp").glob("*/*")), "unfinished work left behind"
+
+
+def test_a_worker_with_another_core_is_refused_and_renders_nothing(
+        fixture_copies: tuple[Path, Path], tmp_path: Path) -> None:
+    client, checkout = fixture_copies
+    other = copy_tree(FIXTURE, tmp_path / "other-checkout")
+    edit(other, "fixture_core/alpha.py", "SCALE_A = 0.5", "SCALE_A = 0.6")
+    with Cluster(tmp_path / "cluster") as cluster:
+        good, bad = cluster.add_worker("good", checkout), cluster.add_worker("bad", other)
+        cluster.wait()
+        outcome = render_on(cluster, client, "--force")
+        output = outcome.stdout + outcome.stderr
+        assert outcome.returncode == 0, output + cluster.logs()
+    assert (f"refused worker {bad.address}: core differs: fixture_core.alpha. It renders "
+            "nothing for this run") in output
+    assert bad.address not in output.replace(f"refused worker {bad.address}", "")
+    for lesson in FIXTURE_LESSONS:
+        assert f"started  {lesson} (preview) on {good.address}" in output
+        assert output.count(f"rendered {lesson}:") == 1
+    # What was published is this machine's code: a local plan finds it all up to date.
+    again = run_cli(client, "render", "--quality", "preview")
+    assert again.code == 0 and "nothing to render; 3 up to date" in again.out
+
+
+def test_a_lesson_that_kills_every_worker_it_runs_on_fails_and_the_others_publish(
+        fixture_copies: tuple[Path, Path], tmp_path: Path) -> None:
+    client, checkout = fixture_copies
+    before = published(client)
+    for root in (client, checkout):  # the same code on both sides, or the worker is refused
+        edit(root, "fixture_scenes/dot_b.py", 'raise RuntimeError("dot B was asked to fail")',
+             "import os, signal; os.kill(os.getppid(), signal.SIGKILL)  # the Dask worker")
+    edit(client, "lessons.toml", "explode = false", "explode = true")
+    # Dask's own limit: a task whose worker died twice is not tried again.
+    env = {"DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "1"}
+    with Cluster(tmp_path / "cluster", scheduler_env=env) as cluster:
+        for name in ("a", "b"):
+            cluster.add_worker(name, checkout, nanny=True)  # the nanny starts it again
+        cluster.wait()
+        outcome = render_on(cluster, client, "--force")
+        output = outcome.stdout + outcome.stderr
+    assert outcome.returncode == 1, output + cluster.logs()
+    assert "FAILED dot-b: every worker that rendered it died" in output, output
+    assert output.count("rendered dot-a:") == 1 and output.count("rendered formula:") == 1
+    after = published(client)
+    assert {k: v for k, v in after.items() if k.startswith("dot-b/")} == {
+        k: v for k, v in before.items() if k.startswith("dot-b/")}, "dot-b's last good output"
+
+
+def test_ctrl_c_cancels_the_clusters_tasks_and_leaves_the_last_good_outputs(
+        fixture_copies: tuple[Path, Path], tmp_path: Path) -> None:
+    client, checkout = fixture_copies
+    before, entries = published(client), manifest(client)
+    edit(client, "lessons.toml", "pause_s = 0.0", "pause_s = 120.0")
+    with Cluster(tmp_path / "cluster") as cluster:
+        worker = cluster.add_worker("a", checkout)
+        cluster.wait()
+        process = start_render(cluster, client)
+        seen: list[str] = []
+        lines_until(process, "started  dot-a", seen)
+        time.sleep(1.0)
+        assert render_processes(worker.local_directory)
+        os.killpg(process.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
+        rest, _ = process.communicate(timeout=60)
+        assert process.returncode == 130, "".join(seen) + rest
+        wait_gone(worker.local_directory)  # the task stopped its render process
+        assert worker.process.poll() is None, "the worker itself goes on serving"
+        deadline = time.monotonic() + STOP_BOUND_S
+        while cluster.client().run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.tasks)):
+            assert time.monotonic() < deadline, "the run's tasks are still on the scheduler"
+            time.sleep(0.2)
+    assert published(client) == before
+    assert manifest(client) == entries
