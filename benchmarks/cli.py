@@ -29,6 +29,7 @@ SECTIONS = {
     1: ("core", "1. Core methods: run time against error"),
     2: ("render", "2. The render budget"),
     3: ("stress", "3. Numerical stress"),
+    4: ("cluster", "4. Rendering on a Dask cluster"),
 }
 #: The presets of :mod:`benchmarks.config` (checked against it by the tests).
 PRESET_NAMES = ("full", "quick", "tiny")
@@ -55,7 +56,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--preset", choices=PRESET_NAMES, default=None,
                         help="sizes of the run (default: full, or quick with --quick)")
     parser.add_argument("--sections", type=_sections, default=sorted(SECTIONS),
-                        help="which sections to run, e.g. 1,3 (default: 1,2,3)")
+                        help="which sections to run, e.g. 1,3 (default: all)")
     parser.add_argument("--output", type=Path, default=DEFAULT_OUTPUT,
                         help=f"the page to write (default: {DEFAULT_OUTPUT}); plots and "
                              "results.json go to benchmarks/ beside it")
@@ -71,9 +72,13 @@ def _runner(number: int) -> Callable[[BenchConfig, Path], Section]:
         from benchmarks.render_bench import run_render_section
 
         return run_render_section
-    from benchmarks.stress_bench import run_stress_section
+    if number == 3:
+        from benchmarks.stress_bench import run_stress_section
 
-    return run_stress_section
+        return run_stress_section
+    from benchmarks.cluster_bench import run_cluster_section
+
+    return run_cluster_section
 
 
 def run_bench(cfg: BenchConfig, numbers: Sequence[int], output: Path, *, command: str,

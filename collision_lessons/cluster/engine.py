@@ -4,7 +4,9 @@
 on ``media/`` held and the plan made, in place of the local worker pool:
 
 * one Dask task per lesson to render (:func:`collision_lessons.cluster.task.render_lesson`),
-  carrying the lesson's table, the quality and this machine's fingerprint; no file is shared;
+  carrying the lesson's table, the quality and this machine's fingerprint; no file is shared.
+  The longest lessons (by their last render's video length) go first, so that the run does not
+  end waiting for one long lesson started last;
 * progress comes from the cluster's structured events (the tasks log ``started`` and
   ``progress`` on a topic of this run; :meth:`distributed.Client.subscribe_topic`), and the
   reporter prints the same lines and bars as a local render;
@@ -58,6 +60,18 @@ FETCH_TIMEOUT_S = 600.0
 #: Seconds to close the connection at the end.
 CLOSE_TIMEOUT_S = 10.0
 _EXTRA = "pip install -e '.[cluster]' (tools/bootstrap.sh installs it)"
+
+
+#: Priority of a lesson never rendered before (above any known one: it may be the longest).
+NEW_LESSON_PRIORITY = 10**9
+
+
+def _priority(item: LessonPlan) -> int:
+    """Longest first (Dask runs higher priorities first): by the video's length at its last
+    render, so that a long lesson does not start last and hold up the end of the run."""
+    if item.expected_duration is None:
+        return NEW_LESSON_PRIORITY
+    return round(item.expected_duration * 1000)
 
 
 def _count(n: int, noun: str) -> str:
@@ -189,7 +203,7 @@ class ClusterRun:
         key = f"collision-lessons-{item.lesson}-{item.quality}-{self.run_id}-{self.attempts}"
         future = self.client.submit(render_lesson, self._request(item), key=key, pure=False,
                                     retries=RENDER_RETRIES, workers=workers,
-                                    allow_other_workers=False)
+                                    allow_other_workers=False, priority=_priority(item))
         before = self.pending.get(item.lesson)
         self.pending[item.lesson] = _Pending(item, future, workers,
                                              before.started_on if before else [])

@@ -96,7 +96,7 @@ def test_a_run_writes_the_page_and_the_results_with_unselected_sections_marked(
     assert "load average at start" in text and "run time of the whole benchmark" in text
     raw = json.loads((tmp_path / "docs" / "benchmarks" / "results.json").read_text())
     assert raw["command"] == "collision-lessons bench test"
-    assert [s["key"] for s in raw["sections"]] == ["core", "render", "stress"]
+    assert [s["key"] for s in raw["sections"]] == ["core", "render", "stress", "cluster"]
 
 
 def test_a_failing_section_is_written_as_not_measured_with_its_error(
@@ -141,9 +141,9 @@ def test_the_bench_command_takes_its_presets_and_sections() -> None:
     add_arguments(parser)
     args = parser.parse_args(["--quick", "--sections", "1,3"])
     assert args.sections == [1, 3] and args.quick
-    assert set(PRESET_NAMES) == set(PRESETS) and sorted(SECTIONS) == [1, 2, 3]
+    assert set(PRESET_NAMES) == set(PRESETS) and sorted(SECTIONS) == [1, 2, 3, 4]
     with pytest.raises(SystemExit):
-        parser.parse_args(["--sections", "4"])
+        parser.parse_args(["--sections", "5"])
 
 
 def test_the_benchmarks_are_not_shipped_and_not_a_command_of_the_tool() -> None:

@@ -1,0 +1,346 @@
+"""Section 4: rendering on a Dask cluster, against the local worker pool, in one run.
+
+Every lesson is rendered (``--force``) at preview and, in the full preset, at 1080p, three ways,
+each from a copy of the project (:mod:`benchmarks.render_runs`) with the workers rendering from
+a checkout of their own:
+
+* the local pool: ``render --jobs 2`` (the default engine);
+* a ``LocalCluster`` (Dask's cluster in one process: two worker processes of one thread each),
+  started by this benchmark; its start-up is timed apart, since a default engine would pay it
+  on every render;
+* a two-worker cluster made with Dask's own tools: ``dask scheduler`` and two ``dask worker
+  --nthreads 1`` processes on 127.0.0.1.
+
+The two clusters are started once and kept for both qualities, as the local pool's caches are:
+all three start cold at preview. Then the overhead of a task: Dask's own round trip of an empty
+task, the pipeline's additions (the fingerprint the client and the worker compute), and the wall
+time each cluster adds per lesson over the local pool. Last, the paper estimate of 40 renders
+(10 lessons x 4 qualities) on 1, 4 and 16 two-core workers (:mod:`benchmarks.cluster_model`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from benchmarks.cluster_model import TaskCost, estimate
+from benchmarks.config import BenchConfig
+from benchmarks.render_runs import ROOT, CliRun, ProjectCopy
+from benchmarks.report_model import Section, Table, fmt_ratio, fmt_time
+
+__all__ = ["BANDWIDTH_BYTES_S", "ESTIMATE_LESSONS", "ESTIMATE_WORKERS", "run_cluster_section"]
+
+#: The cluster sizes of the paper estimate (two-core workers).
+ESTIMATE_WORKERS = (1, 4, 16)
+#: Lessons of the estimate (the measured ones stand in for those not written yet, in turn).
+ESTIMATE_LESSONS = 10
+#: Assumed network between the workers and the client: 1 Gbit/s.
+BANDWIDTH_BYTES_S = 125e6
+#: Empty tasks timed one after another for Dask's round trip.
+ROUND_TRIPS = 20
+#: Seconds for a cluster to start before the benchmark gives up.
+START_S = 120.0
+QUALITY_ORDER = ("preview", "720p", "1080p", "4k")
+#: How much slower a render is when two share a two-core machine, if no run measured it.
+SHARED_SLOWDOWN = 1.3
+
+
+def _fail(run: CliRun) -> str:
+    return f"exit code {run.returncode}: {run.tail()}"
+
+
+@contextmanager
+def _environment(**values: str) -> Iterator[None]:
+    """``os.environ`` with ``values`` while the block runs (a LocalCluster's workers copy it)."""
+    saved = {name: os.environ.get(name) for name in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
+class DaskTools:
+    """``dask scheduler`` and ``dask worker`` processes on 127.0.0.1, stopped by :meth:`stop`."""
+
+    def __init__(self, folder: Path, root: Path, workers: int) -> None:
+        dask = Path(sys.executable).with_name("dask")
+        info = folder / "scheduler.json"
+        env = {**os.environ, "COLLISION_LESSONS_ROOT": str(root),
+               "PYTHONPATH": os.pathsep.join(p for p in (str(root),
+                                                         os.environ.get("PYTHONPATH")) if p)}
+        self.processes: list[subprocess.Popen[bytes]] = []
+        self.log = folder / "dask.log"
+        self._stream = self.log.open("wb")
+        start = time.perf_counter()
+        try:
+            self._spawn([str(dask), "scheduler", "--host", "127.0.0.1", "--port", "0",
+                         "--no-dashboard", "--scheduler-file", str(info)], env)
+            while not info.is_file() or not info.read_text(encoding="utf-8").strip():
+                self._check(start)
+            self.address = json.loads(info.read_text(encoding="utf-8"))["address"]
+            for n in range(workers):
+                self._spawn([str(dask), "worker", self.address, "--nthreads", "1",
+                             "--no-dashboard", "--name", f"w{n}",
+                             "--local-directory", str(folder / f"w{n}")], env)
+            from distributed import Client
+
+            with Client(self.address, timeout=START_S, set_as_default=False) as client:
+                client.wait_for_workers(workers, timeout=START_S)
+        except BaseException:
+            self.stop()
+            raise
+        self.startup_s = time.perf_counter() - start
+
+    def _spawn(self, args: list[str], env: dict[str, str]) -> None:
+        self.processes.append(subprocess.Popen(args, stdout=self._stream,
+                                               stderr=subprocess.STDOUT, env=env,
+                                               stdin=subprocess.DEVNULL,
+                                               start_new_session=True))
+
+    def _check(self, start: float) -> None:
+        if any(p.poll() is not None for p in self.processes) or (
+                time.perf_counter() - start > START_S):
+            raise RuntimeError("the Dask processes did not start: "
+                               + self.log.read_text(errors="replace")[-2000:])
+        time.sleep(0.1)
+
+    def stop(self) -> None:
+        # Workers first, then the scheduler (a worker that loses its scheduler first lingers).
+        for group in (self.processes[1:], self.processes[:1]):
+            for process in group:
+                if process.poll() is None:
+                    os.killpg(process.pid, signal.SIGTERM)
+            for process in group:
+                try:
+                    process.wait(timeout=15)
+                except subprocess.TimeoutExpired:
+                    os.killpg(process.pid, signal.SIGKILL)
+                    process.wait(timeout=15)
+        self._stream.close()
+
+
+def _round_trip(address: str) -> float:
+    """Median seconds of an empty task submitted and waited for, one after another."""
+    from distributed import Client
+
+    with Client(address, timeout=START_S, set_as_default=False) as client:
+        client.submit(int, 0, pure=False).result()  # the first pays for connections
+        times = []
+        for i in range(ROUND_TRIPS):
+            t0 = time.perf_counter()
+            client.submit(int, i, pure=False).result()
+            times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _fingerprint_s(root: Path) -> float:
+    from collision_lessons.cluster.fingerprint import fingerprint
+    from collision_lessons.pipeline.project import load_project
+
+    project = load_project(root)
+    fingerprint(project)
+    t0 = time.perf_counter()
+    for _ in range(3):
+        fingerprint(project)
+    return (time.perf_counter() - t0) / 3
+
+
+def _costs_of(entries: dict[str, dict[str, Any]]) -> dict[str, tuple[float, int]]:
+    return {name: (float(e["render_seconds"]), sum(int(b) for b in e["bytes"].values()))
+            for name, e in entries.items()}
+
+
+def _published_costs() -> tuple[dict[str, dict[str, tuple[float, int]]], float | None]:
+    """From the last full run of section 2 (docs/benchmarks/results.json): per quality and
+    lesson, (render seconds with ``--jobs 1``, bytes); and how much slower each render was when
+    two shared the machine (``--jobs 2`` wall over ``--jobs 1`` wall, times 2), or None."""
+    path = ROOT / "docs" / "benchmarks" / "results.json"
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        render = next(s for s in data["sections"] if s["key"] == "render")["data"]
+    except (OSError, ValueError, KeyError, StopIteration):
+        return {}, None
+    found = {}
+    for quality in QUALITY_ORDER:
+        lessons = render.get(quality, {}).get("lessons", {})
+        if lessons:
+            found[quality] = _costs_of({n: v["entry"] for n, v in lessons.items()})
+    try:
+        full = render["full"]
+        shared = 2 * full["--jobs 2"]["seconds"] / full["--jobs 1"]["seconds"]
+    except (KeyError, TypeError, ZeroDivisionError):
+        shared = None
+    return found, shared
+
+
+def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
+    section = Section("cluster", "4. Rendering on a Dask cluster")
+    try:
+        import distributed  # noqa: F401
+        from distributed import LocalCluster
+    except ImportError as error:
+        section.not_measured = f"Dask distributed is not installed ({error}): pip install -e " \
+                               "'.[cluster]'"
+        return section
+    if shutil.which("latex") is None or shutil.which("dvisvgm") is None:
+        section.not_measured = "LaTeX or dvisvgm is not installed"
+        return section
+    qualities = [q for q in ("preview", "1080p") if q == "preview" or q in cfg.qualities]
+    folder = Path(tempfile.mkdtemp(prefix="bench-cluster-"))
+    data: dict[str, Any] = {"qualities": qualities}
+    try:
+        client = ProjectCopy(folder / "client")
+        checkout = ProjectCopy(folder / "checkout")
+        section.intro.append(
+            "Every lesson rendered with `--force`, three ways, in one run: the local pool "
+            "(`render --jobs 2`), a `LocalCluster` (two worker processes of one thread) and a "
+            "cluster made with Dask's tools (`dask scheduler`, two `dask worker --nthreads 1`), "
+            "both on 127.0.0.1, their workers rendering from a checkout of their own. Each "
+            "cluster is started once for all qualities.")
+        t0 = time.perf_counter()
+        with _environment(COLLISION_LESSONS_ROOT=str(checkout.root),
+                          PYTHONPATH=os.pathsep.join(
+                              p for p in (str(checkout.root), os.environ.get("PYTHONPATH"))
+                              if p)):
+            local_cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                         dashboard_address=None, host="127.0.0.1")
+        data["local_cluster_startup_s"] = time.perf_counter() - t0
+        tools = None
+        try:
+            (folder / "tools").mkdir()
+            tools = DaskTools(folder / "tools", checkout.root, 2)
+            data["dask_tools_startup_s"] = tools.startup_s
+            engines = {"local pool (--jobs 2)": ("--jobs", "2"),
+                       "LocalCluster": ("--scheduler", local_cluster.scheduler_address),
+                       "dask scheduler + 2 dask worker": ("--scheduler", tools.address)}
+            runs: dict[str, dict[str, Any]] = {q: {} for q in qualities}
+            for quality in qualities:
+                for label, args in engines.items():
+                    run = client.cli("render", "--quality", quality, "--force", *args)
+                    entries = client.entries(quality)
+                    runs[quality][label] = {"wall": run.seconds, "ok": run.ok,
+                                            "tail": run.tail(3),
+                                            "costs": _costs_of(entries)}
+                    if not run.ok:
+                        section.notes.append(f"{label} at {quality} failed: {_fail(run)}")
+            data["runs"] = runs
+            data["round_trip_s"] = _round_trip(tools.address)
+        finally:
+            local_cluster.close()
+            if tools is not None:
+                tools.stop()
+        data["fingerprint_s"] = _fingerprint_s(client.root)
+        _tables(section, data)
+        section.data = data
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    return section
+
+
+def _tables(section: Section, data: dict[str, Any]) -> None:
+    runs: dict[str, dict[str, Any]] = data["runs"]
+    table = Table("All lessons, three engines, same run",
+                  ["quality", "engine", "wall time", "vs the local pool", "per lesson over "
+                   "the local pool", "what it said"])
+    overheads: dict[str, float] = {}
+    for quality, by_engine in runs.items():
+        local = by_engine["local pool (--jobs 2)"]
+        lessons = max(len(local["costs"]), 1)
+        for label, run in by_engine.items():
+            extra = (run["wall"] - local["wall"]) / lessons
+            if label != "local pool (--jobs 2)":
+                overheads[f"{label} at {quality}"] = extra
+            table.add(quality, label, fmt_time(run["wall"]),
+                      fmt_ratio(run["wall"] / local["wall"]),
+                      "" if label.startswith("local pool") else f"{extra:+.2f} s",
+                      run["tail"].split(" / ")[-2] if " / " in run["tail"] else run["tail"])
+    table.notes.append(
+        f"Start-up, not in the wall times: LocalCluster {data['local_cluster_startup_s']:.1f} s, "
+        f"`dask scheduler` + 2 `dask worker` {data['dask_tools_startup_s']:.1f} s (each render "
+        "would pay the LocalCluster's if it were the default). The command's own start and "
+        "plan are in every wall time.")
+    section.tables.append(table)
+
+    over = Table("The overhead of one task", ["part", "seconds"])
+    over.add("Dask's round trip of an empty task (median of "
+             f"{ROUND_TRIPS}, `dask scheduler` cluster)", f"{data['round_trip_s']:.4f}")
+    over.add("the fingerprint (client once per run; worker twice per task: before and after)",
+             f"{data['fingerprint_s']:.3f}")
+    for name, extra in overheads.items():
+        over.add(f"wall time per lesson over the local pool: {name}", f"{extra:+.2f}")
+    over.notes.append(
+        "A task also sends its files back (all of a lesson's outputs, in one answer) and the "
+        "client checks their sizes and SHA-256 and hashes the lesson's inputs before it "
+        "publishes; these are inside the per-lesson figures.")
+    section.tables.append(over)
+    _estimate_table(section, data, overheads)
+
+
+def _estimate_table(section: Section, data: dict[str, Any], overheads: dict[str, float]
+                    ) -> None:
+    runs: dict[str, dict[str, Any]] = data["runs"]
+    published, shared = _published_costs()
+    factor = shared if shared is not None else SHARED_SLOWDOWN
+    per_quality: dict[str, dict[str, tuple[float, int]]] = {}
+    sources = []
+    for quality in QUALITY_ORDER:
+        measured = runs.get(quality, {}).get("local pool (--jobs 2)")
+        if measured and measured["costs"]:
+            per_quality[quality] = {n: (s, b) for n, (s, b) in measured["costs"].items()}
+            sources.append(f"{quality}: this run (`--jobs 2`)")
+        elif quality in published:
+            per_quality[quality] = {n: (s * factor, b) for n, (s, b) in
+                                    published[quality].items()}
+            sources.append(f"{quality}: the last full run of section 2 (`--jobs 1`) x "
+                           f"{factor:.2f}")
+    if not per_quality:
+        section.notes.append("Paper estimate: not made: no per-lesson costs were measured.")
+        return
+    costs = []
+    for quality, lessons in per_quality.items():
+        names = sorted(lessons)
+        for i in range(ESTIMATE_LESSONS):
+            name = names[i % len(names)]
+            seconds, size = lessons[name]
+            costs.append(TaskCost(f"{quality}/{name}#{i}", seconds, size))
+    cluster = [v for k, v in overheads.items() if k.startswith("dask scheduler")]
+    overhead = max(0.0, max(cluster, default=0.0))
+    table = Table(f"Paper estimate: {len(costs)} renders ({ESTIMATE_LESSONS} lessons x "
+                  f"{len(per_quality)} qualities) on two-core workers",
+                  ["workers", "slots", "wall time", "lower bound", "busy", "speed-up over 1"])
+    first = None
+    estimates = []
+    for workers in ESTIMATE_WORKERS:
+        e = estimate(costs, workers, overhead_s=overhead, bandwidth_bytes_s=BANDWIDTH_BYTES_S)
+        first = first or e.wall_s
+        estimates.append(e)
+        table.add(workers, e.slots, fmt_time(e.wall_s), fmt_time(e.lower_bound_s),
+                  f"{e.busy:.0%}", fmt_ratio(first / e.wall_s))
+    table.notes.append(
+        "Per-lesson costs: " + "; ".join(sources) + f". The {ESTIMATE_LESSONS} lessons are the "
+        f"{len(next(iter(per_quality.values())))} measured ones in turn. Each task also pays "
+        f"{overhead:.2f} s of overhead (the `dask scheduler` cluster's per-lesson figure above, "
+        f"not below 0) and its files at {BANDWIDTH_BYTES_S * 8 / 1e9:g} Gbit/s. Longest first, "
+        "each to the first free slot (what the engine's priorities ask of Dask); `dask worker "
+        "--nthreads 2` on each machine. Not modelled: the client's own link when many workers "
+        "send at once, and machines slower or faster than this one.")
+    section.tables.append(table)
+    data["estimate"] = [vars(e) for e in estimates]
+    data["estimate_inputs"] = {"sources": sources, "overhead_s": overhead,
+                               "bandwidth_bytes_s": BANDWIDTH_BYTES_S, "factor": factor}
