@@ -49,6 +49,8 @@ ESTIMATE_LESSONS = 10
 BANDWIDTH_BYTES_S = 125e6
 #: Empty tasks timed one after another for Dask's round trip.
 ROUND_TRIPS = 20
+#: Runs of each engine at preview (in turn; the best is kept). Other qualities run once.
+PREVIEW_REPEATS = 2
 #: Seconds for a cluster to start before the benchmark gives up.
 START_S = 120.0
 QUALITY_ORDER = ("preview", "720p", "1080p", "4k")
@@ -231,14 +233,21 @@ def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
                        "dask scheduler + 2 dask worker": ("--scheduler", tools.address)}
             runs: dict[str, dict[str, Any]] = {q: {} for q in qualities}
             for quality in qualities:
-                for label, args in engines.items():
-                    run = client.cli("render", "--quality", quality, "--force", *args)
-                    entries = client.entries(quality)
-                    runs[quality][label] = {"wall": run.seconds, "ok": run.ok,
-                                            "tail": run.tail(3),
-                                            "costs": _costs_of(entries)}
-                    if not run.ok:
-                        section.notes.append(f"{label} at {quality} failed: {_fail(run)}")
+                # Engines in turn, repeated at preview: a load that comes and goes (the machine
+                # is shared) then biases none of them; each keeps its best run.
+                for _ in range(PREVIEW_REPEATS if quality == "preview" else 1):
+                    for label, args in engines.items():
+                        load = os.getloadavg()[0]
+                        run = client.cli("render", "--quality", quality, "--force", *args)
+                        best = runs[quality].get(label)
+                        if not run.ok:
+                            section.notes.append(f"{label} at {quality} failed: {_fail(run)}")
+                        if best is None or (run.ok and run.seconds < best["wall"]):
+                            runs[quality][label] = {
+                                "wall": run.seconds, "ok": run.ok, "tail": run.tail(3),
+                                "load": load, "costs": _costs_of(client.entries(quality)),
+                                "walls": [*(best["walls"] if best else [])]}
+                        runs[quality][label]["walls"].append(run.seconds)
             data["runs"] = runs
             data["round_trip_s"] = _round_trip(tools.address)
         finally:
@@ -255,9 +264,9 @@ def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
 
 def _tables(section: Section, data: dict[str, Any]) -> None:
     runs: dict[str, dict[str, Any]] = data["runs"]
-    table = Table("All lessons, three engines, same run",
-                  ["quality", "engine", "wall time", "vs the local pool", "per lesson over "
-                   "the local pool", "what it said"])
+    table = Table("All lessons, three engines, same run (best of the runs in turn)",
+                  ["quality", "engine", "wall time", "runs", "load at start",
+                   "vs the local pool", "per lesson over the local pool", "what it said"])
     overheads: dict[str, float] = {}
     for quality, by_engine in runs.items():
         local = by_engine["local pool (--jobs 2)"]
@@ -267,6 +276,7 @@ def _tables(section: Section, data: dict[str, Any]) -> None:
             if label != "local pool (--jobs 2)":
                 overheads[f"{label} at {quality}"] = extra
             table.add(quality, label, fmt_time(run["wall"]),
+                      ", ".join(fmt_time(w) for w in run["walls"]), f"{run['load']:.1f}",
                       fmt_ratio(run["wall"] / local["wall"]),
                       "" if label.startswith("local pool") else f"{extra:+.2f} s",
                       run["tail"].split(" / ")[-2] if " / " in run["tail"] else run["tail"])

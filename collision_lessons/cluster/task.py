@@ -33,6 +33,7 @@ The answer is plain data (msgpack- and pickle-friendly), one of ``{"status": "do
 
 from __future__ import annotations
 
+import os
 import queue
 import re
 import shutil
@@ -107,7 +108,7 @@ class _RenderProcesses:
         folder = project.media / ".processes"
         folder.mkdir(parents=True, exist_ok=True)
         events: queue.Queue[Any] = queue.Queue()
-        process = WorkerProcess(project, slot, folder, events, verbose)
+        process = WorkerProcess(project, slot, folder, events, verbose, render_environment())
         with self._lock:
             self._by_slot[slot] = (key, process, events)
         return process, events
@@ -127,6 +128,21 @@ def _cancelled(worker: Any, key: Any) -> bool:
     """Whether the scheduler no longer wants the task ``key`` (cancelled or forgotten)."""
     state = worker.state.tasks.get(key)
     return state is None or state.state in ("cancelled", "released", "forgotten")
+
+
+def render_environment() -> dict[str, str]:
+    """This worker's environment without what Dask's nanny set for the worker process itself
+    (``distributed.nanny.pre-spawn-environ``): a render process runs as a local render's does.
+    Its ``MALLOC_TRIM_THRESHOLD_=65536`` alone cost a preview render 27 % more CPU time (the
+    frames' buffers go back to the kernel and fault in again: system time x 3)."""
+    import dask
+    import distributed  # noqa: F401  (its defaults are Dask's configuration once imported)
+
+    environ = dict(os.environ)
+    for name, value in (dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {}).items():
+        if environ.get(name) == str(value):
+            del environ[name]
+    return environ
 
 
 def _raw(lesson: dict[str, Any]) -> RawLesson:

@@ -19,7 +19,7 @@ import signal
 import subprocess
 import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Any
@@ -70,15 +70,16 @@ class Interrupts:
 
 
 class WorkerProcess:
-    """One worker subprocess, its log, and a thread that forwards its events."""
+    """One worker subprocess, its log, and a thread that forwards its events (``environ``: its
+    environment, default this process's; the project root is put first on its path)."""
 
     def __init__(self, project: Project, slot: int, run_dir: Path, events: queue.Queue[Any],
-                 verbose: bool) -> None:
+                 verbose: bool, environ: Mapping[str, str] | None = None) -> None:
         self.slot = slot
         self.log = run_dir / f"worker-{slot}.log"
         self.task: LessonPlan | None = None
         self.ready = False
-        env = dict(os.environ)
+        env = dict(os.environ if environ is None else environ)
         env["PYTHONPATH"] = os.pathsep.join(
             p for p in (str(project.root), env.get("PYTHONPATH", "")) if p)
         command = [sys.executable, "-m", "collision_lessons.pipeline.worker",

@@ -185,3 +185,15 @@ def test_a_fingerprint_of_another_version_is_refused_on_reading() -> None:
         Fingerprint((), "abc", "0" * 64, ())
     with pytest.raises(ValueError, match="sorted by name"):
         Fingerprint((("b", "1"), ("a", "1")), "0" * 64, "0" * 64, ())
+
+
+def test_a_render_process_does_not_inherit_what_the_nanny_set_for_its_worker(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    from collision_lessons.cluster.task import render_environment
+
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "65536")  # the nanny's value
+    monkeypatch.setenv("OMP_NUM_THREADS", "4")  # the user's own: kept
+    monkeypatch.setenv("COLLISION_LESSONS_ROOT", "/somewhere")
+    environ = render_environment()
+    assert "MALLOC_TRIM_THRESHOLD_" not in environ
+    assert environ["OMP_NUM_THREADS"] == "4" and environ["COLLISION_LESSONS_ROOT"] == "/somewhere"
