@@ -256,13 +256,13 @@ class ClusterRun:
             del self.pending[lesson]
             self.publisher.fail(lesson, str(answer.get("error")), answer.get("traceback"))
         elif status == "done":
-            problem = self._check(pending.item, answer)
+            problem, inputs = self._check(pending.item, answer)
             if problem is not None:
                 self._refuse(worker, [problem])
                 self._resubmit(pending)
                 return
             del self.pending[lesson]
-            self._publish(pending.item, answer)
+            self._publish(pending.item, answer, inputs)
         else:  # "cancelled" by the cluster, not by us: the scheduler forgot the task
             self._resubmit(pending)
 
@@ -332,36 +332,39 @@ class ClusterRun:
 
     # -- publishing -----------------------------------------------------------------------------
 
-    def _check(self, item: LessonPlan, answer: dict[str, Any]) -> str | None:
-        """Why the answer must not be published (None if it may): files not whole, another
-        fingerprint, or inputs that this machine hashes differently."""
+    def _check(self, item: LessonPlan, answer: dict[str, Any]
+               ) -> tuple[str | None, dict[str, Any]]:
+        """Why the answer must not be published (None if it may: files whole, the same
+        fingerprint, inputs that this machine hashes the same), and this machine's inputs."""
         result, files = answer["result"], answer["files"]
         lesson = item.lesson
         name_ok = re.compile(re.escape(lesson) + r"\.[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*")
         if set(files) != set(result["files"]) or not all(name_ok.fullmatch(n) for n in files):
-            return f"it sent files {sorted(files)} for {lesson}, not the ones it reported"
+            return f"it sent files {sorted(files)} for {lesson}, not the ones it reported", {}
         for name, data in files.items():
             if len(data) != result["bytes"].get(name):
-                return f"{name} came back with {len(data)} bytes, not {result['bytes'].get(name)}"
+                return (f"{name} came back with {len(data)} bytes, not "
+                        f"{result['bytes'].get(name)}"), {}
         video = f"{lesson}.mp4"
         if hashlib.sha256(files.get(video, b"")).hexdigest() != result["sha256"]["video"]:
-            return f"{video} came back with another SHA-256 than the worker reported"
+            return f"{video} came back with another SHA-256 than the worker reported", {}
         try:
             theirs = Fingerprint.from_wire(answer["fingerprint"])
         except (ValueError, KeyError, TypeError) as error:
-            return f"its fingerprint cannot be read: {error}"
+            return f"its fingerprint cannot be read: {error}", {}
         found = differences(self.here, theirs, self.project.category)
         if found:
-            return "; ".join(found)
+            return "; ".join(found), {}
         ours = self.publisher.inputs(lesson, item.quality, result["deps"])
         if ours != answer["inputs"]:
             roots = result["deps"].get("roots") or [[""]]
             reasons = compare(self.project, ours, answer["inputs"], roots[0][0])
             return (f"the inputs of {lesson} it rendered from differ from this machine's ("
-                    + (", ".join(reasons) or "in a way the plan has no name for") + ")")
-        return None
+                    + (", ".join(reasons) or "in a way the plan has no name for") + ")"), ours
+        return None, ours
 
-    def _publish(self, item: LessonPlan, answer: dict[str, Any]) -> None:
+    def _publish(self, item: LessonPlan, answer: dict[str, Any], inputs: dict[str, Any]
+                 ) -> None:
         out = self.publisher.out_dir(item.lesson, item.quality)
         out.mkdir(parents=True, exist_ok=True)
         for name, data in answer["files"].items():
@@ -369,7 +372,6 @@ class ClusterRun:
             path.write_bytes(data)
             path.chmod(PUBLISHED_MODE)
         result = answer["result"]
-        inputs = self.publisher.inputs(item.lesson, item.quality, result["deps"])
         with self.interrupts.held():
             self.publisher.commit(item.lesson, item.quality, result, inputs)
         self.reporter.done(item.lesson, result["render_seconds"], result["duration"])

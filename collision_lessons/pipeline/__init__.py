@@ -12,7 +12,9 @@ Modules
 ``record``    what a render touched that the source cannot show (in the worker)
 ``plan``      the inputs of every lesson and quality, their hashes, what is up to date and why
 ``manifest``  ``media/manifest.json`` and atomic JSON writes
-``render``    the main process: plan, dispatch, commit (temp folder then atomic move)
+``render``    the main process: plan, then the engine (local pool, or a Dask cluster:
+              :mod:`collision_lessons.cluster`)
+``publish``   the commit (temp folder then atomic move) and manifest entry, for both engines
 ``pool``      the worker processes seen from the main process, and Ctrl-C held back in a commit
 ``worker``    one worker process: renders lessons with ``manim.tempconfig``, one after another
 ``captions``  ``.srt`` -> ``.vtt``

@@ -10,7 +10,10 @@
    fresh interpreter each, with the project root first on ``sys.path``). Each worker renders lesson
    after lesson, so Manim is imported once per worker, not once per lesson. Lessons are handed
    out one at a time to whichever worker is free.
-3. Commit each finished lesson at once: its files were written to
+   With ``--scheduler`` the lessons go to a Dask cluster instead
+   (:class:`collision_lessons.cluster.engine.ClusterRun`); what follows holds for both.
+3. Commit each finished lesson at once (:mod:`collision_lessons.pipeline.publish`): its files
+   were written to
    ``media/.tmp/<run>/<lesson>.<quality>/out``; the old quality folder is renamed aside, the new
    one renamed into place (same file system, so each rename is atomic), the old one deleted,
    then the manifest is rewritten atomically. Ctrl-C and SIGTERM are held back during a commit.
