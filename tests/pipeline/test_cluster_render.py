@@ -16,6 +16,7 @@ import os
 import signal
 import subprocess
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -99,22 +100,30 @@ def fixture_copies(rendered_fixture: Path, tmp_path: Path) -> tuple[Path, Path]:
 
 # -- the course's lessons, over TLS ---------------------------------------------------------------
 
-def test_the_preview_lessons_rendered_on_a_tls_cluster_are_the_local_render_byte_for_byte(
-        rendered_repo: Path, tmp_path: Path) -> None:
-    client_root = copy_tree(REPO, tmp_path / "client")
-    checkout = copy_tree(REPO, tmp_path / "checkout")
-    certificates = make_certificates(tmp_path / "tls")
-    with Cluster(tmp_path / "cluster", certificates) as cluster:
+@pytest.fixture(scope="module")
+def tls_cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Cluster]:
+    """A TLS scheduler and two workers on 127.0.0.1, with a CA and certificates made here; the
+    workers render from a checkout of this repository of their own."""
+    folder = tmp_path_factory.mktemp("tls")
+    checkout = copy_tree(REPO, folder / "checkout")
+    with Cluster(folder / "cluster", make_certificates(folder / "certificates")) as cluster:
         assert cluster.address.startswith("tls://127.0.0.1:")
         for name in ("a", "b"):
             cluster.add_worker(name, checkout)
         cluster.wait()
-        outcome = render_on(cluster, client_root, timeout=600)
-        output = outcome.stdout + outcome.stderr
-        assert outcome.returncode == 0, output + cluster.logs()
+        yield cluster
+    assert not (checkout / "media").exists(), "the workers wrote into their checkout"
+
+
+def test_the_preview_lessons_rendered_on_a_tls_cluster_are_the_local_render_byte_for_byte(
+        rendered_repo: Path, tls_cluster: Cluster, tmp_path: Path) -> None:
+    client_root = copy_tree(REPO, tmp_path / "client")
+    outcome = render_on(tls_cluster, client_root, timeout=600)
+    output = outcome.stdout + outcome.stderr
+    assert outcome.returncode == 0, output + tls_cluster.logs()
     lessons = list(manifest(rendered_repo)["lessons"])
     assert f"rendering {len(lessons)} lessons with 2 workers on the Dask cluster at " \
-           f"{cluster.address}" in output
+           f"{tls_cluster.address}" in output
     for lesson in lessons:
         assert output.count(f"rendered {lesson}:") == 1, output
     # Every file, every byte, as the local render of the same commit wrote it.
@@ -124,15 +133,30 @@ def test_the_preview_lessons_rendered_on_a_tls_cluster_are_the_local_render_byte
         here, there = local[lesson]["preview"], remote[lesson]["preview"]
         assert {k: v for k, v in there.items() if k not in PER_RENDER | {"deps"}} == {
             k: v for k, v in here.items() if k not in PER_RENDER | {"deps"}}
-        # A fresh render process per task imports more than a pooled one that rendered another
-        # lesson first; the inputs hashed from the depfile are the same.
+        # A fresh render process imports more than a pooled one that rendered another lesson
+        # first; the inputs hashed from the depfile are the same.
         assert {k: v for k, v in there["deps"].items() if k != "imported"} == {
             k: v for k, v in here["deps"].items() if k != "imported"}
-    assert not (checkout / "media").exists(), "the workers wrote into their checkout"
     again = run_cli(client_root, "render", "--quality", "preview")
     assert again.code == 0 and f"nothing to render; {len(lessons)} up to date" in again.out
     checked = run_cli(client_root, "verify", "--quality", "preview")
     assert checked.code == 0, checked.out + checked.err
+
+
+def test_a_client_whose_certificate_another_ca_signed_is_turned_away(
+        tls_cluster: Cluster, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import collision_lessons.cluster.engine as engine
+
+    monkeypatch.setattr(engine, "CONNECT_TIMEOUT_S", 3.0)
+    root = copy_tree(FIXTURE, tmp_path / "project")
+    stranger = make_certificates(tmp_path / "stranger", "stranger")
+    outcome = run_cli(root, "render", "--quality", "preview", "--scheduler",
+                      tls_cluster.address, *stranger.options())
+    assert outcome.code == 2, outcome.out + outcome.err
+    assert f"cannot connect to the Dask scheduler at {tls_cluster.address} within 3 s" \
+        in outcome.err
+    assert "the CA, certificate and key must be those the scheduler trusts" in outcome.err
+    assert not (root / "media" / "lessons").exists()
 
 
 # -- faults, on the fixture project --------------------------------------------------------------
