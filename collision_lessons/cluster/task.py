@@ -180,7 +180,12 @@ def render_lesson(request: dict[str, Any]) -> dict[str, Any]:
     graph = ModuleGraph(project)
     graph.freeze()
     here = fingerprint(project, graph)
-    found = differences(Fingerprint.from_wire(request["fingerprint"]), here, project.category)
+    try:
+        theirs = Fingerprint.from_wire(request["fingerprint"])
+    except (ValueError, KeyError, TypeError) as error:
+        return {"status": "refused", "worker": address,
+                "differences": [f"it cannot read the client's fingerprint: {error}"]}
+    found = differences(theirs, here, project.category)
     if found:
         return {"status": "refused", "worker": address, "differences": found}
     problems = missing_pieces(project, fonts=set(request["fonts"]))
