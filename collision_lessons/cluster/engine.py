@@ -247,6 +247,12 @@ class ClusterRun:
             return
         finally:
             future.release()
+        if not isinstance(answer, dict):
+            del self.pending[lesson]
+            self.publisher.fail(lesson, f"a worker answered {type(answer).__name__}, not a "
+                                        "render's answer: does it run another version of "
+                                        f"collision-lessons? (see {DOCS})")
+            return
         status = answer.get("status")
         worker = str(answer.get("worker"))
         if status == "refused":
@@ -259,6 +265,7 @@ class ClusterRun:
             problem, inputs = self._check(pending.item, answer)
             if problem is not None:
                 self._refuse(worker, [problem])
+                pending.started_on.clear()  # refused, not lost: the next start is no "again"
                 self._resubmit(pending)
                 return
             del self.pending[lesson]
