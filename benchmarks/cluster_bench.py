@@ -137,6 +137,27 @@ class DaskTools:
         self._stream.close()
 
 
+def group_cpu_seconds(groups: set[int]) -> float:
+    """CPU seconds (user + system, with reaped children's) of every process in the process
+    groups ``groups``: this benchmark's group holds the command it runs, the local pool's
+    workers, a LocalCluster and its render processes; each Dask tool is a group of its own.
+    Unlike wall time, it does not grow when other work shares the machine."""
+    tick = os.sysconf("SC_CLK_TCK")
+    total = 0
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit():
+            continue
+        try:
+            fields = (proc / "stat").read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue  # gone meanwhile
+        # After the command's name: state ppid pgrp session tty tpgid flags minflt cminflt
+        # majflt cmajflt utime stime cutime cstime ...
+        if int(fields[2]) in groups:
+            total += sum(int(f) for f in fields[11:15])
+    return total / tick
+
+
 def _round_trip(address: str) -> float:
     """Median seconds of an empty task submitted and waited for, one after another."""
     from distributed import Client
@@ -228,6 +249,7 @@ def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
             (folder / "tools").mkdir()
             tools = DaskTools(folder / "tools", checkout.root, 2)
             data["dask_tools_startup_s"] = tools.startup_s
+            groups = {os.getpgid(0), *(os.getpgid(p.pid) for p in tools.processes)}
             engines = {"local pool (--jobs 2)": ("--jobs", "2"),
                        "LocalCluster": ("--scheduler", local_cluster.scheduler_address),
                        "dask scheduler + 2 dask worker": ("--scheduler", tools.address)}
@@ -238,7 +260,9 @@ def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
                 for _ in range(PREVIEW_REPEATS if quality == "preview" else 1):
                     for label, args in engines.items():
                         load = os.getloadavg()[0]
+                        cpu = group_cpu_seconds(groups)
                         run = client.cli("render", "--quality", quality, "--force", *args)
+                        cpu = group_cpu_seconds(groups) - cpu
                         best = runs[quality].get(label)
                         if not run.ok:
                             section.notes.append(f"{label} at {quality} failed: {_fail(run)}")
@@ -246,8 +270,10 @@ def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
                             runs[quality][label] = {
                                 "wall": run.seconds, "ok": run.ok, "tail": run.tail(3),
                                 "load": load, "costs": _costs_of(client.entries(quality)),
-                                "walls": [*(best["walls"] if best else [])]}
+                                "walls": [*(best["walls"] if best else [])],
+                                "cpus": [*(best["cpus"] if best else [])]}
                         runs[quality][label]["walls"].append(run.seconds)
+                        runs[quality][label]["cpus"].append(cpu)
             data["runs"] = runs
             data["round_trip_s"] = _round_trip(tools.address)
         finally:
@@ -262,42 +288,51 @@ def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
     return section
 
 
+LOCAL = "local pool (--jobs 2)"
+
+
 def _tables(section: Section, data: dict[str, Any]) -> None:
     runs: dict[str, dict[str, Any]] = data["runs"]
-    table = Table("All lessons, three engines, same run (best of the runs in turn)",
-                  ["quality", "engine", "wall time", "runs", "load at start",
-                   "vs the local pool", "per lesson over the local pool", "what it said"])
+    table = Table("All lessons, three engines, same run (engines in turn)",
+                  ["quality", "engine", "wall time (runs)", "load at start", "CPU time (runs)",
+                   "CPU vs the local pool", "CPU per lesson over the local pool"])
     overheads: dict[str, float] = {}
     for quality, by_engine in runs.items():
-        local = by_engine["local pool (--jobs 2)"]
+        local = by_engine[LOCAL]
         lessons = max(len(local["costs"]), 1)
+        local_cpu = statistics.median(local["cpus"])
         for label, run in by_engine.items():
-            extra = (run["wall"] - local["wall"]) / lessons
-            if label != "local pool (--jobs 2)":
+            cpu = statistics.median(run["cpus"])
+            extra = (cpu - local_cpu) / lessons
+            if label != LOCAL:
                 overheads[f"{label} at {quality}"] = extra
-            table.add(quality, label, fmt_time(run["wall"]),
-                      ", ".join(fmt_time(w) for w in run["walls"]), f"{run['load']:.1f}",
-                      fmt_ratio(run["wall"] / local["wall"]),
-                      "" if label.startswith("local pool") else f"{extra:+.2f} s",
-                      run["tail"].split(" / ")[-2] if " / " in run["tail"] else run["tail"])
+            table.add(quality, label, ", ".join(fmt_time(w) for w in run["walls"]),
+                      f"{run['load']:.1f}", ", ".join(fmt_time(c) for c in run["cpus"]),
+                      fmt_ratio(cpu / local_cpu) if local_cpu > 0 else "n/a",
+                      "" if label == LOCAL else f"{extra:+.2f} s")
     table.notes.append(
-        f"Start-up, not in the wall times: LocalCluster {data['local_cluster_startup_s']:.1f} s, "
-        f"`dask scheduler` + 2 `dask worker` {data['dask_tools_startup_s']:.1f} s (each render "
-        "would pay the LocalCluster's if it were the default). The command's own start and "
-        "plan are in every wall time.")
+        "CPU time: every process of the run (the command, its local workers or the clusters' "
+        "scheduler, workers and render processes), user + system, median of the runs; it is "
+        "what the renders cost whatever else shares the machine, whereas wall time here "
+        "follows the load of the other work on this shared 2-core machine (the load average "
+        "at each run's start is beside it). Start-up, not in these figures: LocalCluster "
+        f"{data['local_cluster_startup_s']:.1f} s, `dask scheduler` + 2 `dask worker` "
+        f"{data['dask_tools_startup_s']:.1f} s of wall time (a LocalCluster as the default "
+        "would pay its start on every render).")
     section.tables.append(table)
 
     over = Table("The overhead of one task", ["part", "seconds"])
     over.add("Dask's round trip of an empty task (median of "
-             f"{ROUND_TRIPS}, `dask scheduler` cluster)", f"{data['round_trip_s']:.4f}")
+             f"{ROUND_TRIPS}, `dask scheduler` cluster, wall)", f"{data['round_trip_s']:.4f}")
     over.add("the fingerprint (client once per run; worker twice per task: before and after)",
              f"{data['fingerprint_s']:.3f}")
     for name, extra in overheads.items():
-        over.add(f"wall time per lesson over the local pool: {name}", f"{extra:+.2f}")
+        over.add(f"CPU per lesson over the local pool: {name}", f"{extra:+.2f}")
     over.notes.append(
-        "A task also sends its files back (all of a lesson's outputs, in one answer) and the "
-        "client checks their sizes and SHA-256 and hashes the lesson's inputs before it "
-        "publishes; these are inside the per-lesson figures.")
+        "A task also sends its files back (all of a lesson's outputs, in one answer, through "
+        "the scheduler) and the client checks their sizes and SHA-256 and hashes the lesson's "
+        "inputs before it publishes; these are inside the per-lesson CPU figures, with the "
+        "idle Dask processes' heartbeats.")
     section.tables.append(over)
     _estimate_table(section, data, overheads)
 
@@ -309,16 +344,18 @@ def _estimate_table(section: Section, data: dict[str, Any], overheads: dict[str,
     factor = shared if shared is not None else SHARED_SLOWDOWN
     per_quality: dict[str, dict[str, tuple[float, int]]] = {}
     sources = []
+    # The published run measured every quality with the machine otherwise idle; this run's
+    # wall times carry the load of whatever else ran beside it, so they are the fallback.
     for quality in QUALITY_ORDER:
-        measured = runs.get(quality, {}).get("local pool (--jobs 2)")
-        if measured and measured["costs"]:
-            per_quality[quality] = {n: (s, b) for n, (s, b) in measured["costs"].items()}
-            sources.append(f"{quality}: this run (`--jobs 2`)")
-        elif quality in published:
+        measured = runs.get(quality, {}).get(LOCAL)
+        if quality in published:
             per_quality[quality] = {n: (s * factor, b) for n, (s, b) in
                                     published[quality].items()}
-            sources.append(f"{quality}: the last full run of section 2 (`--jobs 1`) x "
-                           f"{factor:.2f}")
+            sources.append(f"{quality}: the last full run of section 2 (`--jobs 1`, "
+                           f"docs/benchmarks/results.json) x {factor:.2f}")
+        elif measured and measured["costs"]:
+            per_quality[quality] = dict(measured["costs"])
+            sources.append(f"{quality}: this run (`--jobs 2`, wall time under this run's load)")
     if not per_quality:
         section.notes.append("Paper estimate: not made: no per-lesson costs were measured.")
         return
@@ -330,7 +367,7 @@ def _estimate_table(section: Section, data: dict[str, Any], overheads: dict[str,
             seconds, size = lessons[name]
             costs.append(TaskCost(f"{quality}/{name}#{i}", seconds, size))
     cluster = [v for k, v in overheads.items() if k.startswith("dask scheduler")]
-    overhead = max(0.0, max(cluster, default=0.0))
+    overhead = max(0.0, max(cluster, default=0.0))  # CPU seconds: spent on a slot's core
     table = Table(f"Paper estimate: {len(costs)} renders ({ESTIMATE_LESSONS} lessons x "
                   f"{len(per_quality)} qualities) on two-core workers",
                   ["workers", "slots", "wall time", "lower bound", "busy", "speed-up over 1"])
@@ -345,11 +382,13 @@ def _estimate_table(section: Section, data: dict[str, Any], overheads: dict[str,
     table.notes.append(
         "Per-lesson costs: " + "; ".join(sources) + f". The {ESTIMATE_LESSONS} lessons are the "
         f"{len(next(iter(per_quality.values())))} measured ones in turn. Each task also pays "
-        f"{overhead:.2f} s of overhead (the `dask scheduler` cluster's per-lesson figure above, "
-        f"not below 0) and its files at {BANDWIDTH_BYTES_S * 8 / 1e9:g} Gbit/s. Longest first, "
-        "each to the first free slot (what the engine's priorities ask of Dask); `dask worker "
-        "--nthreads 2` on each machine. Not modelled: the client's own link when many workers "
-        "send at once, and machines slower or faster than this one.")
+        f"{overhead:.2f} s of overhead (the largest CPU per lesson the `dask scheduler` "
+        "cluster added above, not below 0) and its files at "
+        f"{BANDWIDTH_BYTES_S * 8 / 1e9:g} Gbit/s. Longest first, each to the first free slot "
+        "(what the engine's priorities ask of Dask); `dask worker --nthreads 2` on each "
+        "machine, each render sharing it with one other (hence the factor: `--jobs 2` over "
+        "`--jobs 1` of that run). Not modelled: the client's own link when many workers send "
+        "at once, and machines slower or faster than this one.")
     section.tables.append(table)
     data["estimate"] = [vars(e) for e in estimates]
     data["estimate_inputs"] = {"sources": sources, "overhead_s": overhead,
