@@ -70,10 +70,12 @@ def expected_contacts(track: Any) -> list[tuple[float, int, float]]:
     fps = float(data["fps"])
     out = []
     for key, run in data["runs"].items():
-        moving = [f for f in data["frames"] if f["run"] == key and f["kind"] == "moving"]
+        # (frame, entry) of each frame that shows this run moving (several runs share a frame).
+        moving = [(int(f["frame"]), e) for f in data["frames"] for e in f["shown"]
+                  if e["run"] == key and e["kind"] == "moving"]
         if len(moving) < 2:
             continue
-        times = np.array([f["t_phys"] for f in moving])
+        times = np.array([e["t_phys"] for _, e in moving])
         masses = [math.inf if b["mass"] == "inf" else float(b["mass"]) for b in run["bodies"]]
         for event in run["events"]:
             k = int(np.argmin(np.abs(times - event["time"])))
@@ -84,7 +86,7 @@ def expected_contacts(track: Any) -> list[tuple[float, int, float]]:
             m_i = masses[event["i"]]
             impulse = (abs(m_i * (event["v_i"] - event["u_i"])) if math.isfinite(m_i)
                        else abs(masses[event["j"]] * (event["v_j"] - event["u_j"])))
-            frame = int(moving[k]["frame"])
+            frame = moving[k][0]
             out.append((frame / fps, frame, impulse))
     return sorted(out)
 

@@ -2,10 +2,10 @@
 processes on 127.0.0.1 started by each test (tests/cluster_helpers.py), the workers rendering
 from copies of the project of their own, the client publishing into its own ``media/``.
 
-The course's lessons go through a TLS cluster (certificates made by the test) and come out
-exactly as the local render of the session made them; the small fixture project is used for the
-faults: a worker killed mid-render, a worker with other code, a lesson that kills every worker
-it runs on, and Ctrl-C.
+Two of the course's lessons (CLUSTER_LESSONS) go through a TLS cluster (certificates made by
+the test) and come out exactly as the local render of the session made them; the small fixture
+project is used for the faults: a worker killed mid-render, a worker with other code, a lesson
+that kills every worker it runs on, and Ctrl-C.
 """
 
 from __future__ import annotations
@@ -27,6 +27,11 @@ from pipeline_helpers import CLI, FIXTURE, REPO, copy_tree, run_cli, run_cli_pro
 pytestmark = pytest.mark.render
 
 FIXTURE_LESSONS = ("dot-a", "dot-b", "formula")
+#: The course's lessons rendered through the TLS cluster: one lesson of two balls with its
+#: clicks, and the lanes lesson (three runs in one frame). Every lesson takes the same path
+#: (the same task, worker process and publisher); rendering all ten again would double the
+#: suite's render time (it must stay under 5 minutes).
+CLUSTER_LESSONS = ("equal-mass-exchange", "restitution-compared")
 #: Manifest fields that differ between two renders of the same inputs.
 PER_RENDER = {"rendered_at", "render_seconds"}
 #: Seconds a render process may outlive its task being killed or cancelled.
@@ -118,28 +123,34 @@ def tls_cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Cluster]:
 def test_the_preview_lessons_rendered_on_a_tls_cluster_are_the_local_render_byte_for_byte(
         rendered_repo: Path, tls_cluster: Cluster, tmp_path: Path) -> None:
     client_root = copy_tree(REPO, tmp_path / "client")
-    outcome = render_on(tls_cluster, client_root, timeout=600)
+    lessons = list(CLUSTER_LESSONS)
+    assert set(lessons) <= set(manifest(rendered_repo)["lessons"])
+    outcome = render_on(tls_cluster, client_root, *lessons, timeout=600)
     output = outcome.stdout + outcome.stderr
     assert outcome.returncode == 0, output + tls_cluster.logs()
-    lessons = list(manifest(rendered_repo)["lessons"])
     assert f"rendering {len(lessons)} lessons with 2 workers on the Dask cluster at " \
            f"{tls_cluster.address}" in output
     for lesson in lessons:
         assert output.count(f"rendered {lesson}:") == 1, output
     # Every file, every byte, as the local render of the same commit wrote it.
-    assert published(client_root) == published(rendered_repo)
+    assert published(client_root) == {name: digest for name, digest in
+                                      published(rendered_repo).items()
+                                      if name.split("/")[0] in lessons}
     local, remote = manifest(rendered_repo)["lessons"], manifest(client_root)["lessons"]
     for lesson in lessons:
         here, there = local[lesson]["preview"], remote[lesson]["preview"]
-        assert {k: v for k, v in there.items() if k not in PER_RENDER | {"deps"}} == {
-            k: v for k, v in here.items() if k not in PER_RENDER | {"deps"}}
+        assert {k: v for k, v in there.items() if k not in PER_RENDER | {"deps", "audio"}} == {
+            k: v for k, v in here.items() if k not in PER_RENDER | {"deps", "audio"}}
+        # The sound's own timings are per render, like render_seconds; the rest is the same.
+        assert {k: v for k, v in (there["audio"] or {}).items() if k != "seconds"} == {
+            k: v for k, v in (here["audio"] or {}).items() if k != "seconds"}
         # A fresh render process imports more than a pooled one that rendered another lesson
         # first; the inputs hashed from the depfile are the same.
         assert {k: v for k, v in there["deps"].items() if k != "imported"} == {
             k: v for k, v in here["deps"].items() if k != "imported"}
-    again = run_cli(client_root, "render", "--quality", "preview")
+    again = run_cli(client_root, "render", "--quality", "preview", *lessons)
     assert again.code == 0 and f"nothing to render; {len(lessons)} up to date" in again.out
-    checked = run_cli(client_root, "verify", "--quality", "preview")
+    checked = run_cli(client_root, "verify", "--quality", "preview", *lessons)
     assert checked.code == 0, checked.out + checked.err
 
 

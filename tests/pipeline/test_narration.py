@@ -120,8 +120,12 @@ def test_each_collision_click_lies_within_one_frame_of_its_contact_in_the_track(
     assert contacts, "every lesson shows a collision"
     fps = track.fps
     onsets = click_onsets(samples, rate)
-    strongest = max(impulse for _, _, impulse in contacts)
-    audible = [t for t, _, impulse in contacts if impulse >= AUDIBLE_CLICK_GAIN * strongest]
+    # Contacts in one frame (lanes side by side) make one click of their summed impulse.
+    per_frame: dict[float, float] = {}
+    for t, _, impulse in contacts:
+        per_frame[t] = per_frame.get(t, 0.0) + impulse
+    strongest = max(per_frame.values())
+    audible = [t for t, impulse in per_frame.items() if impulse >= AUDIBLE_CLICK_GAIN * strongest]
     for t in audible:
         assert any(abs(onset - t) <= 1 / fps for onset in onsets), (lesson, t, onsets)
     # And nothing clicks where there is no contact.
