@@ -17,6 +17,17 @@ holds are per run: a frame may show several runs at once (lanes side by side, on
 another rests), each at its own physical time. Frames that show no run have no tracked body
 (titles, derivations, fades).
 
+Markers on plots
+----------------
+A marker is a dot on a plot at ``(x, f(x))``, ``f`` a function of the core named in the track
+(``plots``): the energy-transfer lesson's dot on the curve of ``energy_transfer_fraction``
+against m1/m2. Its moves and rests are recorded like a run's, in x instead of physical time: in
+a move ``(video_t0, video_t1, x0, x1)`` frame ``k0 <= k <= k1`` shows
+``x0 (x1/x0)^((k - k0)/(k1 - k0))`` on a logarithmic axis (``x0 + (x1 - x0) (k - k0)/(k1 - k0)``
+on a linear one), ``x1`` at ``k1``; in a rest frames ``k0 <= k < k1`` show ``x``. Every frame
+lists the markers it shows with their ``x``, ``y = f(x)`` and pixel centre
+(:mod:`collision_lessons.track_markers` builds them).
+
 Which part of the frame a run is drawn in
 -----------------------------------------
 Every run has a region, the rectangle of the frame its bodies stay in (the whole frame, unless
@@ -46,9 +57,16 @@ One JSON object::
     pixels_per_unit, frame_center    the scene-to-pixel mapping
     segments: [[video_t0, video_t1, phys_t0, phys_t1, key]]   the pieces of motion
     holds: [[video_t0, video_t1, phys_t, key]]                the rests
+    plots: {key: {function, x_log, x_min, x_max, y_min, y_max, origin_px, size_px, colour,
+                  radius_px}}        every marker's plot: the core function f(x) it shows, its
+                                     axes and where they are drawn (origin_px: the pixel of
+                                     (x_min, y_min); size_px: the axes' width and height)
+    marker_moves: [[video_t0, video_t1, x0, x1, key]]      the markers' moves
+    marker_holds: [[video_t0, video_t1, x, key]]           and rests
     frames: [{frame, t_video,        per frame, every run it shows (none: an empty list),
               shown: [{run, kind, t_phys,                  "moving" or "hold",
-                       bodies: [{name, mass, radius, colour, x, v, px, py}]}]}]
+                       bodies: [{name, mass, radius, colour, x, v, px, py}]}],
+              markers: [{marker, x, y, px, py}]}]          and every marker
 
 Lengths in metres, times in seconds, ``px, py`` in pixels (device coordinates, see
 :mod:`collision_lessons.verify.detect`); an infinite mass (a wall or floor) is the string
@@ -108,7 +126,12 @@ SCHEMA: dict[str, Any] = {
                      "py": _NUM}]},
     "pixels_per_unit": _NUM, "frame_center": [_NUM],
     "segments": [[(int, float, str)]], "holds": [[(int, float, str)]],
-    "frames": [{"frame": int, "t_video": _NUM, "shown": [_SHOWN]}],
+    "plots": {"*": {"function": str, "x_log": bool, "x_min": _NUM, "x_max": _NUM,
+                    "y_min": _NUM, "y_max": _NUM, "origin_px": [_NUM], "size_px": [_NUM],
+                    "colour": str, "radius_px": _NUM}},
+    "marker_moves": [[(int, float, str)]], "marker_holds": [[(int, float, str)]],
+    "frames": [{"frame": int, "t_video": _NUM, "shown": [_SHOWN],
+                "markers": [{"marker": str, "x": _NUM, "y": _NUM, "px": _NUM, "py": _NUM}]}],
 }
 
 
@@ -134,7 +157,7 @@ def check_format(data: Any, schema: Any = None, where: str = "track") -> None:
             raise ValueError(f"{where} must be a list, got {type(data).__name__}")
         for k, item in enumerate(data):
             check_format(item, schema[0], f"{where}[{k}]")
-    elif isinstance(data, bool) or not isinstance(data, schema):
+    elif (isinstance(data, bool) and schema is not bool) or not isinstance(data, schema):
         raise ValueError(f"{where} must be {schema}, got {data!r}")
 
 
@@ -206,16 +229,21 @@ def _faces(scene: Any, key: str) -> list[dict[str, Any]]:
     return out
 
 
-def _region_px(scene: Any, key: str) -> list[float]:
-    """The run's region in pixels (the whole frame when the scene gave none)."""
+def _rect_px(scene: Any, region: Any) -> list[float]:
+    """A rectangle of scene units ``(x0, y0, x1, y1)`` in pixels, ``[x0, y0, x1, y1]`` with
+    ``x0 < x1`` and ``y0 < y1`` (the whole frame for None)."""
     camera = scene.camera
-    region = getattr(scene, "track_regions", {}).get(key)
     if region is None:
         return [0.0, 0.0, float(camera.pixel_width), float(camera.pixel_height)]
     corners = np.asarray(scene.scene_to_pixel(np.array([[region[0], region[1], 0.0],
                                                         [region[2], region[3], 0.0]])))
     xs, ys = sorted(corners[:, 0]), sorted(corners[:, 1])
     return [float(xs[0]), float(ys[0]), float(xs[1]), float(ys[1])]
+
+
+def _region_px(scene: Any, key: str) -> list[float]:
+    """The run's region in pixels (the whole frame when the scene gave none)."""
+    return _rect_px(scene, getattr(scene, "track_regions", {}).get(key))
 
 
 def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
@@ -264,8 +292,12 @@ def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
     for (k, _), entry in sorted(shown.items(), key=lambda item: (item[0][0],
                                                                   order[item[0][1]])):
         per_frame.setdefault(k, []).append(entry)
-    frames_out = [{"frame": k, "t_video": k / fps, "shown": per_frame.get(k, [])}
-                  for k in range(n_frames)]
+    from collision_lessons.track_markers import marker_frames, plot_record
+
+    marked = marker_frames(scene, fps, n_frames)
+    frames_out = [{"frame": k, "t_video": k / fps, "shown": per_frame.get(k, []),
+                   "markers": marked.get(k, [])} for k in range(n_frames)]
+    markers = getattr(scene, "track_markers", {})
     return {
         "format": FORMAT,
         "lesson": lesson if lesson is not None else scene.lesson.name,
@@ -286,12 +318,16 @@ def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
                                              * px_per_unit)}
                          for b in bodies]
                    for key, bodies in scene.track_bodies.items()},
-        "regions": {key: _region_px(scene, key) for key in scene.track_runs},
+        "regions": {**{key: _region_px(scene, key) for key in scene.track_runs},
+                    **{key: _rect_px(scene, m.region) for key, m in markers.items()}},
         "pixels_per_unit": float(px_per_unit),
         "frame_center": [float(c) for c in camera.frame_center],
         "faces": {key: value for key, value in faces.items() if value},
         "segments": [list(s) for s in scene.track_segments],
         "holds": [list(h) for h in scene.track_holds],
+        "plots": {key: plot_record(scene, m, px_per_unit) for key, m in markers.items()},
+        "marker_moves": [list(mv) for mv in getattr(scene, "track_marker_moves", [])],
+        "marker_holds": [list(mh) for mh in getattr(scene, "track_marker_holds", [])],
         "frames": frames_out,
     }
 
@@ -349,8 +385,8 @@ class Track:
         return list(self.data["frames"])
 
     def tracked_frames(self) -> list[dict[str, Any]]:
-        """The frames that show at least one run."""
-        return [f for f in self.data["frames"] if f["shown"]]
+        """The frames that show at least one run or marker."""
+        return [f for f in self.data["frames"] if f["shown"] or f["markers"]]
 
     def shown(self, run: str | None = None) -> list[tuple[int, dict[str, Any]]]:
         """``(frame, entry)`` for every run shown in every frame (of ``run`` only, if given),

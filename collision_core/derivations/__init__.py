@@ -15,8 +15,10 @@ lesson's misprinted step before (7) fails it.
 Derivations (``DERIVATIONS``): ``elastic_velocities`` (equations (1)-(8), with the corrected
 step before (7)), ``special_cases`` (equal masses; cases 2 and 3 as limits), ``rebound_height``
 (e = sqrt(h'/h), h' = e^2 h), ``energy_transfer`` (4 m1 m2/(m1 + m2)^2, at most 1),
-``dart_and_block`` (loss M/(m + M)) and ``restitution_general`` (any e, the loss
-(1/2) mu (1 - e^2)(u1 - u2)^2, the wall as a limit).
+``dart_and_block`` (loss M/(m + M)), ``restitution_general`` (any e, the loss
+(1/2) mu (1 - e^2)(u1 - u2)^2, the wall as a limit), ``landing`` (a jump: impulse, the net
+force and the floor's push) and ``ball_stack`` (a light ball on a heavy one, dropped together:
+its rise, ((3M - m)/(M + m))^2 h for e = 1, tending to 9 h).
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from ._check import DerivationError, check_derivation, check_step
 from ._model import SYMBOL_LATEX, Condition, Derivation, Rule, Step, to_latex
 from ._numeric import decimal_float, substitute
 from .elastic import elastic_velocities, energy_transfer, special_cases
+from .impulse import landing
 from .inelastic import dart_and_block, restitution_general
 from .rebound import (
     DEFAULT_DIGITS,
@@ -37,6 +40,7 @@ from .rebound import (
     rebound_height,
     rebound_height_substitution,
 )
+from .stack import ball_stack
 
 __all__ = [
     "DEFAULT_DIGITS",
@@ -65,6 +69,8 @@ DERIVATIONS: Mapping[str, Callable[[], Derivation]] = {
     "energy_transfer": energy_transfer,
     "dart_and_block": dart_and_block,
     "restitution_general": restitution_general,
+    "landing": landing,
+    "ball_stack": ball_stack,
 }
 
 

@@ -63,9 +63,19 @@ K_2_after = sympy.Symbol("K_2_after", nonnegative=True)
 K_i = sympy.Symbol("K_i", **_POS)
 K_f = sympy.Symbol("K_f", nonnegative=True)
 K_lost = sympy.Symbol("K_lost", **_REAL)
+# Landing from a jump (impulse) and the ball stack: the impulse, the time of the stop, the net
+# force, the floor's push, the weight; the common speed at the floor and the rise.
+J = sympy.Symbol("J", **_REAL)
+dt = sympy.Symbol("dt", **_POS)
+F = sympy.Symbol("F", **_REAL)
+F_floor = sympy.Symbol("F_floor", **_REAL)
+W = sympy.Symbol("W", **_POS)
+u0 = sympy.Symbol("u0", **_POS)
+H = sympy.Symbol("H", **_POS)
 # Mass ratios, shown inline as the ratio they abbreviate (see Derivation.notation).
 ratio_21 = sympy.Symbol("ratio_21", **_POS)
 ratio_12 = sympy.Symbol("ratio_12", **_POS)
+ratio_Mm = sympy.Symbol("ratio_Mm", **_POS)
 # The metre as a symbol, so that "0.600 m / 1.00 m" is an honest sympy expression.
 metre = sympy.Symbol("metre", **_POS)
 
@@ -91,8 +101,16 @@ SYMBOL_LATEX: Mapping[sympy.Symbol, str] = {
     K_i: r"K_{\mathrm{i}}",
     K_f: r"K_{\mathrm{f}}",
     K_lost: r"\Delta K",
+    J: "J",
+    dt: r"\Delta t",
+    F: "F",
+    F_floor: r"F_{\mathrm{floor}}",
+    W: "W",
+    u0: "u_0",
+    H: "H",
     ratio_21: "m_2/m_1",
     ratio_12: "m_1/m_2",
+    ratio_Mm: "M/m",
     metre: r"\,\mathrm{m}",
 }
 
@@ -141,7 +159,7 @@ class _LessonLatexPrinter(LatexPrinter):  # type: ignore[misc]  # sympy ships no
         return text[:-1] if text.endswith(".") else text
 
 
-RATIOS = frozenset({ratio_21, ratio_12})
+RATIOS = frozenset({ratio_21, ratio_12, ratio_Mm})
 
 
 def _ambiguous_ratio(expr: Any) -> Any:

@@ -9,9 +9,13 @@ outside colour ``X``: background, a ball touching the block, the track; bilinear
 end of the profile less the integral of ``alpha`` over it. For a straight face drawn with
 area coverage that is exact whatever the sub-pixel phase (the 1/2 crossing of the discs is off
 by up to a tenth of a pixel on a straight edge, which averages out round a circle but not
-along a face). A line whose profile holds a third colour (farther than ``MIX_TOLERANCE`` from
-the segment between ``C`` and ``X``: a label over the face) or too little contrast is
-masked. Each face is the median of its lines, after dropping lines more than
+along a face). A line whose profile holds a third colour (farther than ``FACE_MIX_TOLERANCE``
+from the segment between ``C`` and ``X``: a label over the face) or too little contrast is masked. A
+face with too few clean lines is replaced by the opposite face less the block's expected
+half-size along that axis; so is a face the caller says not to measure (``BlockSpec.skip``): the
+face a block stands on against the floor, whose drawn line mixes into the block's edge (the
+floor's grey reads as 60 % of the block's orange, which would pull the face by a fraction of a
+pixel). Each face is the median of its lines, after dropping lines more than
 ``OUTLIER_PX`` from that median; the centre is the midpoint of opposite faces. With fewer than
 ``MIN_LINE_FRACTION`` of the lines of a face unmasked the block is **covered** in that frame
 (skipped and counted, as a ball is); no pixel of its colour: **missing**.
@@ -33,13 +37,18 @@ from collision_lessons.verify.detect import (
     COLOUR_TOLERANCE,
     MIN_BLOB_FRACTION,
     MIN_CONTRAST,
-    MIX_TOLERANCE,
     Sighting,
     _find_blob,
     sample_rgb,
 )
 
-__all__ = ["MIN_LINE_FRACTION", "N_LINES", "BlockSpec", "detect_blocks"]
+__all__ = ["FACE_MIX_TOLERANCE", "MIN_LINE_FRACTION", "N_LINES", "BlockSpec", "detect_blocks"]
+
+#: A profile sample farther than this from the segment inside-outside colour is a third colour.
+#: Wider than the discs' (detect.MIX_TOLERANCE, 80): across a straight horizontal face of the
+#: ball orange on the background, H.264's 4:2:0 chroma puts samples up to 86 off the segment
+#: (measured on the landing lesson at 480p); a white label is farther than 150.
+FACE_MIX_TOLERANCE = 110.0
 
 #: Lines across each face, spread over its middle ``SPAN``.
 N_LINES = 15
@@ -66,6 +75,8 @@ class BlockSpec:
     half_width_px: float
     half_height_px: float
     along_x: bool = True
+    #: The outward normal (pixels, y down) of a face not to measure, or None.
+    skip: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if len(self.colour) != 3 or not all(0 <= c <= 255 for c in self.colour):
@@ -107,7 +118,7 @@ def _face(img: np.ndarray, colour: np.ndarray, centre: tuple[float, float],
             continue
         alpha = (seg - outer) @ d / dd
         perp = seg - outer - alpha[:, None] * d
-        if np.max(np.sum(perp**2, axis=1)) > MIX_TOLERANCE**2:
+        if np.max(np.sum(perp**2, axis=1)) > FACE_MIX_TOLERANCE**2:
             continue  # a third colour across the face: something covers it here
         alpha = np.clip(alpha, 0.0, 1.0)
         area = float(np.sum((alpha[1:] + alpha[:-1]) / 2) * STEP_PX)
@@ -118,6 +129,20 @@ def _face(img: np.ndarray, colour: np.ndarray, centre: tuple[float, float],
     median = float(np.median(values))
     kept = values[np.abs(values - median) <= OUTLIER_PX]
     return float(np.mean(kept)), len(kept) / N_LINES
+
+
+def _axis_centre(c: float, plus: float | None, minus: float | None, half: float
+                 ) -> tuple[float | None, float]:
+    """The centre along one axis and the half-size, from the faces on its two sides
+    (distances from ``c``): their midpoint if both are found; if one is not (it touches the
+    floor or a body it mixes with), the other face less the expected half-size."""
+    if plus is not None and minus is not None:
+        return c + (plus - minus) / 2, (plus + minus) / 2
+    if plus is not None:
+        return c + plus - half, half
+    if minus is not None:
+        return c - minus + half, half
+    return None, half
 
 
 def detect_blocks(img: np.ndarray, specs: Sequence[BlockSpec]) -> list[Sighting]:
@@ -140,23 +165,28 @@ def detect_blocks(img: np.ndarray, specs: Sequence[BlockSpec]) -> list[Sighting]
         faces: dict[tuple[float, float], float | None] = {}
         fractions: list[float] = []
         half_w = half_h = math.nan
+        centre_x: float | None = None
+        centre_y: float | None = None
         for _ in range(2):  # measure from the blob's centroid, then from the measured centre
             faces, fractions = {}, []
             for normal in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)):
                 horizontal = normal[1] == 0.0
                 half_along = spec.half_width_px if horizontal else spec.half_height_px
                 half_across = spec.half_height_px if horizontal else spec.half_width_px
+                if normal == spec.skip:
+                    faces[normal] = None
+                    continue
                 faces[normal], fraction = _face(img, colour, (cx, cy), normal, half_along,
                                                 half_across)
                 fractions.append(fraction)
-            if any(v is None for v in faces.values()):
+            centre_x, half_w = _axis_centre(cx, faces[(1.0, 0.0)], faces[(-1.0, 0.0)],
+                                            spec.half_width_px)
+            centre_y, half_h = _axis_centre(cy, faces[(0.0, 1.0)], faces[(0.0, -1.0)],
+                                            spec.half_height_px)
+            if centre_x is None or centre_y is None:
                 break
-            right, left = faces[(1.0, 0.0)], faces[(-1.0, 0.0)]
-            down, up = faces[(0.0, 1.0)], faces[(0.0, -1.0)]
-            assert right is not None and left is not None and down is not None and up is not None
-            cx, cy = cx + (right - left) / 2, cy + (down - up) / 2
-            half_w, half_h = (right + left) / 2, (down + up) / 2
-        if any(v is None for v in faces.values()):
+            cx, cy = centre_x, centre_y
+        if centre_x is None or centre_y is None:
             out.append(Sighting(spec.name, "covered", edge_fraction=min(fractions)))
             continue
         radius = half_w if spec.along_x else half_h

@@ -3,8 +3,9 @@ apex heights. Pure functions of the observations (:mod:`collision_lessons.verify
 track.
 
 Positions
-    Every body seen in a tracked frame (moving or held) counts: the distance between its seen
-    centre and the track's pixel centre, in px and in metres (px / (px per m)). Covered frames
+    Every body seen in a tracked frame (moving or held) counts, and every marker on a plot: the
+    distance between its seen centre and the track's pixel centre, in px and, for bodies, in
+    metres (px / (px per m)). Covered frames
     (the overlay rule of :mod:`collision_lessons.verify.detect`) are skipped and counted; a missing
     body is counted and fails the lesson.
 Collision frames
@@ -120,11 +121,14 @@ def position_stats(obs: Sequence[Observation]) -> PositionStats:
         return PositionStats(len(obs), 0, covered, missing, math.nan, math.nan, math.nan,
                              math.nan, None, None)
     px = np.array([o.error_px for o in seen])
-    m = px / np.array([o.px_per_m for o in seen])
+    # A marker on a plot has no metres: the metres are the bodies' alone.
+    per_m = np.array([o.px_per_m for o in seen])
+    m = px[np.isfinite(per_m)] / per_m[np.isfinite(per_m)]
     k = int(np.argmax(px))
     return PositionStats(len(obs), len(seen), covered, missing, float(px[k]),
-                         float(np.sqrt(np.mean(px**2))), float(m.max()),
-                         float(np.sqrt(np.mean(m**2))), seen[k].frame, seen[k].name)
+                         float(np.sqrt(np.mean(px**2))), float(m.max()) if len(m) else math.nan,
+                         float(np.sqrt(np.mean(m**2))) if len(m) else math.nan, seen[k].frame,
+                         seen[k].name)
 
 
 @dataclass(frozen=True)
@@ -243,8 +247,10 @@ def collision_checks(track: Track, obs: Sequence[Observation],
             t_c = times[n]
             if not (t_first < t_c < t_last):
                 continue  # not within the shown motion
-            lo = times[n - 1] if n > 0 else -math.inf
-            hi = times[n + 1] if n + 1 < len(times) else math.inf
+            # Contacts at the same instant (a stack landing: the floor, then the ball on it)
+            # share their windows: the motion before the first and after the last of them.
+            lo = max((t for t in times if t < t_c), default=-math.inf)
+            hi = min((t for t in times if t > t_c), default=math.inf)
             fits = {}
             for col in (e["i"], e["j"]):
                 name = tracked.get(col)

@@ -7,7 +7,9 @@ their drawn colour: a ball with :func:`collision_lessons.verify.detect.detect_di
 colour with :func:`find_face`. Nothing of the track's pixel positions is used to find a body: the
 track only says which colours to look for, how big the bodies are and in which rectangle of the
 frame their run is drawn. Runs shown in one frame must have regions that do not overlap
-(:func:`region_conflicts`), so that no ball can be taken for another lane's.
+(:func:`region_conflicts`), so that no ball can be taken for another lane's. A marker (a dot on
+a plot) is found the same way, as a disc of its colour inside its plot's region; its
+observation has ``kind`` "marker", its plot's key as ``run`` and no metres (``px_per_m`` NaN).
 """
 
 from __future__ import annotations
@@ -97,7 +99,7 @@ def region_conflicts(track: Track) -> list[str]:
     regions = track.data["regions"]
     found: dict[tuple[str, str], int] = {}
     for f in track.tracked_frames():
-        runs = [entry["run"] for entry in f["shown"]]
+        runs = [entry["run"] for entry in f["shown"]] + [m["marker"] for m in f["markers"]]
         for i, a in enumerate(runs):
             for b in runs[i + 1:]:
                 ra, rb = regions[a], regions[b]
@@ -105,6 +107,25 @@ def region_conflicts(track: Track) -> list[str]:
                     found.setdefault((a, b), f["frame"])
     return [f"runs {a} and {b} are shown together (first in frame {k}) in overlapping "
             "regions of the frame: draw them apart" for (a, b), k in found.items()]
+
+
+def _observe_markers(index: int, img: np.ndarray, track: Track, entries: list[dict[str, Any]]
+                     ) -> list[Observation]:
+    """Every marker of one frame, found as a disc of its colour in its plot's region."""
+    out = []
+    for m in entries:
+        plot = track.data["plots"][m["marker"]]
+        crop, dx, dy = _crop(img, track.data["regions"][m["marker"]])
+        (seen,) = detect_discs(crop, [DiscSpec(m["marker"], hex_to_rgb(plot["colour"]),
+                                               float(plot["radius_px"]))])
+        if seen.status == "seen":
+            seen = Sighting(seen.name, seen.status, seen.x + dx, seen.y + dy, seen.radius,
+                            seen.edge_fraction, seen.rms_px)
+        out.append(Observation(
+            frame=index, run=m["marker"], kind="marker", t_phys=math.nan, name=m["marker"],
+            x=float(m["x"]), v=math.nan, track_px=float(m["px"]), track_py=float(m["py"]),
+            seen=seen, axis_px=(1.0, 0.0), px_per_m=math.nan))
+    return out
 
 
 def _crop(img: np.ndarray, region: list[float]) -> tuple[np.ndarray, int, int]:
@@ -116,10 +137,28 @@ def _crop(img: np.ndarray, region: list[float]) -> tuple[np.ndarray, int, int]:
     return img[r0:r1, c0:c1], c0, r0
 
 
+def _against_fixed(run: dict[str, Any], meta: dict[str, dict[str, Any]],
+                   faces: list[dict[str, Any]]) -> dict[str, tuple[float, float]]:
+    """For each block that touches a fixed body (a floor, a wall), the outward pixel normal of
+    the face it touches it with."""
+    out = {}
+    for face in faces:
+        m = meta[face["neighbour"]]
+        if m["shape"] != "block":
+            continue
+        ax, ay = _axis_px(m)
+        # The fixed body lies before the block along the line (below, left) or after it.
+        before = int(face["index"]) < int(m["index"])
+        out[face["neighbour"]] = (-ax, -ay) if before else (ax, ay)
+    return out
+
+
 def _detect(img: np.ndarray, bodies: list[dict[str, Any]], meta: dict[str, dict[str, Any]],
-            region: list[float]) -> list[Sighting]:
+            region: list[float], skip: dict[str, tuple[float, float]] | None = None
+            ) -> list[Sighting]:
     """Every body of one run in ``img``, looked for inside ``region``, in device coordinates
-    of the whole frame; a block's ``radius`` is its half-size along its line."""
+    of the whole frame; a block's ``radius`` is its half-size along its line; ``skip`` names
+    the face of a block not to measure (the one against the floor)."""
     crop, dx, dy = _crop(img, region)
     discs = [b for b in bodies if meta[b["name"]]["shape"] == "disc"]
     blocks = [b for b in bodies if meta[b["name"]]["shape"] == "block"]
@@ -137,7 +176,7 @@ def _detect(img: np.ndarray, bodies: list[dict[str, Any]], meta: dict[str, dict[
             half = (m["radius_px"], m["across_px"]) if along_x else (m["across_px"],
                                                                      m["radius_px"])
             specs_b.append(BlockSpec(b["name"], hex_to_rgb(b["colour"]), *half,
-                                     along_x=along_x))
+                                     along_x=along_x, skip=(skip or {}).get(b["name"])))
         for seen in detect_blocks(crop, specs_b):
             found[seen.name] = seen
     out = []
@@ -168,6 +207,7 @@ def observe(video: Path, track: Track, *, frames: Iterable[int] | None = None
     # before it, so it gives the same measurement.
     last: dict[str, tuple[np.ndarray, list[Sighting]]] = {}
     for index, _pts, img in iter_frames(video, wanted, fps=track.fps):
+        out.extend(_observe_markers(index, img, track, by_frame[index]["markers"]))
         for entry in by_frame[index]["shown"]:
             run = entry["run"]
             part = _crop(img, regions[run])[0]
@@ -175,7 +215,9 @@ def observe(video: Path, track: Track, *, frames: Iterable[int] | None = None
             if previous is not None and np.array_equal(previous[0], part):
                 sightings = previous[1]
             else:
-                sightings = _detect(img, entry["bodies"], meta[run], regions[run])
+                sightings = _detect(img, entry["bodies"], meta[run], regions[run],
+                                    _against_fixed(track.data["runs"][run], meta[run],
+                                                   faces.get(run, [])))
                 last[run] = (part, sightings)
             for b, seen in zip(entry["bodies"], sightings, strict=True):
                 m = meta[run][b["name"]]

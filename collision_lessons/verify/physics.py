@@ -12,22 +12,29 @@ Two checks, both independent of the scene's code:
    :func:`collision_core.simulate` from the bodies and restitution recorded in the track, and
    the positions and velocities at every tracked frame's physical time are compared with the
    track's: they must agree to ``POSITION_TOL_M`` (1e-9 m).
+3. **A marker is on its curve.** Each marker's ``y`` in each frame is the core function its plot
+   names (``PLOT_FUNCTIONS``) at its ``x``, to ``MARKER_RTOL``, and its pixel centre is where the
+   plot's recorded axes put ``(x, y)``, to ``MARKER_PX``.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
 
-from collision_core import Body, simulate
+from collision_core import Body, energy_transfer_fraction, simulate
 from collision_lessons.track import Track
 from collision_lessons.verify.bounds import POSITION_TOL_M
 
 __all__ = [
+    "MARKER_PX",
+    "MARKER_RTOL",
     "PARAM_RTOL",
+    "PLOT_FUNCTIONS",
     "POSITION_TOL_M",
     "ExpectedRun",
     "PhysicsCheck",
@@ -35,6 +42,19 @@ __all__ = [
 ]
 
 PARAM_RTOL = 1e-12
+MARKER_RTOL = 1e-12
+MARKER_PX = 1e-6
+
+
+def _energy_transfer(ratio: float) -> float:
+    return float(energy_transfer_fraction(ratio, 1.0))
+
+
+#: The core functions a plot may show, as functions of the plot's x.
+PLOT_FUNCTIONS: dict[str, Callable[[float], float]] = {
+    # x is m1/m2: the fraction for m1 = x, m2 = 1 (it depends on the ratio alone).
+    "energy_transfer_fraction": _energy_transfer,
+}
 
 
 class ExpectedRun(Protocol):
@@ -165,4 +185,44 @@ def check_physics(track: Track, scene: str, params: Any) -> PhysicsCheck:
     if max_dx > POSITION_TOL_M:
         problems.append(f"track positions differ from the core's by {max_dx:.3g} m "
                         f"(allowed {POSITION_TOL_M:g} m)")
+    problems.extend(check_markers(track))
     return PhysicsCheck(max_dx, max_dv, n, problems)
+
+
+def _plot_pixel(plot: dict[str, Any], x: float, y: float) -> tuple[float, float]:
+    """Where the plot's recorded axes put ``(x, y)``, in pixels (y down)."""
+    if plot["x_log"]:
+        u = (math.log10(x) - math.log10(plot["x_min"])) / (
+            math.log10(plot["x_max"]) - math.log10(plot["x_min"]))
+    else:
+        u = (x - plot["x_min"]) / (plot["x_max"] - plot["x_min"])
+    v = (y - plot["y_min"]) / (plot["y_max"] - plot["y_min"])
+    return (float(plot["origin_px"][0]) + u * float(plot["size_px"][0]),
+            float(plot["origin_px"][1]) - v * float(plot["size_px"][1]))
+
+
+def check_markers(track: Track) -> list[str]:
+    """Check 3 of the module docstring: one message per marker that is off its curve."""
+    problems = []
+    for key, plot in track.data.get("plots", {}).items():
+        f = PLOT_FUNCTIONS.get(plot["function"])
+        if f is None:
+            problems.append(f"marker {key}: its plot shows {plot['function']!r}, not a function "
+                            f"verify knows ({', '.join(sorted(PLOT_FUNCTIONS))})")
+            continue
+        worst_y = worst_px = 0.0
+        for frame in track.data["frames"]:
+            for m in frame["markers"]:
+                if m["marker"] != key:
+                    continue
+                x, y = float(m["x"]), float(m["y"])
+                core_y = f(x)
+                worst_y = max(worst_y, abs(y - core_y) / max(abs(core_y), 1e-300))
+                px, py = _plot_pixel(plot, x, y)
+                worst_px = max(worst_px, math.hypot(px - float(m["px"]), py - float(m["py"])))
+        if worst_y > MARKER_RTOL:
+            problems.append(f"marker {key}: y differs from {plot['function']} by {worst_y:.3g} "
+                            f"(relative; allowed {MARKER_RTOL:g})")
+        if worst_px > MARKER_PX:
+            problems.append(f"marker {key}: drawn {worst_px:.3g} px from where its axes put it")
+    return problems

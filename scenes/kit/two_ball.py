@@ -36,6 +36,7 @@ __all__ = [
     "Collision",
     "Shown",
     "TwoBallScene",
+    "choose_slowdown",
     "grid",
     "plan_collision",
     "readout_ledgers",
@@ -112,12 +113,14 @@ def arrow_scale(*speeds: float) -> float:
     return min(ARROW_PER_MPS, ARROW_MAX / fastest) if fastest > 0 else ARROW_PER_MPS
 
 
-def choose_slowdown(speed: float) -> float:
+def choose_slowdown(speed: float, *, scale: float = SCALE) -> float:
+    """The smallest slowdown of ``SLOWDOWNS`` that shows ``speed`` (m/s) drawn at ``scale``
+    scene units per metre at most ``MAX_SCREEN_SPEED``."""
     for s in SLOWDOWNS:
-        if speed * SCALE / s <= MAX_SCREEN_SPEED:
+        if speed * scale / s <= MAX_SCREEN_SPEED:
             return float(s)
     raise ValueError(f"a speed of {speed} m/s is too fast to show; it must be at most "
-                     f"{MAX_SCREEN_SPEED * SLOWDOWNS[-1] / SCALE} m/s")
+                     f"{MAX_SCREEN_SPEED * SLOWDOWNS[-1] / scale} m/s")
 
 
 def plan_collision(

@@ -93,6 +93,21 @@ PREMISES = {
         "(1)": sympy.Eq(m1 * u1 + m2 * u2, m1 * v1 + m2 * v2),
         "e": sympy.Eq(e, (v2 - v1) / (u1 - u2)),
     },
+    "landing": {
+        "fall": sympy.Eq(m * v**2 / 2, m * g * h),
+        "impulse": sympy.Eq(S.J, m * v),
+        "force": sympy.Eq(S.F, S.J / S.dt),
+        "net": sympy.Eq(S.F_floor - S.W, S.F),
+    },
+    "ball_stack": {
+        "fall": sympy.Eq(m * S.u0**2 / 2, m * g * h),
+        "body 1": sympy.Eq(m1, M),
+        "body 2": sympy.Eq(m2, m),
+        "heavy up": sympy.Eq(u1, e * S.u0),
+        "light down": sympy.Eq(u2, -S.u0),
+        "rise": sympy.Eq(m * v2**2 / 2, m * g * S.H),
+        "elastic": sympy.Eq(e, 1),
+    },
 }
 
 
@@ -102,6 +117,7 @@ CONDITIONS = {
     ("elastic_velocities", "(4)/(3)"): [sympy.Ne(u1, v1)],
     ("rebound_height", "u1"): [sympy.Lt(u1, 0)],
     ("rebound_height", "v1"): [sympy.Gt(v1, 0)],
+    ("landing", "v"): [sympy.Gt(v, 0)],
 }
 ASSUMPTIONS = {
     "elastic_velocities": [],
@@ -110,6 +126,8 @@ ASSUMPTIONS = {
     "energy_transfer": [sympy.Ne(u1, 0)],
     "dart_and_block": [sympy.Ne(v, 0)],
     "restitution_general": [sympy.Ne(u1, u2)],
+    "landing": [],
+    "ball_stack": [sympy.Ne(M, m)],
 }
 
 
@@ -270,6 +288,21 @@ def test_dart_and_block_loses_M_over_m_plus_M() -> None:
     assert derivation("dart_and_block").step("answer").latex == (
         r"\frac{\Delta K}{K_{\mathrm{i}}} = \frac{M}{m + M}"
     )
+
+
+def test_landing_gives_the_net_force_the_floors_push_and_the_force_in_weights() -> None:
+    assert same(rhs("landing", "v"), sympy.sqrt(2 * g * h))
+    assert same(rhs("landing", "floor"), S.F + m * g)  # the weight W = m g written out
+    assert same(rhs("landing", "in weights"), sympy.sqrt(2 * g * h) / (g * S.dt))
+
+
+def test_the_light_ball_on_a_heavy_one_rises_to_3M_minus_m_squared_tending_to_9h() -> None:
+    rise = ((e * (2 + e) * M - m) / (M + m)) ** 2 * h
+    assert same(rhs("ball_stack", "H"), rise)
+    assert same(rhs("ball_stack", "H elastic"), ((3 * M - m) / (M + m)) ** 2 * h)
+    assert same(rhs("ball_stack", "limit"), 9 * h)
+    # A limit, not the module's "about 3 m": 9 h only as M/m grows without bound.
+    assert derivation("ball_stack").step("limit").latex == r"\lim_{M/m \to \infty} H = 9 h"
 
 
 def test_restitution_general_gives_the_centre_of_mass_form_and_the_loss() -> None:

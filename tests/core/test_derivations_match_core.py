@@ -311,3 +311,40 @@ def test_bad_heights_are_refused_naming_the_parameter(
 ) -> None:
     with pytest.raises(ValueError, match=word):
         rebound_height_substitution(h_drop, h_rebound)
+
+
+# --- the landing and the ball stack ---------------------------------------------------------
+
+
+def float_at(expr: sympy.Expr, values: dict[sympy.Symbol, float]) -> float:
+    """*expr* at *values* (their exact binary values), to 30 digits, as a float."""
+    exact = expr.subs({s: sympy.Rational(x) for s, x in values.items()})
+    return float(sympy.N(exact, 30))
+
+
+def test_the_landing_is_the_cores_speed_impulse_and_average_force() -> None:
+    mass, height, g_, stop = 50.0, 5.0, 10.0, 0.1
+    speed = core.landing_speed(height, g_)
+    assert speed == float_at(rhs("landing", "v"), {h: height, S.g: g_}) == 10.0
+    assert core.impulse(mass, -speed, 0.0) == mass * speed == 500.0  # J = m v, the change
+    force = core.average_force(mass, -speed, 0.0, stop)
+    in_weights = float_at(rhs("landing", "in weights"), {h: height, S.g: g_, S.dt: stop})
+    assert force == 5000.0 and math.isclose(force / (mass * g_), in_weights, rel_tol=1e-15)
+
+
+@pytest.mark.parametrize("e_", [1.0, 0.75, 0.7, 0.3])
+def test_the_stacked_balls_leave_the_floor_as_the_ball_stack_derivation_says(e_: float) -> None:
+    heavy, light, drop, g_ = 0.6, 0.057, 1.0, 9.8
+    r_heavy, r_light = 0.12, 0.033
+    bodies = [core.Body(math.inf, 0.0, 0.0, radius=0.0, name="floor"),
+              core.Body(heavy, drop + r_heavy, 0.0, radius=r_heavy, name="heavy"),
+              core.Body(light, drop + 2 * r_heavy + r_light, 0.0, radius=r_light, name="light")]
+    run = core.simulate(bodies, restitution=e_, gravity=g_, t_end=1.0)
+    # The floor first, then the two balls, at the same instant.
+    assert [(ev.i, ev.j) for ev in run.events[:2]] == [(0, 1), (1, 2)]
+    assert run.events[1].time == run.events[0].time
+    u0 = core.landing_speed(drop, g_)
+    leaves = float_at(rhs("ball_stack", "leaves"), {S.u0: u0, M: heavy, m: light, e: e_})
+    assert math.isclose(run.events[1].v_j, leaves, rel_tol=1e-12)
+    rise = float_at(rhs("ball_stack", "H"), {M: heavy, m: light, e: e_, h: drop})
+    assert math.isclose(leaves**2 / (2 * g_), rise, rel_tol=1e-12)

@@ -59,15 +59,20 @@ def test_the_scenes_are_the_classes_that_name_their_parameters_and_nothing_else(
         "RestitutionCompared": "scenes.restitution_compared",
         "ReboundHeightDerivation": "scenes.rebound_height_derivation",
         "DartAndBlock": "scenes.dart_and_block",
+        "ImpulseLanding": "scenes.impulse_landing",
+        "BallStackDrop": "scenes.ball_stack_drop",
+        "EnergyTransfer": "scenes.energy_transfer",
     }
 
 
 def test_the_lessons_are_listed_in_the_modules_order() -> None:
-    # Sections 8-9 (the formulas, then special cases 1-3), 10 (restitution, the rebound),
-    # 11 (the dart): the course page shows them in this order.
+    # Section 7 (the landing), 8-9 (the formulas, special cases 1-3, then the stacked balls),
+    # 10 (restitution, the rebound, the energy handed over), 11 (the dart): the course page
+    # shows them in this order.
     assert list(load_lessons()) == [
-        "elastic-collision-formulas", "equal-mass-exchange", "light-on-heavy-rebound",
-        "heavy-on-light-twice-u", "restitution-compared", "rebound-height-derivation",
+        "impulse-landing", "elastic-collision-formulas", "equal-mass-exchange",
+        "light-on-heavy-rebound", "heavy-on-light-twice-u", "ball-stack-drop",
+        "restitution-compared", "rebound-height-derivation", "energy-transfer",
         "dart-and-block",
     ]
 

@@ -1,0 +1,290 @@
+"""ImpulseLanding: a person jumps down from a height; the same impulse stops him whether his
+legs are stiff or his knees bend, with very different forces (the module's section 7 example).
+
+The fall is ``collision_core.simulate`` with gravity g (the module takes 10 m/s^2: the scene
+says so) onto a floor with e = 0: he lands at ``landing_speed(h, g)`` and stays. The stop is the
+module's model: a constant force over the time of the stop, F = change of momentum / time
+(``average_force``), the *net* force. Two force-time graphs with the same scales show it for the
+stiff-legged and the bent-knee stop; their shaded areas, the impulse (``impulse``), are equal.
+The floor pushes with F plus the weight; the scene says which one the graphs show. Every
+formula is a step (or numbers put into a step) of the core's verified ``landing`` derivation.
+
+Render: ``manim -ql scenes/impulse_landing.py ImpulseLanding``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from manim import DOWN, LEFT, RIGHT, UP, FadeIn, FadeOut, Line, Rectangle, VGroup
+
+from collision_core import Body, average_force, impulse, landing_speed, simulate
+from collision_core.derivations import derivation, substitute
+from collision_core.derivations import symbols as sym
+from scenes.kit import theme
+from scenes.kit.derive import as_given, step_row
+from scenes.kit.motion import LessonScene, TrackBody
+from scenes.kit.numbers import SIG_FIGS, fmt, quantity
+from scenes.kit.params import ExpectedRun, LessonParams, param
+from scenes.kit.plot import PlotAxes
+from scenes.kit.two_ball import slowed_text
+
+__all__ = ["ImpulseLanding", "ImpulseLandingParams"]
+
+
+@dataclass(frozen=True)
+class ImpulseLandingParams(LessonParams):
+    """A person of mass m jumps down through h and is stopped in one of two times."""
+
+    m: float = param("kg", "mass of the person")
+    h: float = param("m", "height he jumps down from")
+    g: float = param("m/s²", "gravitational acceleration (the module takes 10 m/s²)")
+    stiff_stop: float = param("s", "time of the stop with stiff legs")
+    bent_stop: float = param("s", "time of the stop with bent knees")
+
+    def __post_init__(self) -> None:
+        for name in ("m", "h", "g", "stiff_stop", "bent_stop"):
+            self.require_positive(name)
+        if not self.stiff_stop < self.bent_stop:
+            raise self.fail("stiff_stop", f"less than bent_stop = {self.bent_stop!r} s "
+                                          "(bending the knees makes the stop longer)")
+
+    def expected_runs(self) -> list[ExpectedRun]:
+        return [ExpectedRun("the jump down onto the floor", (math.inf, self.m), (0.0, 0.0),
+                            e=0.0, gravity=self.g, drop_height=self.h)]
+
+
+SLOWDOWN = 4.0
+#: The module's g in this example (m/s²): the scene says "the module's" only for this value.
+MODULE_G = 10.0
+#: The fall: the height axis on the left, the person drawn as a block.
+FLOOR_Y = -2.35
+AXIS_X = -5.3
+PERSON_X = -4.55
+#: The drop height's scene height: the person's top, at the start, stays under the title.
+AXIS_HEIGHT = 4.0
+PERSON_HALF_WIDTH = 0.34
+PERSON_HALF_HEIGHT = 0.55
+#: The person's mass, written beside him.
+LABEL_GAP = 0.15
+FALL_REGION = (theme.FRAME_LEFT, FLOOR_Y - 0.3, -3.6, theme.STAGE_TOP)
+#: Physical seconds shown after he lands (he stays on the floor).
+AFTER_LANDING_S = 0.5
+#: The right of the frame: the derivation, then the two graphs.
+RIGHT_LEFT = -2.9
+RIGHT_WIDTH = theme.FRAME_RIGHT - RIGHT_LEFT
+RIGHT_TOP = theme.SLOWED_Y - 0.35
+ROW_GAP = 0.35
+#: The fall's derivation starts clear of the person's mass label.
+PAGE_INDENT = 0.6
+#: The two graphs: as large as the right of the frame allows, their time axes' names above
+#: the bottom sixth (the player's band), their titles under the pace label.
+GRAPH_WIDTH = 3.7
+GRAPH_HEIGHT = 3.3
+GRAPH_BOTTOM = -1.75
+GRAPH_LEFTS = (RIGHT_LEFT + 0.9, RIGHT_LEFT + 0.9 + GRAPH_WIDTH + 1.45)
+#: The formula of each graph sits in its top right corner, inside the axes.
+FORMULA_INSET = 0.1
+#: It may reach left over the force axis's numbers (it sits above the largest of them).
+FORMULA_WIDTH = GRAPH_WIDTH + 0.5
+LEVEL_GAP = 0.08
+#: The takeaway's place at the end, when the graphs have gone.
+TAKEAWAY_Y = 0.6
+#: The time axis runs a little past the longer stop; the force axis well past the
+#: larger force, with room above the larger force for the graph's formula.
+AXIS_ROOM = 1.5
+SHADE_OPACITY = 0.45
+GRAPH_MATH = 40
+TICK_STEPS = 2
+
+
+def numeric(d: Any, key: str, inputs: dict[Any, Any], name: str) -> Any:
+    """Step ``key`` of ``d`` with numbers put in (a checked numeric step)."""
+    return substitute(d.step(key), inputs, digits=SIG_FIGS, key=name)
+
+
+class ImpulseLanding(LessonScene):
+    """50.0 kg from 5.00 m, g = 10.0 m/s²: stopped in 0.100 s or 1.00 s (lessons.toml)."""
+
+    Params = ImpulseLandingParams
+
+    def prepare(self) -> None:
+        p = self.params
+        self.m, self.h, self.g = float(p.m), float(p.h), float(p.g)
+        self.stops = (float(p.stiff_stop), float(p.bent_stop))
+        self.v = landing_speed(self.h, self.g)
+        # Momentum goes from m v (down) to 0: the impulse up, and the net force over each stop.
+        self.J = impulse(self.m, -self.v, 0.0)
+        self.forces = tuple(average_force(self.m, -self.v, 0.0, dt) for dt in self.stops)
+        self.scale = AXIS_HEIGHT / self.h
+        radius = PERSON_HALF_HEIGHT / self.scale
+        floor = Body(math.inf, 0.0, 0.0, radius=0.0, name="floor")
+        person = Body(self.m, self.h + radius, 0.0, radius=radius, name="person")
+        self.run = simulate([floor, person], restitution=0.0, gravity=self.g)
+        self.t_land = float(self.run.events[0].time)
+        self.body = TrackBody(name="person", mass=self.m, radius=radius,
+                              colour=theme.BALL_COLOURS[0], index=1,
+                              origin=(PERSON_X, FLOOR_Y, 0.0), axis=(0.0, 1.0, 0.0),
+                              scale=self.scale, shape="block",
+                              across=PERSON_HALF_WIDTH / self.scale)
+        d = self.derivation = derivation("landing")
+        given = {sym.g: as_given(self.g), sym.h: as_given(self.h)}
+        self.v_step = numeric(d, "v", given, "v with numbers")
+        self.J_step = numeric(d, "impulse", {sym.m: as_given(self.m), sym.v: self.v},
+                              "impulse with numbers")
+        self.W_step = numeric(d, "weight", {sym.m: as_given(self.m), sym.g: as_given(self.g)},
+                              "weight with numbers")
+        self.F_steps = [numeric(d, "force", {sym.J: self.J, sym.dt: as_given(dt)},
+                                f"force with numbers {n}") for n, dt in enumerate(self.stops)]
+        self.ratio_steps = [numeric(d, "in weights", {**given, sym.dt: as_given(dt)},
+                                    f"in weights with numbers {n}")
+                            for n, dt in enumerate(self.stops)]
+        weight = float(self.W_step.value)
+        self.floor_steps = [numeric(d, "floor", {sym.F: f, sym.W: weight},
+                                    f"floor with numbers {n}") for n, f in enumerate(self.forces)]
+        top_t = AXIS_ROOM * max(self.stops)
+        top_f = AXIS_ROOM * max(self.forces)
+        self.graphs = [PlotAxes(0.0, top_t, 0.0, top_f, left, GRAPH_BOTTOM, GRAPH_WIDTH,
+                                GRAPH_HEIGHT) for left in GRAPH_LEFTS]
+
+    # -- the fall --------------------------------------------------------------------------------
+
+    def _height_axis(self) -> VGroup:
+        axis = Line((AXIS_X, FLOOR_Y, 0.0), (AXIS_X, FLOOR_Y + AXIS_HEIGHT, 0.0),
+                    color=theme.MUTED, stroke_width=3)
+        group = VGroup(axis)
+        for y_m in (0.0, self.h):
+            y = FLOOR_Y + self.scale * y_m
+            tick = Line((AXIS_X - 0.1, y, 0.0), (AXIS_X, y, 0.0), color=theme.MUTED,
+                        stroke_width=3)
+            label = theme.text(quantity(y_m, "m") if y_m else "0", theme.SMALL, theme.MUTED)
+            label.next_to(tick, LEFT, buff=0.08)
+            group.add(tick, label)
+        return group
+
+    def _fall(self) -> None:
+        person = theme.block(PERSON_HALF_WIDTH, 2 * PERSON_HALF_HEIGHT, self.body.colour)
+        self.add_run("jump", self.run, [self.body], [person], slowdown=SLOWDOWN,
+                     region=FALL_REGION)
+        floor = theme.floor(FLOOR_Y, AXIS_X, FALL_REGION[2] - 0.2)
+        mass = theme.text(quantity(self.m, "kg"), theme.SMALL)
+        offset = np.array([PERSON_HALF_WIDTH + LABEL_GAP + mass.width / 2, 0.0, 0.0])
+        mass.move_to(person.get_center() + offset)
+        module_g = self.g == MODULE_G
+        whose = " (the module's)" if module_g else ""
+        given = theme.slowed_label(f"g = {quantity(self.g, 'acceleration')}{whose}    "
+                                   f"{slowed_text(SLOWDOWN)}")
+        self.play(FadeIn(self._height_axis()), FadeIn(floor), FadeIn(person), FadeIn(mass),
+                  FadeIn(given), run_time=1.0)
+        self.say(f"A person of mass {quantity(self.m, 'kg')} jumps down from a height of "
+                 f"{quantity(self.h, 'm')}. "
+                 f"Take g = {quantity(self.g, 'acceleration')}"
+                 f"{', as the module does' if module_g else ''}.")
+        width = RIGHT_WIDTH - PAGE_INDENT
+        rows = [step_row([self.derivation.step("fall"), self.derivation.step("v")], width=width),
+                step_row([self.v_step], width=width),
+                step_row([self.derivation.step("impulse"), self.J_step], width=width)]
+        page = VGroup(*rows).arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
+        page.move_to((RIGHT_LEFT + PAGE_INDENT, RIGHT_TOP, 0.0), aligned_edge=UP + LEFT)
+        self.play(FadeIn(rows[0]), run_time=0.8)
+        self.finish_caption()
+        self.advance("jump", self.t_land + AFTER_LANDING_S,
+                     followers=[(mass, 0, offset)],
+                     subcaption=f"He falls for {quantity(self.t_land, 's')} and lands at "
+                                f"{quantity(self.v, 'm/s')}.")
+        self.finish_caption()
+        self.play(FadeIn(rows[1]), run_time=0.8,
+                  subcaption=f"v = √(2gh) = {quantity(self.v, 'm/s')}.")
+        self.finish_caption()
+        self.play(FadeIn(rows[2]), run_time=0.8,
+                  subcaption=f"To stop him, the net force on him must take away his momentum, "
+                             f"{quantity(self.J, 'momentum')}: that is the impulse.")
+        self.finish_caption(extra=0.5)
+        self.play(FadeOut(page), run_time=0.6)
+
+    # -- the stops -------------------------------------------------------------------------------
+
+    @staticmethod
+    def _corner(plot: PlotAxes) -> np.ndarray:
+        """The top right corner inside a graph's axes, for its formula."""
+        return np.array([plot.left + plot.width - FORMULA_INSET,
+                         plot.bottom + plot.height - FORMULA_INSET, 0.0])
+
+    def _graph(self, n: int) -> tuple[VGroup, VGroup, VGroup]:
+        """Axes and title of stop ``n``; its shaded impulse; its formula, in the corner."""
+        plot = self.graphs[n]
+        dt, force = self.stops[n], self.forces[n]
+        t_ticks = [k * max(self.stops) / TICK_STEPS for k in range(TICK_STEPS + 1)]
+        f_ticks = [k * max(self.forces) / TICK_STEPS for k in range(TICK_STEPS + 1)]
+        axes = plot.axes(x_ticks=t_ticks, y_ticks=f_ticks, x_label="time / s",
+                         y_label="net force F / N")
+        title = theme.text(("stiff legs" if n == 0 else "bent knees")
+                           + f": {quantity(dt, 's')}", theme.BODY)
+        title.next_to(axes, UP, buff=0.15)
+        corner, far = plot.point(0.0, 0.0), plot.point(dt, force)
+        shade = Rectangle(width=far[0] - corner[0], height=far[1] - corner[1],
+                          fill_color=theme.HIGHLIGHT, fill_opacity=SHADE_OPACITY,
+                          stroke_color=theme.HIGHLIGHT, stroke_width=3)
+        shade.move_to((corner + far) / 2)
+        level = theme.text(quantity(force, "N"), theme.SMALL, theme.HIGHLIGHT)
+        area = theme.text(f"{quantity(self.J, 'N·s')}", theme.SMALL)
+        if shade.height > shade.width:
+            # A tall, narrow stop: the force at its top and the impulse at its middle, both
+            # to its right (left of it are the force axis's numbers).
+            level.next_to(shade.get_corner(UP + RIGHT), RIGHT, buff=LEVEL_GAP)
+            level.align_to(shade, UP)
+            area.next_to(shade, RIGHT, buff=LEVEL_GAP)
+        else:
+            # A long, low one: the force off its top right corner, the impulse above its
+            # middle.
+            level.next_to(shade.get_corner(UP + RIGHT), UP + RIGHT, buff=LEVEL_GAP)
+            area.next_to(shade, UP, buff=LEVEL_GAP)
+        # The force from the impulse, in the graph's empty top right corner.
+        formulas = VGroup(step_row([self.F_steps[n]], width=FORMULA_WIDTH, size=GRAPH_MATH))
+        formulas.move_to(self._corner(plot), aligned_edge=UP + RIGHT)
+        return VGroup(axes, title), VGroup(shade, level, area), formulas
+
+    def construct(self) -> None:
+        title = self.title_card()
+        self.play(FadeIn(title), run_time=0.8)
+        self._fall()
+        stiff, bent = self._graph(0), self._graph(1)
+        f_stiff, f_bent = self.forces
+        self.play(FadeIn(stiff[0]), FadeIn(bent[0]), run_time=0.8,
+                  subcaption="The same change of momentum, two ways to stop: the net force "
+                             "against time.")
+        self.finish_caption()
+        weights = [fmt(float(step.value)) for step in self.ratio_steps]
+        self.play(FadeIn(stiff[1]), FadeIn(stiff[2]), run_time=0.8,
+                  subcaption=f"Stiff legs stop him in {quantity(self.stops[0], 's')}: "
+                             f"F = {quantity(f_stiff, 'N')}, {weights[0]} times his weight.")
+        self.finish_caption()
+        self.play(FadeIn(bent[1]), FadeIn(bent[2]), run_time=0.8,
+                  subcaption=f"Bent knees take {quantity(self.stops[1], 's')}: "
+                             f"F = {quantity(f_bent, 'N')}, {weights[1]} times his weight.")
+        self.mark_poster()
+        self.finish_caption()
+        self.say(f"The shaded areas are equal: force times time, "
+                 f"{quantity(self.J, 'N·s')}, the impulse.")
+        self.finish_caption()
+        floor = VGroup(*[step_row([step], width=FORMULA_WIDTH, size=GRAPH_MATH)
+                         for step in self.floor_steps])
+        for row, plot in zip(floor, self.graphs, strict=True):
+            row.move_to(self._corner(plot), aligned_edge=UP + RIGHT)
+        pushes = [float(step.value) for step in self.floor_steps]
+        self.play(FadeOut(stiff[2]), FadeOut(bent[2]), FadeIn(floor), run_time=0.8,
+                  subcaption="The graphs show the module's F, the net force, taken constant "
+                             f"over the stop. The floor pushes with F plus his weight: "
+                             f"{fmt(pushes[0])} N and {fmt(pushes[1])} N.")
+        self.finish_caption()
+        takeaway = theme.lines(["Bent knees: the same impulse over a longer time,",
+                                "so a smaller force."], width=RIGHT_WIDTH - 0.6)
+        takeaway.move_to((RIGHT_LEFT + RIGHT_WIDTH / 2 - 0.3, TAKEAWAY_Y, 0.0))
+        self.play(*[FadeOut(m) for m in (floor, *stiff[:2], *bent[:2])], FadeIn(takeaway),
+                  run_time=0.8,
+                  subcaption="Bending the knees makes the stop longer, so the force is "
+                             "smaller for the same change of momentum.")
+        self.finish_caption(extra=1.0)
