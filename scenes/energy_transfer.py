@@ -94,11 +94,11 @@ def fraction_of_ratio(ratio: float) -> float:
 TRACK_Y = 2.05
 STAGE_REGION = (theme.FRAME_LEFT, 1.3, theme.FRAME_RIGHT, 3.0)
 BIG_BALL = 0.5
-PLOT_LEFT = -5.0
+PLOT_LEFT = -5.4
 #: The plot: its x axis's name stays above the bottom sixth (the player's band), its top
 #: under the collision's region.
 PLOT_BOTTOM = -1.6
-PLOT_WIDTH = 5.2
+PLOT_WIDTH = 5.6
 PLOT_HEIGHT = 2.4
 #: The plot's region of the frame: the axes and a margin for the dot.
 PLOT_REGION = (PLOT_LEFT - 0.3, PLOT_BOTTOM - 0.3, PLOT_LEFT + PLOT_WIDTH + 0.3,

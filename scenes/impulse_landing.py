@@ -88,6 +88,8 @@ GRAPH_BOTTOM = -1.75
 GRAPH_LEFTS = (RIGHT_LEFT + 0.9, RIGHT_LEFT + 0.9 + GRAPH_WIDTH + 1.45)
 #: The formula of each graph sits in its top right corner, inside the axes.
 FORMULA_INSET = 0.1
+#: A graph's title, above its force axis's name.
+TITLE_DY = 0.85
 #: It may reach left over the force axis's numbers (it sits above the largest of them).
 FORMULA_WIDTH = GRAPH_WIDTH + 0.5
 LEVEL_GAP = 0.08
@@ -224,6 +226,8 @@ class ImpulseLanding(LessonScene):
         title = theme.text(("stiff legs" if n == 0 else "bent knees")
                            + f": {quantity(dt, 's')}", theme.BODY)
         title.next_to(axes, UP, buff=0.15)
+        # Both titles on one line, whatever their letters' descenders.
+        title.set_y(GRAPH_BOTTOM + GRAPH_HEIGHT + TITLE_DY)
         corner, far = plot.point(0.0, 0.0), plot.point(dt, force)
         shade = Rectangle(width=far[0] - corner[0], height=far[1] - corner[1],
                           fill_color=theme.HIGHLIGHT, fill_opacity=SHADE_OPACITY,

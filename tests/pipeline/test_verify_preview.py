@@ -36,3 +36,17 @@ def test_every_preview_render_shows_what_the_physics_says(rendered_repo: Path) -
     bounce = next(r for r in results if r["lesson"] == "rebound-height-derivation")
     read = [a for a in bounce["apexes"] if a["diff_px"] is not None]
     assert [a["n"] for a in read][:5] == [0, 1, 2, 3, 4]
+    # The stacked balls: in each column both contacts of the landing (the floor, then the two
+    # balls, at one instant) are timed from the video, in their own frame.
+    stack = next(r for r in results if r["lesson"] == "ball-stack-drop")
+    landings = [c for c in stack["collisions"] if c["event"] in (0, 1)]
+    assert len(landings) == 4 and all(c["timed"] and c["right_frame"] for c in landings)
+    # The energy-transfer plot's dot is tracked in every frame it is shown and counted by the
+    # checker with the balls above it.
+    transfer = next(r for r in results if r["lesson"] == "energy-transfer")
+    track = json.loads((rendered_repo / "media" / "lessons" / "energy-transfer" / "preview"
+                        / "energy-transfer.track.json").read_text())
+    assert track["plots"]["fraction"]["function"] == "energy_transfer_fraction"
+    dots = sum(len(f["markers"]) for f in track["frames"])
+    bodies = sum(len(s["bodies"]) for f in track["frames"] for s in f["shown"])
+    assert dots > 100 and transfer["positions"]["n_tracked"] == dots + bodies
