@@ -35,7 +35,8 @@ LOW = {"quality": "low_quality", **QUIET}
 
 @dataclass
 class Advance:
-    """What the scene drew at the end of one ``advance``: physical time, centres, radii."""
+    """What the scene drew at the end of one ``advance``: physical time, centres, and half-sizes
+    along each body's line (radii)."""
 
     key: str
     t: float
@@ -65,8 +66,11 @@ def build(lesson: Any, media_dir: Path, profile: cProfile.Profile | None = None)
         t = advance(self, keys, phys_t1, **kwargs)
         for key in keys:
             drawn = self.track_mobjects[key]
+            # The drawn half-size along the body's line (a block falling is measured upright).
+            along = [m.height if abs(b.axis[1]) > abs(b.axis[0]) else m.width
+                     for m, b in zip(drawn, self.track_bodies[key], strict=True)]
             advances.append(Advance(key, t, [m.get_center().copy() for m in drawn],
-                                    [m.width / 2 for m in drawn]))
+                                    [a / 2 for a in along]))
         return t
 
     def spy_tex(expression: str, *args: Any, **kwargs: Any) -> Any:
