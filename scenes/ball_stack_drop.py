@@ -59,8 +59,10 @@ class BallStackDropParams(LessonParams):
             raise self.fail("e_high", f"in [e, 1] = [{self.e!r}, 1] (the top of the range)")
 
     def expected_runs(self) -> list[ExpectedRun]:
+        # drop_height: the heavy ball's bottom starts h above the floor (verify checks it).
         return [ExpectedRun(f"the stack with e = {e}", (math.inf, self.M, self.m),
-                            (0.0, 0.0, 0.0), e=e, gravity=self.g) for e in (1.0, self.e)]
+                            (0.0, 0.0, 0.0), e=e, gravity=self.g, drop_height=self.h)
+                for e in (1.0, self.e)]
 
 
 #: The columns: the shared height axis on the left, the ideal column, the realistic one, the
@@ -127,6 +129,9 @@ class BallStackDrop(LessonScene):
         # Where the light ball is at the bounce (the second contact, at the same instant).
         self.bounce_x = [float(run.positions(np.array([run.events[1].time]))[0][2])
                          for run in self.runs]
+        # And at the top of its flight, when its speed up from the bounce has gone.
+        self.top_x = [float(run.positions(np.array([run.events[1].time + run.events[1].v_j
+                                                    / self.g]))[0][2]) for run in self.runs]
 
     # -- pieces --------------------------------------------------------------------------------
 
@@ -150,12 +155,13 @@ class BallStackDrop(LessonScene):
         return VGroup(group, unit)
 
     def _rise_mark(self, n: int, rise: float) -> VGroup:
-        """A dashed line at the top the light ball reaches, with the rise written beside it:
-        the bounce position (from the run) plus the derivation's rise."""
+        """Dashed lines where the light ball's bottom is at the bounce and at the top of its
+        flight (both from the run), with the rise (the derivation's, the same under the number
+        rule) written beside them."""
         light = self.bodies[n][1]
         bottom = self.bounce_x[n] - light.radius  # the light ball's bottom at the bounce
         y0 = float(light.to_scene(bottom)[1])
-        y1 = float(light.to_scene(bottom + rise)[1])
+        y1 = float(light.to_scene(self.top_x[n] - light.radius)[1])
         x = COLUMN_X[n] + light.radius_scene + 0.15
         top = DashedLine((COLUMN_X[n] - MARK_WIDTH / 2, y1, 0.0),
                          (COLUMN_X[n] + MARK_WIDTH / 2, y1, 0.0), color=theme.MUTED,

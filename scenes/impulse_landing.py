@@ -149,6 +149,8 @@ class ImpulseLanding(LessonScene):
                                     f"floor with numbers {n}") for n, f in enumerate(self.forces)]
         top_t = AXIS_ROOM * max(self.stops)
         top_f = AXIS_ROOM * max(self.forces)
+        #: The shaded impulse of each stop, as drawn (its area through the axes is J).
+        self.shades: list[Rectangle] = []
         self.graphs = [PlotAxes(0.0, top_t, 0.0, top_f, left, GRAPH_BOTTOM, GRAPH_WIDTH,
                                 GRAPH_HEIGHT) for left in GRAPH_LEFTS]
 
@@ -233,6 +235,7 @@ class ImpulseLanding(LessonScene):
                           fill_color=theme.HIGHLIGHT, fill_opacity=SHADE_OPACITY,
                           stroke_color=theme.HIGHLIGHT, stroke_width=3)
         shade.move_to((corner + far) / 2)
+        self.shades.append(shade)
         level = theme.text(quantity(force, "N"), theme.SMALL, theme.HIGHLIGHT)
         area = theme.text(f"{quantity(self.J, 'N·s')}", theme.SMALL)
         if shade.height > shade.width:
