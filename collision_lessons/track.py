@@ -98,7 +98,7 @@ __all__ = [
     "write_track",
 ]
 
-FORMAT = "collision-lessons-track/2"
+FORMAT = "collision-lessons-track/3"
 
 
 _NUM = (int, float)

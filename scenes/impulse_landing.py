@@ -261,8 +261,8 @@ class ImpulseLanding(LessonScene):
         stiff, bent = self._graph(0), self._graph(1)
         f_stiff, f_bent = self.forces
         self.play(FadeIn(stiff[0]), FadeIn(bent[0]), run_time=0.8,
-                  subcaption="The same change of momentum, two ways to stop: the net force "
-                             "against time.")
+                  subcaption="Two ways to stop him, with one change of momentum: the net "
+                             "force against time.")
         self.finish_caption()
         weights = [fmt(float(step.value)) for step in self.ratio_steps]
         self.play(FadeIn(stiff[1]), FadeIn(stiff[2]), run_time=0.8,

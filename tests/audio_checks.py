@@ -70,10 +70,13 @@ def expected_contacts(track: Any) -> list[tuple[float, int, float]]:
     fps = float(data["fps"])
     out = []
     for key, run in data["runs"].items():
-        moving = [f for f in data["frames"] if f["run"] == key and f["kind"] == "moving"]
+        # Each frame lists every run it shows (lanes side by side, a run resting while another
+        # moves), each with its own physical time.
+        moving = [(f["frame"], s["t_phys"]) for f in data["frames"] for s in f["shown"]
+                  if s["run"] == key and s["kind"] == "moving"]
         if len(moving) < 2:
             continue
-        times = np.array([f["t_phys"] for f in moving])
+        times = np.array([t for _, t in moving])
         masses = [math.inf if b["mass"] == "inf" else float(b["mass"]) for b in run["bodies"]]
         for event in run["events"]:
             k = int(np.argmin(np.abs(times - event["time"])))
@@ -84,7 +87,7 @@ def expected_contacts(track: Any) -> list[tuple[float, int, float]]:
             m_i = masses[event["i"]]
             impulse = (abs(m_i * (event["v_i"] - event["u_i"])) if math.isfinite(m_i)
                        else abs(masses[event["j"]] * (event["v_j"] - event["u_j"])))
-            frame = int(moving[k]["frame"])
+            frame = int(moving[k][0])
             out.append((frame / fps, frame, impulse))
     return sorted(out)
 

@@ -128,7 +128,8 @@ def test_each_collision_click_lies_within_one_frame_of_its_contact_in_the_track(
     times = [t for t, _, _ in contacts]
     for onset in onsets:
         assert any(abs(onset - t) <= 1 / fps for t in times), (lesson, onset)
-    assert entry(rendered_repo, lesson)["audio"]["clicks"] >= len(audible)
+    # Contacts in one frame (three lanes meeting at once, a stack landing) are one click.
+    assert entry(rendered_repo, lesson)["audio"]["clicks"] >= len(set(audible))
 
 
 @pytest.fixture(scope="module")
