@@ -83,21 +83,23 @@ PAGE_INDENT = 0.6
 #: The two graphs: as large as the right of the frame allows, their time axes' names above
 #: the bottom sixth (the player's band), their titles under the pace label.
 GRAPH_WIDTH = 3.7
-GRAPH_HEIGHT = 3.3
+GRAPH_HEIGHT = 2.8
 GRAPH_BOTTOM = -1.75
 GRAPH_LEFTS = (RIGHT_LEFT + 0.9, RIGHT_LEFT + 0.9 + GRAPH_WIDTH + 1.45)
 #: The formula of each graph sits in its top right corner, inside the axes.
 FORMULA_INSET = 0.1
-#: A graph's title, above its force axis's name.
-TITLE_DY = 0.85
-#: It may reach left over the force axis's numbers (it sits above the largest of them).
-FORMULA_WIDTH = GRAPH_WIDTH + 0.5
+#: A graph's title, and under it (above the force axis's name) the row where the floor's push
+#: is written later, as wide as the graph and the gap beside it.
+TITLE_DY = 1.4
+FLOOR_ROW_DY = 0.72
+FLOOR_WIDTH = GRAPH_WIDTH + 0.9
+FORMULA_WIDTH = GRAPH_WIDTH - 2 * FORMULA_INSET
 LEVEL_GAP = 0.08
 #: The takeaway's place at the end, when the graphs have gone.
 TAKEAWAY_Y = 0.6
 #: The time axis runs a little past the longer stop; the force axis well past the
 #: larger force, with room above the larger force for the graph's formula.
-AXIS_ROOM = 1.5
+AXIS_ROOM = 1.7
 SHADE_OPACITY = 0.45
 GRAPH_MATH = 40
 TICK_STEPS = 2
@@ -277,10 +279,13 @@ class ImpulseLanding(LessonScene):
         self.say(f"The shaded areas are equal: force times time, "
                  f"{quantity(self.J, 'N·s')}, the impulse.")
         self.finish_caption()
-        floor = VGroup(*[step_row([step], width=FORMULA_WIDTH, size=GRAPH_MATH)
+        floor = VGroup(*[step_row([step], width=FLOOR_WIDTH, size=GRAPH_MATH)
                          for step in self.floor_steps])
         for row, plot in zip(floor, self.graphs, strict=True):
-            row.move_to(self._corner(plot), aligned_edge=UP + RIGHT)
+            row.move_to((plot.left + plot.width / 2, plot.bottom + plot.height + FLOOR_ROW_DY,
+                         0.0))
+            if row.get_right()[0] > theme.FRAME_RIGHT:
+                row.shift((theme.FRAME_RIGHT - row.get_right()[0]) * RIGHT)
         pushes = [float(step.value) for step in self.floor_steps]
         self.play(FadeOut(stiff[2]), FadeOut(bent[2]), FadeIn(floor), run_time=0.8,
                   subcaption="The graphs show the module's F, the net force, taken constant "
