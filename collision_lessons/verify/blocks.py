@@ -1,8 +1,9 @@
 """Find each block (a body drawn as a flat-coloured, axis-aligned rectangle) in a video frame.
 
 The same idea as the discs of :mod:`collision_lessons.verify.detect`, for a rectangle: the
-largest blob of the block's colour is a starting point; then each of its four faces is located
-on ``N_LINES`` lines across it, spread over the middle ``SPAN`` of the face, from the coverage
+largest blob of the block's colour, its centroid refined at full resolution, is a starting
+point; then each of its four faces is located on ``N_LINES`` lines across it, spread over the
+middle ``SPAN`` of the face, from the coverage
 ``alpha = (P - X) . (C - X) / |C - X|^2`` of the sampled colour ``P`` (inside colour ``C``,
 outside colour ``X``: background, a ball touching the block, the track; bilinear samples
 ``STEP_PX`` apart) across the face: where ``alpha`` rises from 0 to 1 the face lies at the inner
@@ -145,6 +146,24 @@ def _axis_centre(c: float, plus: float | None, minus: float | None, half: float
     return None, half
 
 
+def _refine_start(img: np.ndarray, colour: np.ndarray, cx: float, cy: float, spec: BlockSpec
+                  ) -> tuple[float, float]:
+    """The centroid, at full resolution, of the block's colour in a window round the coarse
+    blob's: that one samples every quarter of the block's smaller half-size, so a large block
+    (84 px half-size at 1080p) can be off by more than the faces' search window."""
+    h, w = img.shape[:2]
+    margin = max(spec.half_width_px, spec.half_height_px) / 2 + SEARCH_OUT_PX
+    x0, x1 = max(0, int(cx - spec.half_width_px - margin)), \
+        min(w, math.ceil(cx + spec.half_width_px + margin))
+    y0, y1 = max(0, int(cy - spec.half_height_px - margin)), \
+        min(h, math.ceil(cy + spec.half_height_px + margin))
+    sub = img[y0:y1, x0:x1].astype(np.int32) - colour.astype(np.int32)
+    rows, cols = np.nonzero(np.einsum("ijk,ijk->ij", sub, sub) < COLOUR_TOLERANCE**2)
+    if len(rows) == 0:
+        return cx, cy
+    return x0 + float(cols.mean()) + 0.5, y0 + float(rows.mean()) + 0.5
+
+
 def detect_blocks(img: np.ndarray, specs: Sequence[BlockSpec]) -> list[Sighting]:
     """Measure every block of ``specs`` in the RGB frame ``img`` (see the module docstring)."""
     colours = [s.colour for s in specs]
@@ -162,6 +181,7 @@ def detect_blocks(img: np.ndarray, specs: Sequence[BlockSpec]) -> list[Sighting]
         if area < MIN_BLOB_FRACTION * 4 * spec.half_width_px * spec.half_height_px:
             out.append(Sighting(spec.name, "covered"))
             continue
+        cx, cy = _refine_start(img, colour, cx, cy, spec)
         faces: dict[tuple[float, float], float | None] = {}
         fractions: list[float] = []
         half_w = half_h = math.nan

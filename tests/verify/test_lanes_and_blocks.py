@@ -84,3 +84,17 @@ def test_a_dart_that_sticks_in_a_block_is_tracked_and_its_contact_timed(tmp_path
     assert collision.timed and collision.right_frame
     assert abs(collision.gap_px) <= result.bounds.contact_px
     assert np.isfinite(result.positions.max_px)
+
+
+@pytest.mark.parametrize("x", [1284.3, 1290.0, 1295.7])
+def test_a_block_as_large_as_at_1080p_is_found_wherever_the_coarse_search_samples_it(
+        x: float) -> None:
+    """dart-and-block at 1080p: a block of half-size 84 px, which the coarse colour search
+    samples every 20 px; its centroid was 6 px off, outside the faces' search window, and the
+    block read as covered in every frame."""
+    y, half = 418.5, 83.7
+    img = draw(1920, 1080, BACKGROUND, [], under=[Box(x - half, y - half, x + half, y + half,
+                                                      BLUE)])
+    (seen,) = detect_blocks(img, [BlockSpec("block", BLUE, half, half)])
+    assert seen.status == "seen"
+    assert abs(seen.x - x) < 0.05 and abs(seen.y - y) < 0.05 and abs(seen.radius - half) < 0.05
