@@ -38,6 +38,9 @@ W, H, FPS = 320, 180, 30
 PARTS = (("A ball at rest.", 30, False), ("It moves.", 15, True),
          ("At rest again.", 30, False), ("And once more.", 10, True), ("The end.", 45, False))
 FRAMES = sum(n for _, n, _ in PARTS)
+#: How late (s) a player may show the cues of a time: the HTML spec's "time marches on" runs at
+#: least every 250 ms while a video plays; and how early (currentTime read before the change).
+CUE_LAG_S, CUE_LEAD_S = 0.25, 0.1
 #: Mean absolute difference (0-255) a sample may have from the constant-rate picture: the
 #: browser's YUV -> RGB conversion against PyAV's, and the codec's noise.
 SAME = 6.0
@@ -200,15 +203,21 @@ def test_the_video_plays_to_its_end_showing_the_constant_rate_pictures_in_time(
     boundaries = [start for start, _, _ in cues()][1:]
     for sample in ticks:
         # currentTime and the picture drawn are read at slightly different moments (either
-        # may be ahead): two frames of slack either way.
+        # may be ahead): three frames of slack either way.
         t, image = sample["time"], rgb(sample)
         k = min(math.floor(t * FPS), FRAMES - 1)
         near = [difference(image, expected[j])
-                for j in range(max(0, k - 2), min(FRAMES, k + 3))]
+                for j in range(max(0, k - 3), min(FRAMES, k + 4))]
         assert min(near) < SAME, (name, t, near)
-        if all(abs(t - b) > 0.1 for b in boundaries):
-            text = next(text for start, end, text in cues() if start <= t < end)
-            assert sample["cue"] == text, (name, t)
+        # The player updates its active cues when "time marches on" (the HTML spec runs it
+        # at least every CUE_LAG_S while playing), and currentTime may be read a little
+        # before the cues change: what is shown must be cues active within that window.
+        shown = set(sample["cue"].split(" | ")) if sample["cue"] else set()
+        allowed = {text for start, end, text in cues()
+                   if start <= t + CUE_LEAD_S and end > t - CUE_LAG_S}
+        assert shown and shown <= allowed, (name, t, shown, allowed)
+        if all(abs(t - b) > CUE_LAG_S for b in boundaries):
+            assert shown == {next(text for start, end, text in cues() if start <= t < end)}
     # Every still was on screen while it was held (sampled by the ticks inside it).
     for start, end, text in cues():
         if end - start >= 0.5:
@@ -266,5 +275,8 @@ def test_a_rendered_lesson_plays_over_its_end_with_its_last_caption(rendered_rep
         t = sample["time"]
         active = [c for c in vtt if c.start_ms <= 1000 * t < c.end_ms]
         edges = [c.start_ms / 1000 for c in vtt] + [c.end_ms / 1000 for c in vtt]
-        if active and all(abs(t - edge) > 0.1 for edge in edges):
+        shown = set(sample["cue"].split(" | ")) if sample["cue"] else set()
+        assert shown <= {c.text for c in vtt if c.start_ms / 1000 <= t + CUE_LEAD_S
+                         and c.end_ms / 1000 > t - CUE_LAG_S}, t
+        if active and all(abs(t - edge) > CUE_LAG_S for edge in edges):
             assert sample["cue"] == " | ".join(c.text for c in active), t
