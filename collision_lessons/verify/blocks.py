@@ -39,6 +39,7 @@ from collision_lessons.verify.detect import (
     MIN_BLOB_FRACTION,
     MIN_CONTRAST,
     Sighting,
+    _colour_mask,
     _find_blob,
     sample_rgb,
 )
@@ -157,8 +158,7 @@ def _refine_start(img: np.ndarray, colour: np.ndarray, cx: float, cy: float, spe
         min(w, math.ceil(cx + spec.half_width_px + margin))
     y0, y1 = max(0, int(cy - spec.half_height_px - margin)), \
         min(h, math.ceil(cy + spec.half_height_px + margin))
-    sub = img[y0:y1, x0:x1].astype(np.int32) - colour.astype(np.int32)
-    rows, cols = np.nonzero(np.einsum("ijk,ijk->ij", sub, sub) < COLOUR_TOLERANCE**2)
+    rows, cols = np.nonzero(_colour_mask(img[y0:y1, x0:x1], colour, COLOUR_TOLERANCE))
     if len(rows) == 0:
         return cx, cy
     return x0 + float(cols.mean()) + 0.5, y0 + float(rows.mean()) + 0.5

@@ -197,12 +197,18 @@ def sample_rgb(img: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
     return out
 
 
+def _colour_mask(img: np.ndarray, colour: np.ndarray, tol: float) -> np.ndarray:
+    """Where the pixels of ``img`` lie within ``tol`` (RGB distance) of ``colour``."""
+    sub = img.astype(np.int32) - colour.astype(np.int32)
+    mask: np.ndarray = np.einsum("ijk,ijk->ij", sub, sub) < tol * tol
+    return mask
+
+
 def _find_blob(img: np.ndarray, colour: np.ndarray, radius_px: float,
                tol: float) -> tuple[float, float, float] | None:
     """Centroid (device coords) and area (px) of the largest blob of ``colour``, or None."""
     stride = max(1, int(radius_px // 4))
-    sub = img[::stride, ::stride].astype(np.int32) - colour.astype(np.int32)
-    mask = np.einsum("ijk,ijk->ij", sub, sub) < tol * tol
+    mask = _colour_mask(img[::stride, ::stride], colour, tol)
     labels, n = ndimage.label(mask)
     if n == 0:
         return None

@@ -120,7 +120,8 @@ def test_each_collision_click_lies_within_one_frame_of_its_contact_in_the_track(
     assert contacts, "every lesson shows a collision"
     fps = track.fps
     onsets = click_onsets(samples, rate)
-    # Contacts in one frame (lanes side by side) make one click of their summed impulse.
+    # Contacts in one frame (lanes side by side, a stack landing) make one click of their
+    # summed impulse, as the kit mixes them.
     per_frame: dict[float, float] = {}
     for t, _, impulse in contacts:
         per_frame[t] = per_frame.get(t, 0.0) + impulse
@@ -132,8 +133,7 @@ def test_each_collision_click_lies_within_one_frame_of_its_contact_in_the_track(
     times = [t for t, _, _ in contacts]
     for onset in onsets:
         assert any(abs(onset - t) <= 1 / fps for t in times), (lesson, onset)
-    # Contacts in one frame (three lanes meeting at once, a stack landing) are one click.
-    assert entry(rendered_repo, lesson)["audio"]["clicks"] >= len(set(audible))
+    assert entry(rendered_repo, lesson)["audio"]["clicks"] >= len(audible)
 
 
 @pytest.fixture(scope="module")
