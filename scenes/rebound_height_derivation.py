@@ -25,7 +25,6 @@ from manim import (
     FadeIn,
     FadeOut,
     Line,
-    MathTex,
     VGroup,
     Write,
 )
@@ -222,7 +221,7 @@ class ReboundHeightDerivation(LessonScene):
     # -- the derivation ----------------------------------------------------------------------
 
     def _row(self, keys: tuple[str, ...]) -> VGroup:
-        parts = [MathTex(self.derivation.step(k).latex, font_size=MATH_SIZE, color=theme.TEXT)
+        parts = [theme.formula(self.derivation.step(k).latex, size=MATH_SIZE)
                  for k in keys]
         row = VGroup(*parts).arrange(RIGHT, buff=0.8)
         theme.fit_width(row, PANEL_WIDTH)
@@ -249,7 +248,7 @@ class ReboundHeightDerivation(LessonScene):
                               for keys, row in zip(rows, beat, strict=True)
                               if NUMBERS_INTO in keys)
                 # The numbers go into e = sqrt(h'/h), under it.
-                numbers = MathTex(self.numbers.latex, font_size=MATH_SIZE, color=theme.HIGHLIGHT)
+                numbers = theme.formula(self.numbers.latex, theme.HIGHLIGHT, MATH_SIZE)
                 theme.fit_width(numbers, PANEL_WIDTH)
                 numbers.next_to(target, DOWN, buff=ROW_GAP).align_to(target, LEFT)
                 self.play(FadeIn(numbers), run_time=0.8,

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TypeVar
 
 from manim import (
     DOWN,
@@ -56,6 +57,7 @@ from manim import (
     Text,
     VGroup,
 )
+from manim.mobject.svg.svg_mobject import VMobjectFromSVGPath
 
 __all__ = [
     "ARROW",
@@ -107,6 +109,8 @@ __all__ = [
     "track",
     "wall",
 ]
+
+_Glyphs = TypeVar("_Glyphs", bound=Mobject)
 
 # Okabe-Ito colours.
 ORANGE = "#E69F00"
@@ -204,14 +208,30 @@ def block(half_width: float, height: float, colour: str) -> Rectangle:
                      stroke_width=0)
 
 
+def _without_svg_paths(glyphs: _Glyphs) -> _Glyphs:
+    """``glyphs`` without the parsed SVG paths their outlines were made from.
+
+    Manim keeps each glyph's svgelements path after turning it into points, and every copy of
+    the mobject deep-copies them (each Transform, FadeIn and FadeOut copies what it animates):
+    for a line of text that is 88 % of the copy, and copies are over half of a lesson's build.
+    Nothing reads a path once the points exist (Manim generates points once, at creation); an
+    attribute deleted, not emptied, makes any later reader fail loudly.
+    """
+    for part in glyphs.get_family():
+        if isinstance(part, VMobjectFromSVGPath) and hasattr(part, "path_obj"):
+            del part.path_obj
+    return glyphs
+
+
 def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -> Text:
     """Text in the lesson font (Pango, no LaTeX)."""
-    return Text(content, font=FONT, font_size=size, color=colour, **kwargs)  # type: ignore[arg-type]
+    return _without_svg_paths(
+        Text(content, font=FONT, font_size=size, color=colour, **kwargs))  # type: ignore[arg-type]
 
 
 def formula(latex: str, colour: str = TEXT, size: int = MATH) -> MathTex:
     """A formula: the LaTeX of a checked derivation step (never typed in a scene)."""
-    return MathTex(latex, font_size=size, color=colour)
+    return _without_svg_paths(MathTex(latex, font_size=size, color=colour))
 
 
 def slowed_label(content: str) -> Text:
