@@ -4,8 +4,9 @@ Every render writes a frame track beside its MP4 (:mod:`collision_lessons.track`
 ``Run`` the scene sampled). :func:`verify_lessons` decodes each MP4, finds every tracked ball in
 every tracked frame from the pixels alone (:mod:`collision_lessons.verify.detect`), and compares
 (:mod:`collision_lessons.verify.compare`): seen against tracked positions, the frame each collision
-is shown in, the gap or overlap at contact, the bounce lesson's apex heights against ``e^(2n) h``;
-and it checks that the track is ``collision_core``'s trajectory for the lesson's parameters
+is shown in, the gap or overlap at contact; the bounce lesson's apex heights against
+``e^(2n) h`` (:mod:`collision_lessons.verify.apex`); and it checks that the track is
+``collision_core``'s trajectory for the lesson's parameters
 (:mod:`collision_lessons.verify.physics`). Bounds and the text report:
 :mod:`collision_lessons.verify.report`.
 """
@@ -35,7 +36,8 @@ def verify_lesson(video: Path, track_file: Path, *, lesson: str, quality: str,
     import av
 
     from collision_lessons.track import read_track
-    from collision_lessons.verify.compare import apex_checks, collision_checks, position_stats
+    from collision_lessons.verify.apex import apex_checks
+    from collision_lessons.verify.compare import collision_checks, position_stats
     from collision_lessons.verify.measure import observe, region_conflicts
     from collision_lessons.verify.physics import check_physics
 

@@ -10,7 +10,8 @@ from typing import TYPE_CHECKING, Any
 from collision_lessons.verify.bounds import POSITION_TOL_M, Bounds
 
 if TYPE_CHECKING:  # importing the measuring modules costs NumPy, SciPy and PyAV
-    from collision_lessons.verify.compare import ApexCheck, CollisionCheck, PositionStats
+    from collision_lessons.verify.apex import ApexCheck
+    from collision_lessons.verify.compare import CollisionCheck, PositionStats
     from collision_lessons.verify.physics import PhysicsCheck
 
 __all__ = ["LessonResult", "format_result"]
