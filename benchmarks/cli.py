@@ -63,7 +63,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 
-def _runner(number: int) -> Callable[[BenchConfig, Path], Section]:
+def _runner(number: int) -> Callable[..., Section]:
     if number == 1:
         from benchmarks.core_bench import run_core_section
 
@@ -101,7 +101,9 @@ def run_bench(cfg: BenchConfig, numbers: Sequence[int], output: Path, *, command
         load = os.getloadavg()
         t0 = time.perf_counter()
         try:
-            section = _runner(number)(cfg, figures)
+            # Section 4's paper estimate reads section 2's per-lesson costs if it ran.
+            section = (_runner(number)(cfg, figures, sections) if number == 4
+                       else _runner(number)(cfg, figures))
         except Exception as exc:  # a failing section must not lose the others' results
             ok = False
             traceback.print_exc()

@@ -29,7 +29,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -189,16 +189,11 @@ def _costs_of(entries: dict[str, dict[str, Any]]) -> dict[str, tuple[float, int]
             for name, e in entries.items()}
 
 
-def _published_costs() -> tuple[dict[str, dict[str, tuple[float, int]]], float | None]:
-    """From the last full run of section 2 (docs/benchmarks/results.json): per quality and
-    lesson, (render seconds with ``--jobs 1``, bytes); and how much slower each render was when
-    two shared the machine (``--jobs 2`` wall over ``--jobs 1`` wall, times 2), or None."""
-    path = ROOT / "docs" / "benchmarks" / "results.json"
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-        render = next(s for s in data["sections"] if s["key"] == "render")["data"]
-    except (OSError, ValueError, KeyError, StopIteration):
-        return {}, None
+def _section_costs(render: dict[str, Any]
+                   ) -> tuple[dict[str, dict[str, tuple[float, int]]], float | None]:
+    """From section 2's data: per quality and lesson, (render seconds with ``--jobs 1``,
+    bytes); and how much slower each render was when two shared the machine (``--jobs 2`` wall
+    over ``--jobs 1`` wall, times 2), or None."""
     found = {}
     for quality in QUALITY_ORDER:
         lessons = render.get(quality, {}).get("lessons", {})
@@ -212,8 +207,23 @@ def _published_costs() -> tuple[dict[str, dict[str, tuple[float, int]]], float |
     return found, shared
 
 
-def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
+def _published_render_data() -> dict[str, Any]:
+    """Section 2's data from the last run that measured it (docs/benchmarks/results.json)."""
+    path = ROOT / "docs" / "benchmarks" / "results.json"
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        render: dict[str, Any] = next(s for s in data["sections"] if s["key"] == "render")["data"]
+    except (OSError, ValueError, KeyError, StopIteration):
+        return {}
+    return render or {}
+
+
+def run_cluster_section(cfg: BenchConfig, figures: Path, earlier: Sequence[Section] = ()
+                        ) -> Section:
+    """Section 4; its paper estimate takes the per-lesson costs of section 2 from ``earlier``
+    (the sections of this run) if it ran, else from the last published run."""
     section = Section("cluster", "4. Rendering on a Dask cluster")
+    render = next((s.data for s in earlier if s.key == "render" and s.data), None)
     try:
         import distributed  # noqa: F401
         from distributed import LocalCluster
@@ -281,7 +291,7 @@ def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
             if tools is not None:
                 tools.stop()
         data["fingerprint_s"] = _fingerprint_s(client.root)
-        _tables(section, data)
+        _tables(section, data, render)
         section.data = data
     finally:
         shutil.rmtree(folder, ignore_errors=True)
@@ -291,7 +301,8 @@ def run_cluster_section(cfg: BenchConfig, figures: Path) -> Section:
 LOCAL = "local pool (--jobs 2)"
 
 
-def _tables(section: Section, data: dict[str, Any]) -> None:
+def _tables(section: Section, data: dict[str, Any], render: dict[str, Any] | None = None
+            ) -> None:
     runs: dict[str, dict[str, Any]] = data["runs"]
     table = Table("All lessons, three engines, same run (engines in turn)",
                   ["quality", "engine", "wall time (runs)", "load at start", "CPU time (runs)",
@@ -334,25 +345,28 @@ def _tables(section: Section, data: dict[str, Any]) -> None:
         "inputs before it publishes; these are inside the per-lesson CPU figures, with the "
         "idle Dask processes' heartbeats.")
     section.tables.append(over)
-    _estimate_table(section, data, overheads)
+    _estimate_table(section, data, overheads, render)
 
 
-def _estimate_table(section: Section, data: dict[str, Any], overheads: dict[str, float]
-                    ) -> None:
+def _estimate_table(section: Section, data: dict[str, Any], overheads: dict[str, float],
+                    render: dict[str, Any] | None = None) -> None:
     runs: dict[str, dict[str, Any]] = data["runs"]
-    published, shared = _published_costs()
+    this_run = render is not None
+    costs_by_quality, shared = _section_costs(render if render is not None
+                                              else _published_render_data())
     factor = shared if shared is not None else SHARED_SLOWDOWN
+    where = ("section 2 of this run" if this_run
+             else "the last full run of section 2 (docs/benchmarks/results.json)")
     per_quality: dict[str, dict[str, tuple[float, int]]] = {}
     sources = []
-    # The published run measured every quality with the machine otherwise idle; this run's
-    # wall times carry the load of whatever else ran beside it, so they are the fallback.
+    # Section 2 measured every quality one render at a time; section 4's wall times carry two
+    # renders at once and the clusters' own load, so they are the fallback.
     for quality in QUALITY_ORDER:
         measured = runs.get(quality, {}).get(LOCAL)
-        if quality in published:
+        if quality in costs_by_quality:
             per_quality[quality] = {n: (s * factor, b) for n, (s, b) in
-                                    published[quality].items()}
-            sources.append(f"{quality}: the last full run of section 2 (`--jobs 1`, "
-                           f"docs/benchmarks/results.json) x {factor:.2f}")
+                                    costs_by_quality[quality].items()}
+            sources.append(f"{quality}: {where} (`--jobs 1`) x {factor:.2f}")
         elif measured and measured["costs"]:
             per_quality[quality] = dict(measured["costs"])
             sources.append(f"{quality}: this run (`--jobs 2`, wall time under this run's load)")

@@ -21,3 +21,23 @@ def test_the_cpu_of_a_child_that_ran_and_exited_is_counted_in_its_group() -> Non
 
 def test_a_group_with_no_process_spent_nothing() -> None:
     assert group_cpu_seconds({2**22 + 12345}) == 0.0
+
+
+def test_the_paper_estimate_takes_every_quality_from_section_2_of_the_same_run() -> None:
+    from benchmarks.cluster_bench import LOCAL, _estimate_table
+    from benchmarks.report_model import Section
+
+    lessons = {f"lesson-{k}": {"entry": {"render_seconds": 10.0 + k, "bytes": {"v.mp4": 1000}}}
+               for k in range(3)}
+    render = {q: {"lessons": lessons} for q in ("preview", "720p", "1080p", "4k")}
+    render["full"] = {"--jobs 1": {"seconds": 100.0}, "--jobs 2": {"seconds": 60.0}}
+    # Section 4's own runs cover two qualities only: they must not be what the estimate uses.
+    data = {"runs": {"preview": {LOCAL: {"costs": {"lesson-0": (99.0, 1)}}},
+                     "1080p": {LOCAL: {"costs": {"lesson-0": (99.0, 1)}}}}}
+    section = Section("cluster", "4")
+    _estimate_table(section, data, {"dask scheduler + 2 dask worker": 0.5}, render)
+    (table,) = section.tables
+    assert "40 renders (10 lessons x 4 qualities)" in table.title
+    sources = data["estimate_inputs"]["sources"]
+    assert len(sources) == 4 and all("section 2 of this run" in s and "x 1.20" in s
+                                     for s in sources)
