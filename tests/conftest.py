@@ -9,6 +9,10 @@ read it).
 seeds, ``COLLISION_SEARCH_FACTOR`` (default 20) times as many examples per test, and keeps what
 it finds in ``.hypothesis/``; a counterexample it finds is then pinned with ``@example`` in the
 test it broke.
+
+The tests run on every core (pytest-xdist, ``-n logical`` in pyproject.toml, at most four
+workers; ``-n 0`` runs them in one process): each test file is a group that one worker runs, and
+what is expensive and read-only is made once per run (tests/shared_runs.py).
 """
 
 from __future__ import annotations
@@ -16,7 +20,6 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -25,6 +28,8 @@ from typing import Any
 import pytest
 from hypothesis import settings
 from hypothesis_examples import examples
+from shared_runs import SharedJob
+from worst_cases import merge_worker, send_to_controller, summarise
 
 PROFILE_ENV = "COLLISION_HYPOTHESIS"
 _profile = os.environ.get(PROFILE_ENV, "same-examples")
@@ -36,26 +41,107 @@ settings.register_profile("search", derandomize=False, print_blob=True,
                           max_examples=examples(settings.default.max_examples))
 settings.load_profile(_profile)
 
-#: One speech cache for the whole session, shared by every copy of the repository the tests
-#: render and by their workers (it is safe for parallel writers): each sentence is synthesised
-#: once per session. A cache named by the caller's own $COLLISION_SPEECH_CACHE is used instead.
+#: One speech cache for the whole run, shared by every copy of the repository the tests render,
+#: by their render workers and by the xdist workers (made in the controlling process, before
+#: the xdist workers start: they inherit its environment; the cache is safe for parallel
+#: writers): each sentence is synthesised once per run. A cache named by the caller's own
+#: $COLLISION_SPEECH_CACHE is used instead.
 SPEECH_CACHE_ENV = "COLLISION_SPEECH_CACHE"
 _OWN_SPEECH_CACHE = SPEECH_CACHE_ENV not in os.environ
 if _OWN_SPEECH_CACHE:
     os.environ[SPEECH_CACHE_ENV] = tempfile.mkdtemp(prefix="collision-speech-")
 
 
-@pytest.fixture(scope="session")
-def rendered_repo(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A copy of this repository with every lesson rendered at preview quality by the real
-    command (two workers): made once per session, shared by the scene, pipeline and verify
-    tests; a test that changes something works on its own copy (``copy_rendered``)."""
-    from pipeline_helpers import REPO, copy_tree, run_cli
+#: What many tests read and none changes, made once per run however many workers run the tests
+#: (tests/shared_runs.py), started in the background as soon as a collected test needs it.
+RENDERS_FIXTURE = "rendered_repo"
+CALLS_FIXTURE = "lesson_calls"
+_JOBS: dict[str, SharedJob] = {}
+#: Fixtures whose values live in a worker's memory (scenes built, synthetic videos): the tests
+#: that use one run on one worker, so each value is made once (--dist loadgroup).
+PER_WORKER_GROUPS = {"built": "scene-builds", "synthetic": "synthetic-videos"}
+_CLI = "import sys; from collision_lessons.cli import main; sys.exit(main(sys.argv[1:]))"
 
-    root = copy_tree(REPO, tmp_path_factory.mktemp("repo") / "repo")
-    outcome = run_cli(root, "render", "--quality", "preview", "--jobs", "2")
-    assert outcome.code == 0, outcome.out + outcome.err
-    return root
+
+def _copy_repository(folder: Path) -> None:
+    from pipeline_helpers import REPO, copy_tree
+
+    copy_tree(REPO, folder / "repo")
+
+
+def _job_commands(folder: Path) -> dict[str, tuple[list[str], Any]]:
+    return {
+        # Every lesson at preview quality by the real command, two workers.
+        RENDERS_FIXTURE: ([sys.executable, "-c", _CLI, "--root", str(folder / "repo"), "render",
+                           "--quality", "preview", "--jobs", "2"], _copy_repository),
+        # Every lesson built under cProfile (tests/scene_builds.py).
+        CALLS_FIXTURE: ([sys.executable, str(Path(__file__).with_name("scene_builds.py")),
+                         str(folder / "calls.json")], None),
+    }
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line("markers", "xdist_group(name): run on the worker of this group")
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Each test file is a group of its own (module fixtures are made once), except that the
+    tests of a per-worker fixture share its group. Before xdist's own hook reads the groups."""
+    for item in items:
+        if item.get_closest_marker("xdist_group") is not None:
+            continue
+        names = getattr(item, "fixturenames", ())
+        group = next((g for f, g in PER_WORKER_GROUPS.items() if f in names),
+                     item.nodeid.split("::")[0])
+        item.add_marker(pytest.mark.xdist_group(group))
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """Start the shared background jobs the collected tests need (the first worker does)."""
+    needed = {name for item in session.items for name in getattr(item, "fixturenames", ())}
+    factory = session.config._tmp_path_factory  # type: ignore[attr-defined]
+    for fixture in (RENDERS_FIXTURE, CALLS_FIXTURE):
+        if fixture in needed and fixture not in _JOBS:
+            job = SharedJob(factory, fixture.replace("_", "-"))
+            argv, prepare = _job_commands(job.folder)[fixture]
+            job.start(argv, cwd=Path(__file__).resolve().parents[1], prepare=prepare)
+            _JOBS[fixture] = job
+
+
+def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
+    send_to_controller(session.config)
+    for job in _JOBS.values():
+        job.finish(interrupted=exitstatus == pytest.ExitCode.INTERRUPTED)
+    if _OWN_SPEECH_CACHE:
+        shutil.rmtree(os.environ[SPEECH_CACHE_ENV], ignore_errors=True)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node: Any, error: object) -> None:
+    """An xdist worker is done: keep the stress records it sent."""
+    merge_worker(node.config, node)
+
+
+def pytest_terminal_summary(terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
+    summarise(terminalreporter, config)
+
+
+def _job(fixture: str) -> SharedJob:
+    if fixture not in _JOBS:
+        pytest.fail(f"the background job of {fixture} was not started: a test that uses it "
+                    "must be collected")
+    return _JOBS[fixture]
+
+
+@pytest.fixture(scope="session")
+def rendered_repo() -> Path:
+    """A copy of this repository with every lesson rendered at preview quality by the real
+    command (two workers): made once per run, shared by the scene, pipeline and verify tests of
+    every worker; a test that changes something works on its own copy (``copy_rendered``)."""
+    job = _job(RENDERS_FIXTURE)
+    job.wait()
+    return job.folder / "repo"
 
 
 @pytest.fixture(scope="session")
@@ -67,51 +153,12 @@ def built(tmp_path_factory: pytest.TempPathFactory) -> Any:
     return Builds(tmp_path_factory.mktemp("media"))
 
 
-#: The background build of every lesson under cProfile (tests/scene_builds.py), if a test
-#: needs what the lessons call: (process, output file, log file).
-_CALLS_JOB: tuple[subprocess.Popen[bytes], Path, Path] | None = None
-CALLS_FIXTURE = "lesson_calls"
-
-
-def pytest_collection_finish(session: pytest.Session) -> None:
-    """Start the profiled builds at once, on the other core, if a collected test needs them."""
-    global _CALLS_JOB
-    if _CALLS_JOB is None and any(CALLS_FIXTURE in getattr(item, "fixturenames", ())
-                                  for item in session.items):
-        folder = Path(tempfile.mkdtemp(prefix="collision-lesson-calls-"))
-        out, log = folder / "calls.json", folder / "log.txt"
-        with log.open("wb") as stream:
-            process = subprocess.Popen(
-                [sys.executable, str(Path(__file__).with_name("scene_builds.py")), str(out)],
-                cwd=Path(__file__).resolve().parents[1], stdout=stream, stderr=stream)
-        _CALLS_JOB = (process, out, log)
-
-
-def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
-    if _OWN_SPEECH_CACHE:
-        shutil.rmtree(os.environ[SPEECH_CACHE_ENV], ignore_errors=True)
-    if _CALLS_JOB is not None:
-        process, out, _ = _CALLS_JOB
-        if process.poll() is None:
-            process.kill()
-            process.wait()
-        shutil.rmtree(out.parent, ignore_errors=True)
-
-
 @pytest.fixture(scope="session")
 def lesson_calls() -> dict[str, dict[str, set[tuple[str, str]]]]:
     """Every lesson of lessons.toml -> {"called", "direct"}: the project functions its build ran
     (tests/scene_builds.py: project_calls), from the background job started at collection."""
-    if _CALLS_JOB is None:
-        pytest.fail(f"the profiled builds were not started: a test that uses {CALLS_FIXTURE} "
-                    "must be collected")
-    process, out, log = _CALLS_JOB
-    try:
-        code = process.wait(timeout=900)
-    except subprocess.TimeoutExpired:
-        pytest.fail("the profiled builds took more than 15 minutes")
-    if code != 0:
-        pytest.fail(f"the profiled builds failed:\n{log.read_text(errors='replace')[-3000:]}")
-    data = json.loads(out.read_text(encoding="utf-8"))
+    job = _job(CALLS_FIXTURE)
+    job.wait()
+    data = json.loads((job.folder / "calls.json").read_text(encoding="utf-8"))
     return {lesson: {kind: {(m, n) for m, n in pairs} for kind, pairs in sets.items()}
             for lesson, sets in data.items()}

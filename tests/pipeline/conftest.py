@@ -13,15 +13,20 @@ from pathlib import Path
 
 import pytest
 from pipeline_helpers import FIXTURE, copy_rendered, copy_tree, run_cli
+from shared_runs import shared_folder
 
 
 @pytest.fixture(scope="session")
 def rendered_fixture(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The fixture project, every lesson rendered at preview quality with two workers."""
-    root = copy_tree(FIXTURE, tmp_path_factory.mktemp("fixture") / "project")
-    outcome = run_cli(root, "render", "--quality", "preview", "--jobs", "2")
-    assert outcome.code == 0, outcome.out + outcome.err
-    return root
+    """The fixture project, every lesson rendered at preview quality with two workers: once
+    per run, by the first xdist worker that needs it (tests/shared_runs.py)."""
+
+    def render(folder: Path) -> None:
+        root = copy_tree(FIXTURE, folder / "project")
+        outcome = run_cli(root, "render", "--quality", "preview", "--jobs", "2")
+        assert outcome.code == 0, outcome.out + outcome.err
+
+    return shared_folder(tmp_path_factory, "rendered-fixture", render) / "project"
 
 
 @pytest.fixture

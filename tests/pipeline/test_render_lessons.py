@@ -181,14 +181,17 @@ def test_the_page_plays_every_video_with_its_captions_in_chromium(rendered_repo:
 
 # -- only what changed --------------------------------------------------------------------------
 
-def test_a_render_with_nothing_changed_does_no_heavy_work(rendered_repo: Path) -> None:
+def test_a_render_with_nothing_changed_does_no_heavy_work(rendered_repo: Path,
+                                                          tmp_path: Path) -> None:
     # Its time is measured by the benchmark (no timing here); what keeps it short is checked:
     # no worker, no Manim or numpy imported, the module analyses read from the cache.
-    run_cli_process(rendered_repo, "list", "--quality", "preview")  # the cache is written
-    cache = rendered_repo / "media" / ".cache" / ANALYSIS_CACHE
+    # A copy: other xdist workers read the shared render while this test writes.
+    root = copy_rendered(rendered_repo, tmp_path / "repo")
+    run_cli_process(root, "list", "--quality", "preview")  # the cache is written
+    cache = root / "media" / ".cache" / ANALYSIS_CACHE
     assert cache.is_file()
     env = {**os.environ, "PYTHONPROFILEIMPORTTIME": "1"}
-    result = run_cli_process(rendered_repo, "render", "--quality", "preview", env=env)
+    result = run_cli_process(root, "render", "--quality", "preview", env=env)
     assert result.returncode == 0, result.stdout + result.stderr
     assert f"nothing to render; {len(LESSONS)} up to date" in result.stdout
     assert "worker" not in result.stdout

@@ -1,0 +1,116 @@
+"""The work shared by the xdist workers of a run (tests/shared_runs.py): made once, its failure
+reported to every worker, its background process stopped when the run is interrupted."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from shared_runs import SharedJob, shared_folder
+
+
+class _Factory:
+    """A TempPathFactory whose base folder is a test's own."""
+
+    def __init__(self, base: Path) -> None:
+        self.base = base
+
+    def getbasetemp(self) -> Path:
+        return self.base
+
+
+@pytest.fixture
+def factory(tmp_path: Path) -> _Factory:
+    return _Factory(tmp_path / "run")
+
+
+def test_a_shared_folder_is_made_once_and_then_reused(factory: _Factory) -> None:
+    made: list[Path] = []
+
+    def make(folder: Path) -> None:
+        folder.mkdir(parents=True)
+        made.append(folder)
+
+    factory.base.mkdir()
+    first = shared_folder(factory, "thing", make)  # type: ignore[arg-type]
+    second = shared_folder(factory, "thing", make)  # type: ignore[arg-type]
+    assert first == second and made == [first]
+
+
+def test_a_shared_folder_that_failed_fails_the_next_worker_without_trying_again(
+        factory: _Factory) -> None:
+    calls = []
+
+    def make(folder: Path) -> None:
+        calls.append(folder)
+        raise RuntimeError("no disk")
+
+    factory.base.mkdir()
+    with pytest.raises(RuntimeError, match="no disk"):
+        shared_folder(factory, "thing", make)  # type: ignore[arg-type]
+    with pytest.raises(pytest.fail.Exception, match="RuntimeError: no disk"):
+        shared_folder(factory, "thing", make)  # type: ignore[arg-type]
+    assert len(calls) == 1
+
+
+def test_a_job_starts_once_and_any_worker_reads_its_output(factory: _Factory) -> None:
+    job = SharedJob(factory, "job")  # type: ignore[arg-type]
+    other = SharedJob(factory, "job")  # type: ignore[arg-type]
+    argv = [sys.executable, "-c", "print('made')"]
+    assert job.start(argv, cwd=factory.base.parent)
+    assert not other.start(argv, cwd=factory.base.parent)
+    assert "made" in other.wait(timeout=60)
+    job.finish(interrupted=False)
+
+
+def test_a_failed_job_fails_with_its_exit_code_and_log(factory: _Factory) -> None:
+    job = SharedJob(factory, "job")  # type: ignore[arg-type]
+    job.start([sys.executable, "-c", "import sys; print('broken'); sys.exit(3)"],
+              cwd=factory.base.parent)
+    with pytest.raises(pytest.fail.Exception, match=r"exit code 3\):\nbroken"):
+        job.wait(timeout=60)
+
+
+def test_waiting_for_a_job_that_was_never_started_fails_at_once(factory: _Factory) -> None:
+    start = time.monotonic()
+    with pytest.raises(pytest.fail.Exception, match="never started"):
+        SharedJob(factory, "job").wait(timeout=60)  # type: ignore[arg-type]
+    assert time.monotonic() - start < 5
+
+
+def test_waiting_is_bounded(factory: _Factory) -> None:
+    job = SharedJob(factory, "job")  # type: ignore[arg-type]
+    job.start(["sleep", "30"], cwd=factory.base.parent)
+    try:
+        with pytest.raises(pytest.fail.Exception, match="took more than 1 s"):
+            job.wait(timeout=1)
+    finally:
+        job.finish(interrupted=True)
+
+
+def test_an_interrupted_run_stops_the_job_and_its_children(factory: _Factory,
+                                                           tmp_path: Path) -> None:
+    job = SharedJob(factory, "job")  # type: ignore[arg-type]
+    child = tmp_path / "child.pid"
+    job.start(["sh", "-c", f"sleep 60 & echo $! > {child}; wait"], cwd=factory.base.parent)
+    assert job.process is not None
+    deadline = time.monotonic() + 30
+    while not (child.exists() and child.read_text().strip()):
+        assert time.monotonic() < deadline, "the job never started its child"
+        time.sleep(0.05)
+    start = time.monotonic()
+    job.finish(interrupted=True)
+    assert job.process.poll() is not None and time.monotonic() - start < 15
+    assert not _running(int(child.read_text()))
+
+
+def _running(pid: int) -> bool:
+    """Whether ``pid`` runs (a zombie whose parent died does not: it waits for init to reap it,
+    which some containers' init never does)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except FileNotFoundError:
+        return False
+    return fields[0] != "Z"
