@@ -42,9 +42,10 @@ checker's tolerance of 40) never to be taken for it.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from manim import (
     DOWN,
@@ -89,6 +90,7 @@ __all__ = [
     "TAKEAWAY_WIDTH",
     "TAKEAWAY_Y",
     "TEXT",
+    "TEXT_CACHE_SIZE",
     "TITLE",
     "TITLE_BOTTOM",
     "TITLE_Y",
@@ -111,6 +113,8 @@ __all__ = [
 ]
 
 _Glyphs = TypeVar("_Glyphs", bound=Mobject)
+#: Distinct texts kept per process (a lesson shows a few dozen).
+TEXT_CACHE_SIZE = 512
 
 # Okabe-Ito colours.
 ORANGE = "#E69F00"
@@ -223,10 +227,25 @@ def _without_svg_paths(glyphs: _Glyphs) -> _Glyphs:
     return glyphs
 
 
-def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -> Text:
-    """Text in the lesson font (Pango, no LaTeX)."""
+@functools.lru_cache(maxsize=TEXT_CACHE_SIZE)
+def _made_text(content: str, size: int, colour: str, options: tuple[tuple[str, Any], ...]
+               ) -> Text:
     return _without_svg_paths(
-        Text(content, font=FONT, font_size=size, color=colour, **kwargs))  # type: ignore[arg-type]
+        Text(content, font=FONT, font_size=size, color=colour, **dict(options)))
+
+
+def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -> Text:
+    """Text in the lesson font (Pango, no LaTeX).
+
+    Each distinct text is made once per process and copied (as Manim's own SVG cache does for
+    formulas): parsing Pango's SVG is most of the cost, a copy a tenth of it, and a narrated
+    render builds its scene twice (the rehearsal, then the frames)."""
+    options = tuple(sorted(kwargs.items()))
+    try:
+        made = _made_text(content, size, colour, options)
+    except TypeError:  # an option that cannot be a cache key (a dict of colours, say)
+        made = _made_text.__wrapped__(content, size, colour, options)
+    return made.copy()
 
 
 def formula(latex: str, colour: str = TEXT, size: int = MATH) -> MathTex:
