@@ -11,8 +11,9 @@ it finds in ``.hypothesis/``; a counterexample it finds is then pinned with ``@e
 test it broke.
 
 The tests run on every core (pytest-xdist, ``-n logical`` in pyproject.toml, at most four
-workers; ``-n 0`` runs them in one process): each test file is a group that one worker runs, and
-what is expensive and read-only is made once per run (tests/shared_runs.py).
+workers; ``-n 0`` runs them in one process): each test file is a unit that one worker runs
+(tests/xdist_groups.py), and what is expensive and read-only is made once per run
+(tests/shared_runs.py).
 """
 
 from __future__ import annotations
@@ -28,8 +29,9 @@ from typing import Any
 import pytest
 from hypothesis import settings
 from hypothesis_examples import examples
-from shared_runs import SharedJob
+from shared_runs import SharedJob, run_folder
 from worst_cases import merge_worker, send_to_controller, summarise
+from xdist_groups import UnitScheduling, write_units
 
 PROFILE_ENV = "COLLISION_HYPOTHESIS"
 _profile = os.environ.get(PROFILE_ENV, "same-examples")
@@ -57,9 +59,9 @@ if _OWN_SPEECH_CACHE:
 RENDERS_FIXTURE = "rendered_repo"
 CALLS_FIXTURE = "lesson_calls"
 _JOBS: dict[str, SharedJob] = {}
-#: Fixtures whose values live in a worker's memory (scenes built, synthetic videos): the tests
-#: that use one run on one worker, so each value is made once (--dist loadgroup).
-PER_WORKER_GROUPS = {"built": "scene-builds", "synthetic": "synthetic-videos"}
+#: How much lower an xdist worker's priority is than the shared jobs' (twice their share at 3).
+WORKER_NICENESS = 3
+_RENICED: list[bool] = []
 _CLI = "import sys; from collision_lessons.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
@@ -80,21 +82,18 @@ def _job_commands(folder: Path) -> dict[str, tuple[list[str], Any]]:
     }
 
 
-def pytest_configure(config: pytest.Config) -> None:
-    config.addinivalue_line("markers", "xdist_group(name): run on the worker of this group")
-
-
-@pytest.hookimpl(tryfirst=True)
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Each test file is a group of its own (module fixtures are made once), except that the
-    tests of a per-worker fixture share its group. Before xdist's own hook reads the groups."""
-    for item in items:
-        if item.get_closest_marker("xdist_group") is not None:
-            continue
-        names = getattr(item, "fixturenames", ())
-        group = next((g for f, g in PER_WORKER_GROUPS.items() if f in names),
-                     item.nodeid.split("::")[0])
-        item.add_marker(pytest.mark.xdist_group(group))
+    if "PYTEST_XDIST_WORKER" in os.environ:
+        write_units(items, run_folder(config._tmp_path_factory))  # type: ignore[attr-defined]
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_make_scheduler(config: pytest.Config, log: Any) -> Any:
+    """The suite's split of the tests between workers (tests/xdist_groups.py)."""
+    if config.getvalue("dist") != "loadscope":
+        return None
+    folder = config._tmp_path_factory.getbasetemp()  # type: ignore[attr-defined]
+    return UnitScheduling(config, log, folder)
 
 
 def pytest_collection_finish(session: pytest.Session) -> None:
@@ -107,6 +106,11 @@ def pytest_collection_finish(session: pytest.Session) -> None:
             argv, prepare = _job_commands(job.folder)[fixture]
             job.start(argv, cwd=Path(__file__).resolve().parents[1], prepare=prepare)
             _JOBS[fixture] = job
+    if _JOBS and "PYTEST_XDIST_WORKER" in os.environ and not _RENICED:
+        # Most pipeline tests wait for the shared render: it gets the larger share of the
+        # cores while the workers run the tests that need nothing (the jobs keep niceness 0).
+        os.nice(WORKER_NICENESS)
+        _RENICED.append(True)
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
