@@ -6,6 +6,10 @@ xdist's own ``--dist loadgroup`` cannot do this with pytest 9 (it renames ``item
 which pytest no longer reads), so the suite runs ``--dist loadscope`` with this scheduler: each
 worker writes the unit of every test it collected (from the test's fixtures) to the run folder,
 and the controlling process reads it when it splits the tests into units.
+
+Order: xdist hands out the largest units first, one at a time as workers free up. The units with
+a test of the shared render (``rendered_repo``, made in the background from the start) are
+handed out after all the others, so the workers run what needs nothing while it renders.
 """
 
 from __future__ import annotations
@@ -18,11 +22,13 @@ from typing import Any
 import pytest
 from xdist.scheduler import LoadScopeScheduling
 
-__all__ = ["PER_WORKER_UNITS", "UNITS_FILE", "UnitScheduling", "write_units"]
+__all__ = ["LATE_FIXTURE", "PER_WORKER_UNITS", "UNITS_FILE", "UnitScheduling", "write_units"]
 
 #: Fixtures whose values live in a worker's memory -> the unit of the tests that use them.
 PER_WORKER_UNITS = {"built": "scene-builds", "synthetic": "synthetic-videos"}
 UNITS_FILE = "xdist-units.json"
+#: The tests of the shared render: their units go last.
+LATE_FIXTURE = "rendered_repo"
 
 
 def _file_of(nodeid: str) -> str:
@@ -30,30 +36,49 @@ def _file_of(nodeid: str) -> str:
 
 
 def write_units(items: list[pytest.Item], folder: Path) -> None:
-    """In a worker, after collection: the unit of each test that is not its file's."""
-    units = {}
+    """In a worker, after collection: the unit of each test that is not its file's, and the
+    units that wait for the shared render."""
+    units, late = {}, set()
     for item in items:
         names = getattr(item, "fixturenames", ())
         unit = next((u for fixture, u in PER_WORKER_UNITS.items() if fixture in names), None)
         if unit is not None:
             units[item.nodeid] = unit
+        if LATE_FIXTURE in names:
+            late.add(unit or _file_of(item.nodeid))
     # Every worker collects the same tests and writes the same file: one rename each.
     pending = folder / f".{UNITS_FILE}.{os.getpid()}"
-    pending.write_text(json.dumps(units), encoding="utf-8")
+    pending.write_text(json.dumps({"units": units, "late": sorted(late)}), encoding="utf-8")
     os.replace(pending, folder / UNITS_FILE)
 
 
 class UnitScheduling(LoadScopeScheduling):
-    """``loadscope`` whose scope of a test is its unit (see the module docstring)."""
+    """``loadscope`` whose scope of a test is its unit, the late units last (see the module
+    docstring)."""
 
     def __init__(self, config: pytest.Config, log: Any, folder: Path) -> None:
         super().__init__(config, log)
         self._folder = folder
-        self._units: dict[str, str] | None = None
+        self._read: dict[str, Any] | None = None
 
-    def _split_scope(self, nodeid: str) -> str:
-        if self._units is None:
+    def _written(self) -> dict[str, Any]:
+        if self._read is None:
             # Read once, when the tests are split: every worker has collected by then.
             path = self._folder / UNITS_FILE
-            self._units = json.loads(path.read_text(encoding="utf-8")) if path.exists() else {}
-        return self._units.get(nodeid, _file_of(nodeid))
+            self._read = (json.loads(path.read_text(encoding="utf-8")) if path.exists()
+                          else {"units": {}, "late": []})
+        return self._read
+
+    def _split_scope(self, nodeid: str) -> str:
+        unit: str = self._written()["units"].get(nodeid, _file_of(nodeid))
+        return unit
+
+    def schedule(self) -> None:
+        first = self.collection is None
+        super().schedule()  # the first unit of each worker: the largest ones
+        if first and self.collection:
+            late = set(self._written()["late"])
+            waiting = list(self.workqueue.items())
+            self.workqueue.clear()
+            for scope, nodeids in sorted(waiting, key=lambda item: item[0] in late):
+                self.workqueue[scope] = nodeids
