@@ -61,7 +61,6 @@ CALLS_FIXTURE = "lesson_calls"
 _JOBS: dict[str, SharedJob] = {}
 #: How much lower an xdist worker's priority is than the shared jobs' (twice their share at 3).
 WORKER_NICENESS = 3
-_RENICED: list[bool] = []
 _CLI = "import sys; from collision_lessons.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
@@ -102,15 +101,15 @@ def pytest_collection_finish(session: pytest.Session) -> None:
     factory = session.config._tmp_path_factory  # type: ignore[attr-defined]
     for fixture in (RENDERS_FIXTURE, CALLS_FIXTURE):
         if fixture in needed and fixture not in _JOBS:
-            job = SharedJob(factory, fixture.replace("_", "-"))
+            job = SharedJob(factory, _job_name(fixture))
             argv, prepare = _job_commands(job.folder)[fixture]
             job.start(argv, cwd=Path(__file__).resolve().parents[1], prepare=prepare)
             _JOBS[fixture] = job
-    if _JOBS and "PYTEST_XDIST_WORKER" in os.environ and not _RENICED:
-        # Most pipeline tests wait for the shared render: it gets the larger share of the
-        # cores while the workers run the tests that need nothing (the jobs keep niceness 0).
+    if _JOBS and "PYTEST_XDIST_WORKER" in os.environ:
+        # Once per worker (collection finishes once). Most pipeline tests wait for the shared
+        # render: it gets the larger share of the cores while the workers run the tests that
+        # need nothing (the jobs keep niceness 0).
         os.nice(WORKER_NICENESS)
-        _RENICED.append(True)
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
@@ -131,20 +130,17 @@ def pytest_terminal_summary(terminalreporter: Any, exitstatus: int, config: pyte
     summarise(terminalreporter, config)
 
 
-def _job(fixture: str) -> SharedJob:
-    if fixture not in _JOBS:
-        pytest.fail(f"the background job of {fixture} was not started: a test that uses it "
-                    "must be collected")
-    return _JOBS[fixture]
+def _job_name(fixture: str) -> str:
+    return fixture.replace("_", "-")
 
 
 @pytest.fixture(scope="session")
-def rendered_repo() -> Path:
+def rendered_repo(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A copy of this repository with every lesson rendered at preview quality by the real
     command (two workers): made once per run, shared by the scene, pipeline and verify tests of
     every worker; a test that changes something works on its own copy (``copy_rendered``)."""
-    job = _job(RENDERS_FIXTURE)
-    job.wait()
+    job = SharedJob(tmp_path_factory, _job_name(RENDERS_FIXTURE))
+    job.wait()  # fails if no worker started it
     return job.folder / "repo"
 
 
@@ -158,11 +154,13 @@ def built(tmp_path_factory: pytest.TempPathFactory) -> Any:
 
 
 @pytest.fixture(scope="session")
-def lesson_calls() -> dict[str, dict[str, set[tuple[str, str]]]]:
+def lesson_calls(
+    tmp_path_factory: pytest.TempPathFactory,
+) -> dict[str, dict[str, set[tuple[str, str]]]]:
     """Every lesson of lessons.toml -> {"called", "direct"}: the project functions its build ran
     (tests/scene_builds.py: project_calls), from the background job started at collection."""
-    job = _job(CALLS_FIXTURE)
-    job.wait()
+    job = SharedJob(tmp_path_factory, _job_name(CALLS_FIXTURE))
+    job.wait()  # fails if no worker started it
     data = json.loads((job.folder / "calls.json").read_text(encoding="utf-8"))
     return {lesson: {kind: {(m, n) for m, n in pairs} for kind, pairs in sets.items()}
             for lesson, sets in data.items()}
