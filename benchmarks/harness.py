@@ -108,6 +108,8 @@ WARMUP_BELOW = 0.2
 #: With automatic ``number``, each repeat makes enough calls to last about this long (s), so
 #: microsecond functions are not timed one call at a time.
 REPEAT_AT_LEAST = 0.05
+#: What :func:`_timed` collects before it times: generations 0 and 1.
+YOUNG_GENERATIONS = 1
 
 
 def measure(
@@ -173,7 +175,11 @@ def measure(
 
 def _timed(fn: Callable[[], T], number: int) -> tuple[T, float]:
     """Seconds per call over ``number`` calls, with the garbage collector off meanwhile."""
-    gc.collect()
+    # The garbage of earlier calls is young (nothing is promoted while the collector is off):
+    # collecting the young generations frees it at a cost that does not grow with the rest of
+    # the heap (a full collection is 0.2 s in a process that has built the ten lessons, and
+    # the core section times 101 calls).
+    gc.collect(YOUNG_GENERATIONS)
     was_enabled = gc.isenabled()
     gc.disable()
     try:
