@@ -113,7 +113,7 @@ __all__ = [
 ]
 
 _Glyphs = TypeVar("_Glyphs", bound=Mobject)
-#: Distinct texts kept per process (a lesson shows a few dozen).
+#: Distinct texts, and formulas, kept per process (a lesson shows a few dozen).
 TEXT_CACHE_SIZE = 512
 
 # Okabe-Ito colours.
@@ -248,9 +248,17 @@ def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -
     return made.copy()
 
 
-def formula(latex: str, colour: str = TEXT, size: int = MATH) -> MathTex:
-    """A formula: the LaTeX of a checked derivation step (never typed in a scene)."""
+@functools.lru_cache(maxsize=TEXT_CACHE_SIZE)
+def _made_formula(latex: str, colour: str, size: int) -> MathTex:
     return _without_svg_paths(MathTex(latex, font_size=size, color=colour))
+
+
+def formula(latex: str, colour: str = TEXT, size: int = MATH) -> MathTex:
+    """A formula: the LaTeX of a checked derivation step (never typed in a scene).
+
+    Made once per process and copied, as :func:`text` is: Manim's own SVG cache would copy its
+    glyphs with their parsed paths each time (see :func:`_without_svg_paths`)."""
+    return _made_formula(latex, colour, size).copy()
 
 
 def slowed_label(content: str) -> Text:

@@ -35,12 +35,14 @@ from typing import Any, ClassVar, cast
 
 from manim import Animation, FadeOut, ManimColor, Mobject, Scene, Text, Wait, config, tempconfig
 from manim.camera.camera import Camera
+from manim.constants import RendererType
 from manim.mobject.opengl.opengl_mobject import OpenGLMobject
 from manim.mobject.text.tex_mobject import SingleStringMathTex
 
 from scenes.kit import theme
 from scenes.kit.lessons import Lesson, lesson_for_scene, make_params
 from scenes.kit.params import LessonError
+from scenes.kit.skipping import SkippingRenderer
 from scenes.kit.soundtrack import NarratedLine, Soundtrack, SpokenCue
 from scenes.kit.spoken import Unsayable, sentences, spoken_form
 from scenes.kit.voice import Narrator, VoiceSettings, narrator
@@ -120,6 +122,11 @@ class TimelineScene(Scene):
         self._narrated: list[NarratedLine] = []
         #: While rehearsing: every caption, shown text and hand-written spoken text (or None).
         self._rehearsal: list[tuple[str, str | None]] | None = None
+        if "renderer" not in kwargs and config.renderer == RendererType.CAIRO:
+            # Draws nothing while skipping (a rehearsal, a build without video).
+            kwargs["renderer"] = SkippingRenderer(
+                camera_class=kwargs.get("camera_class", Camera),
+                skip_animations=kwargs.get("skip_animations", False))
         super().__init__(*args, **kwargs)
 
     # -- set-up ----------------------------------------------------------------------------
