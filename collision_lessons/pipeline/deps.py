@@ -98,6 +98,7 @@ class ModuleGraph:
         self._cache_path = project.cache_dir / ANALYSIS_CACHE if persist else None
         self._stored: dict[str, Any] | None = None  # the file's contents, read on first need
         self._used: dict[str, Module] = {}  # what this graph analysed or read, by cache key
+        self._fresh: set[str] = set()  # the keys of _used analysed here, not read from the file
         self._dumps: dict[str, str] = {}  # ast_digest results, by SHA-256 of the source
 
     def _stored_entries(self, kind: str = "modules") -> dict[str, Any]:
@@ -130,12 +131,16 @@ class ModuleGraph:
             return
         if not self._used and not self._dumps:
             return
+        stored = self._stored_entries()
         used_files = {tuple(json.loads(key)[:2]) for key in self._used}
-        modules = {key: value for key, value in self._stored_entries().items()
-                   if tuple(json.loads(key)[:2]) not in used_files}
-        modules.update((key, module.to_json()) for key, module in self._used.items())
+        # An entry the file holds for a key this graph used is what the analysis makes (the key
+        # holds the source's digest); only new analyses are serialised.
+        new = {key for key in self._used if key not in stored or key in self._fresh}
+        modules = {key: value for key, value in stored.items()
+                   if key in self._used or tuple(json.loads(key)[:2]) not in used_files}
+        modules.update((key, self._used[key].to_json()) for key in new)
         dumps = {**self._stored_entries("ast"), **self._dumps}
-        if modules == self._stored_entries() and dumps == self._stored_entries("ast"):
+        if modules.keys() == stored.keys() and not new and dumps == self._stored_entries("ast"):
             return
         with contextlib.suppress(OSError):
             write_text_atomic(self._cache_path, json.dumps(
@@ -221,6 +226,7 @@ class ModuleGraph:
                 cached.checks = self._checks
             finally:
                 self._checks = None
+            self._fresh.add(stored_key)
         _ANALYSED[key] = cached
         self._used[stored_key] = cached
         return cached

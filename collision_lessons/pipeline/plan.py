@@ -120,8 +120,21 @@ def sha256_file(path: Path) -> str:
     return digest.hexdigest()
 
 
+#: File digests kept by this process, with the ``os.stat`` they were read under.
+_DIGESTS: dict[Path, tuple[tuple[int, ...], str]] = {}
+MAX_DIGESTS = 4096
+
+
+def _stat_key(path: Path) -> tuple[int, ...]:
+    st = path.stat()
+    # Any write changes the ctime, which no tool can set back (unlike the mtime).
+    return (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+
+
 class Hasher:
-    """SHA-256 of files, each read once per plan (``"missing"`` for a file that is gone)."""
+    """SHA-256 of files, each read once per plan (``"missing"`` for a file that is gone); a file
+    whose ``os.stat`` is what it was when this process last read it is not read again (the
+    fonts and TeX files, hashed by every plan)."""
 
     def __init__(self) -> None:
         self._done: dict[Path, str] = {}
@@ -129,10 +142,23 @@ class Hasher:
     def __call__(self, path: Path) -> str:
         if path not in self._done:
             try:
-                self._done[path] = sha256_file(path)
+                self._done[path] = _digest(path)
             except OSError:
                 self._done[path] = "missing"
         return self._done[path]
+
+
+def _digest(path: Path) -> str:
+    key = _stat_key(path)
+    known = _DIGESTS.get(path)
+    if known is not None and known[0] == key:
+        return known[1]
+    digest = sha256_file(path)
+    if _stat_key(path) == key:  # not written to while it was read
+        if len(_DIGESTS) >= MAX_DIGESTS:
+            _DIGESTS.clear()
+        _DIGESTS[path] = (key, digest)
+    return digest
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import textwrap
 from pathlib import Path
 
@@ -308,6 +309,30 @@ def test_an_edited_module_is_analysed_again_and_the_others_are_not(
     assert analyses.seen == ["core.a"]
     assert after.digests["core.a"] != before.digests["core.a"]
     assert after.digests["app.scene"] == before.digests["app.scene"]
+
+
+def test_the_cache_is_written_only_for_new_analyses_one_entry_per_file(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    root = _project_with_media(tmp_path)
+    analyses = Analyses(monkeypatch)
+    first_run(root)
+    cache = root / "media" / ".cache" / ANALYSIS_CACHE
+    before, written = json.loads(cache.read_text())["modules"], cache.stat().st_ino
+    analyses.new_process()
+    first_run(root)
+    assert cache.stat().st_ino == written  # nothing new: not written again
+    (root / "core" / "a.py").write_text(CORE["core/a.py"].replace("K * x", "x * K"))
+    analyses.new_process()
+    first_run(root)
+    after = json.loads(cache.read_text())["modules"]
+    assert {tuple(json.loads(key)[:2]) for key in after.keys() ^ before.keys()} == {
+        ("core.a", "core/a.py")}
+    assert len(after) == len(before)
+    assert {k: v for k, v in after.items() if k in before} == {
+        k: v for k, v in before.items() if k in after}
+    analyses.new_process()
+    ModuleGraph(load_project(root)).closure([("app.scene", "Scene")])
+    assert analyses.seen == []
 
 
 def test_a_damaged_or_foreign_cache_is_ignored(tmp_path: Path,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -210,3 +211,21 @@ def test_the_summary_counts_lessons_by_their_first_reason() -> None:
     assert plan.summary() == "3 to render: 1 parameters changed, 2 core changed; 6 up to date"
     assert Plan("1080p", [LessonPlan("u", "1080p", "up to date")]).summary() == (
         "nothing to render; 1 up to date")
+
+
+def test_a_file_is_hashed_once_per_process_while_its_stat_is_unchanged(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    font = tmp_path / "font.ttf"
+    font.write_bytes(b"a" * 100)
+    reads: list[Path] = []
+    real = plan_module.sha256_file
+    monkeypatch.setattr(plan_module, "sha256_file", lambda p: reads.append(p) or real(p))
+    first = plan_module.Hasher()(font)
+    assert plan_module.Hasher()(font) == first and reads == [font]  # a second plan: no read
+    # Rewritten with its old size and modification time: the change time gives it away.
+    st = font.stat()
+    font.write_bytes(b"b" * 100)
+    os.utime(font, ns=(st.st_atime_ns, st.st_mtime_ns))
+    assert plan_module.Hasher()(font) == real(font) != first
+    font.unlink()
+    assert plan_module.Hasher()(font) == "missing"
