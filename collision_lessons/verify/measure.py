@@ -21,7 +21,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import ndimage
 
 from collision_lessons.track import Track
 from collision_lessons.verify.blocks import BlockSpec, detect_blocks
@@ -258,6 +257,13 @@ def _crossing(prof: np.ndarray, s: np.ndarray, inner: np.ndarray, outer: np.ndar
     return float(s[i - 1] + (s[i] - s[i - 1]) * (0.5 - a0) / (a1 - a0))
 
 
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """The runs of True in the 1-D ``mask``: (first index, last index) of each, in order."""
+    edges = np.diff(mask.astype(np.int8), prepend=0, append=0)
+    starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0] - 1
+    return [(int(a), int(b)) for a, b in zip(starts, ends, strict=True)]
+
+
 def find_face(img: np.ndarray, colour: str, point: tuple[float, float],
               normal: tuple[float, float], offsets: Iterable[float]) -> float | None:
     """Where a straight face line (a wall's face, the floor's surface) is drawn, from pixels.
@@ -279,20 +285,20 @@ def find_face(img: np.ndarray, colour: str, point: tuple[float, float],
     beyond = round(FACE_OUTER_PX / step)
     shifts = []
     h, w = img.shape[:2]
-    for off in offsets:
-        xs = point[0] + tx * off + nx * s
-        ys = point[1] + ty * off + ny * s
-        if xs.min() < 0 or ys.min() < 0 or xs.max() > w or ys.max() > h:
+    shift = np.asarray(list(offsets), dtype=float)[:, None]
+    xs = point[0] + tx * shift + nx * s
+    ys = point[1] + ty * shift + ny * s
+    inside_frame = ((xs.min(axis=1) >= 0) & (ys.min(axis=1) >= 0) & (xs.max(axis=1) <= w)
+                    & (ys.max(axis=1) <= h))
+    # Every line in one call: the samples are computed element by element, as line by line.
+    profiles = sample_rgb(img, xs[inside_frame], ys[inside_frame])
+    strokes = np.sqrt(np.sum((profiles - c) ** 2, axis=2)) < FACE_TOLERANCE
+    for prof, inside in zip(profiles, strokes, strict=True):
+        runs = _runs(inside)
+        if not runs:
             continue
-        prof = sample_rgb(img, xs, ys)
-        inside = np.sqrt(np.sum((prof - c) ** 2, axis=1)) < FACE_TOLERANCE
-        runs, n = ndimage.label(inside)
-        if n == 0:
-            continue
-        centres = [float(s[runs == k].mean()) for k in range(1, n + 1)]
-        k = int(np.argmin(np.abs(centres))) + 1
-        idx = np.nonzero(runs == k)[0]
-        a, b = int(idx[0]), int(idx[-1])
+        centres = [float(s[a:b + 1].mean()) for a, b in runs]
+        a, b = runs[int(np.argmin(np.abs(centres)))]
         if a - beyond < 0 or b + beyond >= len(s):
             continue
         inner = prof[(a + b) // 2]
