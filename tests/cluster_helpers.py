@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime
+import hashlib
 import ipaddress
 import json
 import os
@@ -22,13 +23,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["DASK", "Certificates", "Cluster", "Worker", "make_certificates", "render_processes"]
+from pipeline_helpers import run_cli_process
+
+__all__ = ["DASK", "PER_RENDER", "Certificates", "Cluster", "Worker", "make_certificates",
+           "manifest", "published", "render_on", "render_processes"]
 
 DASK = Path(sys.executable).with_name("dask")
 #: Seconds a scheduler or worker may take to start (the machine is shared, and slow at times).
 START_S = 90.0
 #: Seconds a stopped process gets before it is killed.
 STOP_S = 10.0
+#: Manifest fields that differ between two renders of the same inputs.
+PER_RENDER = {"rendered_at", "render_seconds"}
 
 
 @dataclass(frozen=True)
@@ -235,3 +241,21 @@ def render_processes(local_directory: Path) -> list[int]:
                 and any(str(local_directory).encode() in part for part in command)):
             found.append(int(proc.name))
     return found
+
+
+def manifest(root: Path) -> dict[str, Any]:
+    return json.loads((root / "media" / "manifest.json").read_text(encoding="utf-8"))
+
+
+def published(root: Path) -> dict[str, str]:
+    """Every published file under ``media/lessons`` -> its SHA-256."""
+    base = root / "media" / "lessons"
+    return {p.relative_to(base).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(base.rglob("*")) if p.is_file()}
+
+
+def render_on(cluster: Cluster, root: Path, *args: str, timeout: float = 300
+              ) -> subprocess.CompletedProcess[str]:
+    tls = cluster.certificates.options() if cluster.certificates is not None else []
+    return run_cli_process(root, "render", "--quality", "preview", "--scheduler",
+                           cluster.address, *tls, *args, timeout=timeout)

@@ -59,6 +59,8 @@ if _OWN_SPEECH_CACHE:
 RENDERS_FIXTURE = "rendered_repo"
 CALLS_FIXTURE = "lesson_calls"
 _JOBS: dict[str, SharedJob] = {}
+#: Whether a collected test needs ``lesson_calls`` (set once collection is over).
+_CALLS_NEEDED = False
 #: How much lower an xdist worker's priority is than the shared jobs' (twice their share at 3).
 WORKER_NICENESS = 3
 _CLI = "import sys; from collision_lessons.cli import main; sys.exit(main(sys.argv[1:]))"
@@ -71,13 +73,11 @@ def _copy_repository(folder: Path) -> None:
 
 
 def _job_commands(folder: Path) -> dict[str, tuple[list[str], Any]]:
+    """Each shared job: its command, and what prepares its folder."""
     return {
         # Every lesson at preview quality by the real command, two workers.
         RENDERS_FIXTURE: ([sys.executable, "-c", _CLI, "--root", str(folder / "repo"), "render",
                            "--quality", "preview", "--jobs", "2"], _copy_repository),
-        # Every lesson built under cProfile (tests/scene_builds.py).
-        CALLS_FIXTURE: ([sys.executable, str(Path(__file__).with_name("scene_builds.py")),
-                         str(folder / "calls.json")], None),
     }
 
 
@@ -97,14 +97,15 @@ def pytest_xdist_make_scheduler(config: pytest.Config, log: Any) -> Any:
 
 def pytest_collection_finish(session: pytest.Session) -> None:
     """Start the shared background jobs the collected tests need (the first worker does)."""
+    global _CALLS_NEEDED
     needed = {name for item in session.items for name in getattr(item, "fixturenames", ())}
+    _CALLS_NEEDED = CALLS_FIXTURE in needed
     factory = session.config._tmp_path_factory  # type: ignore[attr-defined]
-    for fixture in (RENDERS_FIXTURE, CALLS_FIXTURE):
-        if fixture in needed and fixture not in _JOBS:
-            job = SharedJob(factory, _job_name(fixture))
-            argv, prepare = _job_commands(job.folder)[fixture]
-            job.start(argv, cwd=Path(__file__).resolve().parents[1], prepare=prepare)
-            _JOBS[fixture] = job
+    if RENDERS_FIXTURE in needed and RENDERS_FIXTURE not in _JOBS:
+        job = SharedJob(factory, _job_name(RENDERS_FIXTURE))
+        argv, prepare = _job_commands(job.folder)[RENDERS_FIXTURE]
+        job.start(argv, cwd=Path(__file__).resolve().parents[1], prepare=prepare)
+        _JOBS[RENDERS_FIXTURE] = job
     if _JOBS and "PYTEST_XDIST_WORKER" in os.environ:
         # Once per worker (collection finishes once). Most pipeline tests wait for the shared
         # render: it gets the larger share of the cores while the workers run the tests that
@@ -147,20 +148,31 @@ def rendered_repo(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.fixture(scope="session")
 def built(tmp_path_factory: pytest.TempPathFactory) -> Any:
     """``built(lesson)``: the lesson's scene built without video, once per session
-    (tests/scene_builds.py)."""
+    (tests/scene_builds.py). If the run needs ``lesson_calls``, the first worker to make this
+    builds every lesson under cProfile now, for its own tests and every worker's calls."""
     from scene_builds import Builds
 
-    return Builds(tmp_path_factory.mktemp("media"))
+    builds = Builds(tmp_path_factory.mktemp("media"))
+    if _CALLS_NEEDED:
+        def write_calls(folder: Path) -> None:
+            (folder / "calls.json").write_text(json.dumps(builds.profile_lessons()),
+                                               encoding="utf-8")
+
+        SharedJob(tmp_path_factory, _job_name(CALLS_FIXTURE)).run_here(write_calls)
+    return builds
 
 
 @pytest.fixture(scope="session")
 def lesson_calls(
-    tmp_path_factory: pytest.TempPathFactory,
+    request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory,
 ) -> dict[str, dict[str, set[tuple[str, str]]]]:
     """Every lesson of lessons.toml -> {"called", "direct"}: the project functions its build ran
-    (tests/scene_builds.py: project_calls), from the background job started at collection."""
+    (tests/scene_builds.py: project_calls), from the builds of ``built``, made in this worker
+    unless another worker has. ``built`` is asked for here, not named as a parameter: a test of
+    these calls would otherwise join the unit of the scene builds (tests/xdist_groups.py)."""
+    request.getfixturevalue("built")
     job = SharedJob(tmp_path_factory, _job_name(CALLS_FIXTURE))
-    job.wait()  # fails if no worker started it
+    job.wait()
     data = json.loads((job.folder / "calls.json").read_text(encoding="utf-8"))
     return {lesson: {kind: {(m, n) for m, n in pairs} for kind, pairs in sets.items()}
             for lesson, sets in data.items()}

@@ -12,8 +12,8 @@ from pathlib import Path
 
 from collision_lessons.cli import main
 
-__all__ = ["CLI", "FIXTURE", "REPO", "Outcome", "copy_rendered", "copy_tree", "run_cli",
-           "run_cli_process"]
+__all__ = ["CLI", "FIXTURE", "REPO", "Outcome", "copy_rendered", "copy_tree", "lessons_to_render",
+           "run_cli", "run_cli_process"]
 
 REPO = Path(__file__).resolve().parents[1]
 FIXTURE = Path(__file__).parent / "pipeline" / "fixtures" / "project"
@@ -57,3 +57,16 @@ def copy_rendered(source: Path, target: Path) -> Path:
     shutil.copytree(source, target, symlinks=True,
                     ignore=shutil.ignore_patterns("__pycache__", ".cache", ".tmp"))
     return target
+
+
+def lessons_to_render(root: Path) -> set[str]:
+    """The lessons a preview render of the project at ``root`` would render now (its plan)."""
+    from collision_lessons.pipeline.manifest import read_manifest
+    from collision_lessons.pipeline.plan import make_plan
+    from collision_lessons.pipeline.project import load_project, read_lessons
+
+    project = load_project(root)
+    lessons = read_lessons(project)
+    manifest, _ = read_manifest(project.manifest_path)
+    plan = make_plan(project, lessons, list(lessons), "preview", manifest)
+    return {item.lesson for item in plan.to_render}

@@ -2,14 +2,14 @@
 
 ``built(lesson)`` (a session fixture, tests/conftest.py) runs a scene's ``construct`` with Manim's
 ``skip_animations`` and ``dry_run``: every mobject is created and placed, the timeline is counted,
-captions are made, but no frame is encoded (about a second per scene).
+captions are made, but no frame is drawn or encoded (about a second per scene).
 
-``python tests/scene_builds.py OUT.json`` builds every lesson of ``scenes/lessons.toml`` the same
-way under cProfile, which records every function called and its callers at C speed, and writes
-what :func:`project_calls` makes of it: the project functions each lesson ran, which the
-render's depfile must hold (tests/pipeline/test_render_lessons.py). The suite starts it in the
-background as soon as it knows a test needs it (tests/conftest.py), so that it runs on the
-second core while the first runs the other tests.
+When the run needs ``lesson_calls`` (what each lesson's build called, which the render's depfile
+must hold: tests/pipeline/test_render_lessons.py, test_core_edits.py), the worker that makes
+``built`` first builds every lesson of ``scenes/lessons.toml`` under cProfile
+(:meth:`Builds.profile_lessons`), which records every function called and its callers at C
+speed, keeps those scenes for the tests, and shares :func:`project_calls` of each with the
+other workers (tests/conftest.py): one build of each lesson serves both.
 """
 
 from __future__ import annotations
@@ -18,9 +18,7 @@ import ast
 import cProfile
 import functools
 import importlib
-import json
 import pstats
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -107,6 +105,21 @@ class Builds:
             self.scenes[key] = build(lesson, self.media_dir)
         return self.scenes[key]
 
+    def profile_lessons(self) -> dict[str, dict[str, list[list[str]]]]:
+        """Build every lesson of the lessons file under cProfile (kept like any other build);
+        per lesson, :func:`project_calls` as JSON-ready lists."""
+        from scenes.kit.lessons import load_lessons
+
+        found = {}
+        for name, lesson in load_lessons().items():
+            # C functions are never project code; leaving them out makes profiling 15 % cheaper.
+            profile = cProfile.Profile(builtins=False)
+            self.scenes[(lesson.name, repr(lesson.params))] = build(lesson, self.media_dir,
+                                                                    profile)
+            found[name] = {kind: sorted([m, n] for m, n in pairs)
+                           for kind, pairs in project_calls(profile).items()}
+        return found
+
 
 def module_of(filename: str) -> str:
     return ".".join(Path(filename).relative_to(ROOT).with_suffix("").parts).removesuffix(
@@ -154,23 +167,3 @@ def project_calls(profile: cProfile.Profile) -> dict[str, set[tuple[str, str]]]:
                     and module_of(caller_file).split(".")[0] != package):
                 direct.add((module, top))
     return {"called": called, "direct": direct}
-
-
-def write_calls(out: Path) -> None:
-    """Build every lesson of the lessons file under cProfile; write its project calls."""
-    import tempfile
-
-    from scenes.kit.lessons import load_lessons
-
-    found = {}
-    with tempfile.TemporaryDirectory() as media:
-        for name, lesson in load_lessons().items():
-            profile = cProfile.Profile()
-            build(lesson, Path(media), profile)
-            found[name] = {kind: sorted([m, n] for m, n in pairs)
-                           for kind, pairs in project_calls(profile).items()}
-    out.write_text(json.dumps(found, indent=1), encoding="utf-8")
-
-
-if __name__ == "__main__":
-    write_calls(Path(sys.argv[1]))

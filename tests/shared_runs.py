@@ -8,9 +8,9 @@ of the run share (the run's base temporary folder), under a lock:
 * :func:`shared_folder`: made by the first worker that asks, synchronously; the others wait
   for it, then use it. A failure is kept, so the other workers report it without trying again.
 * :class:`SharedJob`: a command started in the background as soon as the run knows that a
-  collected test needs it (``pytest_collection_finish``), by the first worker to get there; any
-  worker then waits for its end. Its exit code goes to a file, since only the worker that
-  started it could ``wait()`` for it.
+  collected test needs it (``pytest_collection_finish``), by the first worker to get there, or
+  work a worker does itself (:meth:`SharedJob.run_here`); any worker then waits for its end.
+  Its exit code goes to a file, since only the worker that started it could ``wait()`` for it.
 
 Without xdist (``-n 0``, or ``-p no:xdist``) the same code runs with one worker.
 """
@@ -77,17 +77,14 @@ class SharedJob:
               prepare: Callable[[Path], None] | None = None) -> bool:
         """Start ``argv`` (after ``prepare(folder)``) unless a worker already did; whether
         this call started it."""
-        self.folder.mkdir(parents=True, exist_ok=True)
-        try:
-            os.close(os.open(self.folder / "started", os.O_CREAT | os.O_EXCL | os.O_WRONLY))
-        except FileExistsError:
+        if not self._claim():
             return False
         if prepare is not None:
             try:
                 prepare(self.folder)
             except BaseException as error:
                 self.log.write_text(f"preparing the job failed: {error!r}", encoding="utf-8")
-                self.code_file.write_text("-1", encoding="utf-8")
+                self._exit(-1)
                 raise
         # The shell writes the exit code once the command is over, for every worker to read.
         script = '"$@" > "$JOB_LOG" 2>&1; echo $? > "$JOB_CODE.tmp"; mv "$JOB_CODE.tmp" "$JOB_CODE"'
@@ -95,6 +92,35 @@ class SharedJob:
         self.process = subprocess.Popen(["sh", "-c", script, "sh", *argv], cwd=cwd, env=env,
                                         start_new_session=True)
         return True
+
+    def run_here(self, make: Callable[[Path], None]) -> bool:
+        """Do the job in this process, ``make(folder)``, unless a worker already started it;
+        whether this call did. The other workers wait for it as for a command; an exception is
+        its failure (in the log, exit code 1), and is raised here too."""
+        if not self._claim():
+            return False
+        try:
+            make(self.folder)
+        except BaseException as error:
+            self.log.write_text(f"{type(error).__name__}: {error}", encoding="utf-8")
+            self._exit(1)
+            raise
+        self._exit(0)
+        return True
+
+    def _claim(self) -> bool:
+        """Mark the job started; False if a worker already had."""
+        self.folder.mkdir(parents=True, exist_ok=True)
+        try:
+            os.close(os.open(self.folder / "started", os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+        except FileExistsError:
+            return False
+        return True
+
+    def _exit(self, code: int) -> None:
+        pending = self.code_file.with_suffix(".tmp")
+        pending.write_text(str(code), encoding="utf-8")
+        os.replace(pending, self.code_file)
 
     def wait(self, timeout: float = JOB_TIMEOUT_S) -> str:
         """Wait for the job to end (bounded); its log. Fails the test if it failed, was never

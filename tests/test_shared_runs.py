@@ -10,6 +10,9 @@ from pathlib import Path
 import pytest
 from shared_runs import SharedJob, shared_folder
 
+#: How long a killed job's child may take to be gone (it must first get the core).
+CHILD_EXIT_S = 10.0
+
 
 class _Factory:
     """A TempPathFactory whose base folder is a test's own."""
@@ -65,6 +68,25 @@ def test_a_job_starts_once_and_any_worker_reads_its_output(factory: _Factory) ->
     job.finish(interrupted=False)
 
 
+def test_a_job_done_in_a_worker_is_done_once_and_its_failure_reaches_the_others(
+        factory: _Factory) -> None:
+    done = []
+    job = SharedJob(factory, "job")  # type: ignore[arg-type]
+    assert job.run_here(lambda folder: done.append((folder / "out").write_text("made")))
+    assert not SharedJob(factory, "job").run_here(done.append)  # type: ignore[arg-type]
+    assert len(done) == 1 and SharedJob(factory, "job").wait(timeout=5) == ""  # type: ignore
+    assert (job.folder / "out").read_text() == "made"
+
+    def broken(folder: Path) -> None:
+        raise RuntimeError("no disk")
+
+    failing = SharedJob(factory, "failing")  # type: ignore[arg-type]
+    with pytest.raises(RuntimeError, match="no disk"):
+        failing.run_here(broken)
+    with pytest.raises(pytest.fail.Exception, match=r"exit code 1\):\nRuntimeError: no disk"):
+        SharedJob(factory, "failing").wait(timeout=5)  # type: ignore[arg-type]
+
+
 def test_a_failed_job_fails_with_its_exit_code_and_log(factory: _Factory) -> None:
     job = SharedJob(factory, "job")  # type: ignore[arg-type]
     job.start([sys.executable, "-c", "import sys; print('broken'); sys.exit(3)"],
@@ -103,7 +125,11 @@ def test_an_interrupted_run_stops_the_job_and_its_children(factory: _Factory,
     start = time.monotonic()
     job.finish(interrupted=True)
     assert job.process.poll() is not None and time.monotonic() - start < 15
-    assert not _running(int(child.read_text()))
+    # The child got its SIGTERM with the job; on a busy machine it may not have run since.
+    gone = time.monotonic() + CHILD_EXIT_S
+    while _running(int(child.read_text())):
+        assert time.monotonic() < gone, f"the job's child outlived it by {CHILD_EXIT_S} s"
+        time.sleep(0.05)
 
 
 def _running(pid: int) -> bool:

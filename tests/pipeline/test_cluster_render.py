@@ -1,52 +1,27 @@
-"""Rendering on a real Dask cluster on this machine: ``dask scheduler`` and ``dask worker``
+"""Faults on a real Dask cluster on this machine: ``dask scheduler`` and ``dask worker``
 processes on 127.0.0.1 started by each test (tests/cluster_helpers.py), the workers rendering
-from copies of the project of their own, the client publishing into its own ``media/``.
-
-Two of the course's lessons (CLUSTER_LESSONS) go through a TLS cluster (certificates made by
-the test) and come out exactly as the local render of the session made them; the small fixture
-project is used for the faults: a worker killed mid-render, a worker with other code, a lesson
-that kills every worker it runs on, and Ctrl-C.
+from copies of the small fixture project of their own, the client publishing into its own
+``media/``: a worker killed mid-render, a worker with other code, a lesson that kills every
+worker it runs on, and Ctrl-C. The course's lessons over TLS: tests/pipeline/test_cluster_tls.py.
 """
 
 from __future__ import annotations
 
-import hashlib
-import json
 import os
 import signal
 import subprocess
 import time
-from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
 
 import pytest
-from cluster_helpers import Cluster, make_certificates, render_processes
-from pipeline_helpers import CLI, FIXTURE, REPO, copy_tree, run_cli, run_cli_process
+from cluster_helpers import Cluster, manifest, published, render_on, render_processes
+from pipeline_helpers import CLI, FIXTURE, copy_tree, run_cli
 
 pytestmark = pytest.mark.render
 
 FIXTURE_LESSONS = ("dot-a", "dot-b", "formula")
-#: The course's lessons rendered through the TLS cluster: one lesson of two balls with its
-#: clicks, and the lanes lesson (three runs in one frame). Every lesson takes the same path
-#: (the same task, worker process and publisher); rendering all ten again would double the
-#: suite's render time (it must stay under 5 minutes).
-CLUSTER_LESSONS = ("equal-mass-exchange", "restitution-compared")
-#: Manifest fields that differ between two renders of the same inputs.
-PER_RENDER = {"rendered_at", "render_seconds"}
 #: Seconds a render process may outlive its task being killed or cancelled.
 STOP_BOUND_S = 15.0
-
-
-def manifest(root: Path) -> dict[str, Any]:
-    return json.loads((root / "media" / "manifest.json").read_text(encoding="utf-8"))
-
-
-def published(root: Path) -> dict[str, str]:
-    """Every published file under ``media/lessons`` -> its SHA-256."""
-    base = root / "media" / "lessons"
-    return {p.relative_to(base).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in sorted(base.rglob("*")) if p.is_file()}
 
 
 def edit(root: Path, path: str, old: str, new: str) -> None:
@@ -79,13 +54,6 @@ def wait_gone(local: Path) -> None:
         time.sleep(0.2)
 
 
-def render_on(cluster: Cluster, root: Path, *args: str, timeout: float = 300
-              ) -> subprocess.CompletedProcess[str]:
-    tls = cluster.certificates.options() if cluster.certificates is not None else []
-    return run_cli_process(root, "render", "--quality", "preview", "--scheduler",
-                           cluster.address, *tls, *args, timeout=timeout)
-
-
 def start_render(cluster: Cluster, root: Path, *args: str) -> subprocess.Popen[str]:
     return subprocess.Popen(
         [str(CLI), "--root", str(root), "render", "--quality", "preview", "--scheduler",
@@ -101,73 +69,6 @@ def fixture_copies(rendered_fixture: Path, tmp_path: Path) -> tuple[Path, Path]:
 
     return (copy_rendered(rendered_fixture, tmp_path / "client"),
             copy_tree(FIXTURE, tmp_path / "checkout"))
-
-
-# -- the course's lessons, over TLS ---------------------------------------------------------------
-
-@pytest.fixture(scope="module")
-def tls_cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Cluster]:
-    """A TLS scheduler and two workers on 127.0.0.1, with a CA and certificates made here; the
-    workers render from a checkout of this repository of their own."""
-    folder = tmp_path_factory.mktemp("tls")
-    checkout = copy_tree(REPO, folder / "checkout")
-    with Cluster(folder / "cluster", make_certificates(folder / "certificates")) as cluster:
-        assert cluster.address.startswith("tls://127.0.0.1:")
-        for name in ("a", "b"):
-            cluster.add_worker(name, checkout)
-        cluster.wait()
-        yield cluster
-    assert not (checkout / "media").exists(), "the workers wrote into their checkout"
-
-
-def test_the_preview_lessons_rendered_on_a_tls_cluster_are_the_local_render_byte_for_byte(
-        rendered_repo: Path, tls_cluster: Cluster, tmp_path: Path) -> None:
-    client_root = copy_tree(REPO, tmp_path / "client")
-    lessons = list(CLUSTER_LESSONS)
-    assert set(lessons) <= set(manifest(rendered_repo)["lessons"])
-    outcome = render_on(tls_cluster, client_root, *lessons, timeout=600)
-    output = outcome.stdout + outcome.stderr
-    assert outcome.returncode == 0, output + tls_cluster.logs()
-    assert f"rendering {len(lessons)} lessons with 2 workers on the Dask cluster at " \
-           f"{tls_cluster.address}" in output
-    for lesson in lessons:
-        assert output.count(f"rendered {lesson}:") == 1, output
-    # Every file, every byte, as the local render of the same commit wrote it.
-    assert published(client_root) == {name: digest for name, digest in
-                                      published(rendered_repo).items()
-                                      if name.split("/")[0] in lessons}
-    local, remote = manifest(rendered_repo)["lessons"], manifest(client_root)["lessons"]
-    for lesson in lessons:
-        here, there = local[lesson]["preview"], remote[lesson]["preview"]
-        assert {k: v for k, v in there.items() if k not in PER_RENDER | {"deps", "audio"}} == {
-            k: v for k, v in here.items() if k not in PER_RENDER | {"deps", "audio"}}
-        # The sound's own timings are per render, like render_seconds; the rest is the same.
-        assert {k: v for k, v in (there["audio"] or {}).items() if k != "seconds"} == {
-            k: v for k, v in (here["audio"] or {}).items() if k != "seconds"}
-        # A fresh render process imports more than a pooled one that rendered another lesson
-        # first; the inputs hashed from the depfile are the same.
-        assert {k: v for k, v in there["deps"].items() if k != "imported"} == {
-            k: v for k, v in here["deps"].items() if k != "imported"}
-    again = run_cli(client_root, "render", "--quality", "preview", *lessons)
-    assert again.code == 0 and f"nothing to render; {len(lessons)} up to date" in again.out
-    checked = run_cli(client_root, "verify", "--quality", "preview", *lessons)
-    assert checked.code == 0, checked.out + checked.err
-
-
-def test_a_client_whose_certificate_another_ca_signed_is_turned_away(
-        tls_cluster: Cluster, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import collision_lessons.cluster.engine as engine
-
-    monkeypatch.setattr(engine, "CONNECT_TIMEOUT_S", 3.0)
-    root = copy_tree(FIXTURE, tmp_path / "project")
-    stranger = make_certificates(tmp_path / "stranger", "stranger")
-    outcome = run_cli(root, "render", "--quality", "preview", "--scheduler",
-                      tls_cluster.address, *stranger.options())
-    assert outcome.code == 2, outcome.out + outcome.err
-    assert f"cannot connect to the Dask scheduler at {tls_cluster.address} within 3 s" \
-        in outcome.err
-    assert "the CA, certificate and key must be those the scheduler trusts" in outcome.err
-    assert not (root / "media" / "lessons").exists()
 
 
 # -- faults, on the fixture project --------------------------------------------------------------

@@ -64,9 +64,15 @@ def sound(rendered_repo: Path) -> dict[str, tuple[np.ndarray, int]]:
             for lesson in LESSONS}
 
 
+@pytest.fixture(scope="module")
+def measured(rendered_repo: Path) -> dict[str, dict[str, float]]:
+    """Each lesson's decoded sound measured once (loudness, true peak, duration)."""
+    return {lesson: measure(folder(rendered_repo, lesson) / f"{lesson}.mp4") for lesson in LESSONS}
+
+
 @pytest.mark.parametrize("lesson", LESSONS)
-def test_the_mp4_carries_aac_at_48_khz_as_long_as_the_video(rendered_repo: Path,
-                                                            lesson: str) -> None:
+def test_the_mp4_carries_aac_at_48_khz_as_long_as_the_video(
+        rendered_repo: Path, measured: dict[str, dict[str, float]], lesson: str) -> None:
     path = folder(rendered_repo, lesson) / f"{lesson}.mp4"
     with av.open(str(path)) as container:
         (video,), (audio,) = container.streams.video, container.streams.audio
@@ -77,7 +83,7 @@ def test_the_mp4_carries_aac_at_48_khz_as_long_as_the_video(rendered_repo: Path,
         assert float(audio.start_time * audio.time_base) == pytest.approx(0.0, abs=1e-3)
     fps = entry(rendered_repo, lesson)["fps"]
     assert abs(audio_s - video_s) <= 1 / fps
-    assert abs(measure(path)["duration"] - video_s) <= 1 / fps
+    assert abs(measured[lesson]["duration"] - video_s) <= 1 / fps
 
 
 @pytest.mark.parametrize("lesson", LESSONS)
@@ -103,8 +109,8 @@ def test_inside_every_cue_there_is_speech_and_between_cues_silence(
 
 @pytest.mark.parametrize("lesson", LESSONS)
 def test_loudness_is_about_minus_16_lufs_with_the_true_peak_under_minus_1_dbtp(
-        rendered_repo: Path, lesson: str) -> None:
-    figures = measure(folder(rendered_repo, lesson) / f"{lesson}.mp4")
+        rendered_repo: Path, measured: dict[str, dict[str, float]], lesson: str) -> None:
+    figures = measured[lesson]
     assert figures["loudness_lufs"] == pytest.approx(-16.0, abs=1.0)
     assert figures["true_peak_dbtp"] < -1.0
     recorded = entry(rendered_repo, lesson)["audio"]

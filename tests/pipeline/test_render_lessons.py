@@ -4,7 +4,6 @@ checked against a run-time trace of what each lesson really calls."""
 
 from __future__ import annotations
 
-import ast
 import json
 import os
 import tomllib
@@ -14,14 +13,13 @@ from typing import Any
 
 import pytest
 from browser_helpers import chromium, serve
-from pipeline_helpers import REPO, copy_rendered, run_cli, run_cli_process
+from pipeline_helpers import REPO, copy_rendered, lessons_to_render, run_cli, run_cli_process
 
 import collision_lessons.track as track_module
 from collision_lessons.pipeline.captions import parse_srt, parse_vtt
 from collision_lessons.pipeline.deps import ANALYSIS_CACHE, ModuleGraph
 from collision_lessons.pipeline.manifest import read_manifest
-from collision_lessons.pipeline.plan import make_plan
-from collision_lessons.pipeline.project import load_project, read_lessons
+from collision_lessons.pipeline.project import load_project
 from collision_lessons.pipeline.webready import probe, problems
 from collision_lessons.track import SCHEMA, check_format
 from scenes.kit.lessons import load_lessons
@@ -225,63 +223,6 @@ def test_every_function_a_lesson_calls_is_in_its_depfile(rendered_repo: Path,
         assert any(m.startswith("collision_core") for m, _ in called)
 
 
-def _core_functions(root: Path) -> Iterator[tuple[Path, str, int, int]]:
-    """Every top-level function of the core with a body of its own lines: (file, name, line
-    where its body ends, indentation of its body). Overload stubs (``def f(...): ...``, on one
-    line or with the signature over several) have none and are left out: a statement after a
-    stub's ``...`` would not parse."""
-    for path in sorted((root / "collision_core").rglob("*.py")):
-        for node in ast.parse(path.read_bytes()).body:
-            if not isinstance(node, ast.FunctionDef) or node.end_lineno is None:
-                continue
-            first = node.body[0]
-            stub = (len(node.body) == 1 and isinstance(first, ast.Expr)
-                    and isinstance(first.value, ast.Constant) and first.value.value is Ellipsis)
-            if not stub and first.lineno > node.lineno:
-                yield path, node.name, node.end_lineno, node.body[0].col_offset
-
-
-def _to_render(root: Path) -> set[str]:
-    project = load_project(root)
-    lessons = read_lessons(project)
-    manifest, _ = read_manifest(project.manifest_path)
-    plan = make_plan(project, lessons, list(lessons), "preview", manifest)
-    return {item.lesson for item in plan.to_render}
-
-
-def test_editing_a_core_function_re_renders_the_lessons_that_call_it(
-        rendered_repo: Path, calls: Calls, tmp_path: Path) -> None:
-    """Every core function a lesson ran: editing it re-renders at least the lessons that ran
-    it (never fewer: a stale video), and exactly that lesson for a function one scene calls
-    itself (the bounce lesson's ``bounce_schedule``). What the code of several lessons can
-    reach re-renders all of them even if their parameters never take that branch today (the
-    floor in ``simulate`` can reach ``collide``): definitions are what is hashed, not runs."""
-    root = copy_rendered(rendered_repo, tmp_path / "repo")
-    checked = exact = 0
-    for path, name, end, indent in _core_functions(root):
-        module = ".".join(path.relative_to(root).with_suffix("").parts).removesuffix(".__init__")
-        callers = {lesson for lesson, sets in calls.items() if (module, name) in sets["called"]}
-        direct = any((module, name) in sets["direct"] for sets in calls.values())
-        if not callers:
-            continue
-        original = path.read_text(encoding="utf-8")
-        lines = original.splitlines(keepends=True)
-        # One more statement at the end of the function: its code (and AST) changes.
-        lines.insert(end, " " * indent + "pass\n")
-        path.write_text("".join(lines), encoding="utf-8")
-        try:
-            rendered = _to_render(root)
-        finally:
-            path.write_text(original, encoding="utf-8")
-        assert rendered >= callers, f"editing {module}.{name}"
-        if direct and len(callers) == 1:
-            assert rendered == callers, f"editing {module}.{name}, which one scene calls"
-            exact += 1
-        checked += 1
-    assert checked >= 10 and exact >= 4
-    assert _to_render(root) == set()
-
-
 def test_editing_one_lessons_parameters_re_renders_that_lesson_alone(rendered_repo: Path,
                                                                      tmp_path: Path) -> None:
     root = copy_rendered(rendered_repo, tmp_path / "repo")
@@ -302,4 +243,4 @@ def test_comments_in_the_core_and_the_theme_re_render_nothing(rendered_repo: Pat
         text = path.read_text(encoding="utf-8")
         path.write_text("# A comment changes no video.\n" + text.replace(
             "\n\n\ndef ", "\n\n\n# Nor does this one.\ndef "), encoding="utf-8")
-    assert _to_render(root) == set()
+    assert lessons_to_render(root) == set()

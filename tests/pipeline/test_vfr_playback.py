@@ -39,8 +39,12 @@ PARTS = (("A ball at rest.", 30, False), ("It moves.", 15, True),
          ("At rest again.", 30, False), ("And once more.", 10, True), ("The end.", 45, False))
 FRAMES = sum(n for _, n, _ in PARTS)
 #: How late (s) a player may show the cues of a time: the HTML spec's "time marches on" runs at
-#: least every 250 ms while a video plays; and how early (currentTime read before the change).
-CUE_LAG_S, CUE_LEAD_S = 0.25, 0.1
+#: least every 250 ms while a video plays, later when the browser waits for a core (0.30 s seen
+#: once, the suite's renders on both cores beside it); and how early (currentTime read before
+#: the change). Cue times to the frame are checked against the scene's own timeline
+#: (tests/scenes/test_narrated_scene.py, test_scene_render.py); this test finds a timeline the
+#: browser reads differently from the file.
+CUE_LAG_S, CUE_LEAD_S = 0.5, 0.1
 #: Mean absolute difference (0-255) a sample may have from the constant-rate picture: the
 #: browser's YUV -> RGB conversion against PyAV's, and the codec's noise.
 SAME = 6.0
@@ -209,8 +213,8 @@ def test_the_video_plays_to_its_end_showing_the_constant_rate_pictures_in_time(
         near = [difference(image, expected[j])
                 for j in range(max(0, k - 3), min(FRAMES, k + 4))]
         assert min(near) < SAME, (name, t, near)
-        # The player updates its active cues when "time marches on" (the HTML spec runs it
-        # at least every CUE_LAG_S while playing), and currentTime may be read a little
+        # The player updates its active cues when "time marches on" (at most CUE_LAG_S
+        # late while playing), and currentTime may be read a little
         # before the cues change: what is shown must be cues active within that window.
         shown = set(sample["cue"].split(" | ")) if sample["cue"] else set()
         allowed = {text for start, end, text in cues()
