@@ -98,6 +98,8 @@ def pytest_xdist_make_scheduler(config: pytest.Config, log: Any) -> Any:
 def pytest_collection_finish(session: pytest.Session) -> None:
     """Start the shared background jobs the collected tests need (the first worker does)."""
     global _CALLS_NEEDED
+    if session.config.option.collectonly:
+        return  # nothing runs
     needed = {name for item in session.items for name in getattr(item, "fixturenames", ())}
     _CALLS_NEEDED = CALLS_FIXTURE in needed
     factory = session.config._tmp_path_factory  # type: ignore[attr-defined]
