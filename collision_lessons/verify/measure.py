@@ -257,11 +257,17 @@ def _crossing(prof: np.ndarray, s: np.ndarray, inner: np.ndarray, outer: np.ndar
     return float(s[i - 1] + (s[i] - s[i - 1]) * (0.5 - a0) / (a1 - a0))
 
 
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    """The runs of True in the 1-D ``mask``: (first index, last index) of each, in order."""
-    edges = np.diff(mask.astype(np.int8), prepend=0, append=0)
-    starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0] - 1
-    return [(int(a), int(b)) for a, b in zip(starts, ends, strict=True)]
+def _runs(masks: np.ndarray) -> list[list[tuple[int, int]]]:
+    """Per row of the 2-D boolean ``masks``, its runs of True: (first index, last index) of
+    each, in order."""
+    padded = np.zeros((masks.shape[0], masks.shape[1] + 2), dtype=np.int8)
+    padded[:, 1:-1] = masks
+    rows, starts = np.nonzero(np.diff(padded, axis=1) == 1)
+    _, ends = np.nonzero(np.diff(padded, axis=1) == -1)
+    found: list[list[tuple[int, int]]] = [[] for _ in range(masks.shape[0])]
+    for row, a, b in zip(rows, starts, ends - 1, strict=True):
+        found[int(row)].append((int(a), int(b)))
+    return found
 
 
 def find_face(img: np.ndarray, colour: str, point: tuple[float, float],
@@ -293,8 +299,7 @@ def find_face(img: np.ndarray, colour: str, point: tuple[float, float],
     # Every line in one call: the samples are computed element by element, as line by line.
     profiles = sample_rgb(img, xs[inside_frame], ys[inside_frame])
     strokes = np.sqrt(np.sum((profiles - c) ** 2, axis=2)) < FACE_TOLERANCE
-    for prof, inside in zip(profiles, strokes, strict=True):
-        runs = _runs(inside)
+    for prof, runs in zip(profiles, _runs(strokes), strict=True):
         if not runs:
             continue
         centres = [float(s[a:b + 1].mean()) for a, b in runs]
