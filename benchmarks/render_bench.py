@@ -175,9 +175,8 @@ def _noop_breakdown(copy: ProjectCopy, quality: str) -> Table:
     """Where a no-op render's second goes: interpreter start, imports, and the plan itself."""
     bare = min(copy.python("-c", "pass").seconds for _ in range(3))
     runs = [copy.cli("render", "--quality", quality) for _ in range(3)]
-    code = "import sys; from collision_lessons.cli import main; sys.exit(main(sys.argv[1:]))"
-    traced = copy.python("-X", "importtime", "-c", code, "--root", str(copy.root), "render",
-                         "--quality", quality)
+    traced = copy.python("-X", "importtime", "-m", "collision_lessons", "--root", str(copy.root),
+                         "render", "--quality", quality)
     imports: dict[str, float] = {}
     for line in traced.stderr.splitlines():
         # "import time: self [us] | cumulative | imported package"; top level has no indent.

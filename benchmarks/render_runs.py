@@ -73,8 +73,7 @@ class ProjectCopy:
 
     def cli(self, *args: str) -> CliRun:
         """``collision-lessons --root <copy> <args>`` in a fresh interpreter (as a user runs it)."""
-        code = "import sys; from collision_lessons.cli import main; sys.exit(main(sys.argv[1:]))"
-        return self.python("-c", code, "--root", str(self.root), *args)
+        return self.python("-m", "collision_lessons", "--root", str(self.root), *args)
 
     def manifest(self) -> dict[str, Any]:
         path = self.media / "manifest.json"

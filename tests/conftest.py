@@ -63,7 +63,6 @@ _JOBS: dict[str, SharedJob] = {}
 _CALLS_NEEDED = False
 #: How much lower an xdist worker's priority is than the shared jobs' (twice their share at 3).
 WORKER_NICENESS = 3
-_CLI = "import sys; from collision_lessons.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
 def _copy_repository(folder: Path) -> None:
@@ -76,8 +75,9 @@ def _job_commands(folder: Path) -> dict[str, tuple[list[str], Any]]:
     """Each shared job: its command, and what prepares its folder."""
     return {
         # Every lesson at preview quality by the real command, two workers.
-        RENDERS_FIXTURE: ([sys.executable, "-c", _CLI, "--root", str(folder / "repo"), "render",
-                           "--quality", "preview", "--jobs", "2"], _copy_repository),
+        RENDERS_FIXTURE: ([sys.executable, "-m", "collision_lessons", "--root",
+                           str(folder / "repo"), "render", "--quality", "preview", "--jobs", "2"],
+                          _copy_repository),
     }
 
 
