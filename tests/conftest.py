@@ -59,8 +59,6 @@ if _OWN_SPEECH_CACHE:
 RENDERS_FIXTURE = "rendered_repo"
 CALLS_FIXTURE = "lesson_calls"
 _JOBS: dict[str, SharedJob] = {}
-#: Whether a collected test needs ``lesson_calls`` (set once collection is over).
-_CALLS_NEEDED = False
 #: How much lower an xdist worker's priority is than the shared jobs' (twice their share at 3).
 WORKER_NICENESS = 3
 
@@ -97,11 +95,9 @@ def pytest_xdist_make_scheduler(config: pytest.Config, log: Any) -> Any:
 
 def pytest_collection_finish(session: pytest.Session) -> None:
     """Start the shared background jobs the collected tests need (the first worker does)."""
-    global _CALLS_NEEDED
     if session.config.option.collectonly:
         return  # nothing runs
     needed = {name for item in session.items for name in getattr(item, "fixturenames", ())}
-    _CALLS_NEEDED = CALLS_FIXTURE in needed
     factory = session.config._tmp_path_factory  # type: ignore[attr-defined]
     if RENDERS_FIXTURE in needed and RENDERS_FIXTURE not in _JOBS:
         job = SharedJob(factory, _job_name(RENDERS_FIXTURE))
@@ -148,14 +144,14 @@ def rendered_repo(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def built(tmp_path_factory: pytest.TempPathFactory) -> Any:
+def built(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Any:
     """``built(lesson)``: the lesson's scene built without video, once per session
     (tests/scene_builds.py). If the run needs ``lesson_calls``, the first worker to make this
     builds every lesson under cProfile now, for its own tests and every worker's calls."""
     from scene_builds import Builds
 
     builds = Builds(tmp_path_factory.mktemp("media"))
-    if _CALLS_NEEDED:
+    if any(CALLS_FIXTURE in getattr(item, "fixturenames", ()) for item in request.session.items):
         def write_calls(folder: Path) -> None:
             (folder / "calls.json").write_text(json.dumps(builds.profile_lessons()),
                                                encoding="utf-8")

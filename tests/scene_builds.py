@@ -99,8 +99,12 @@ class Builds:
         self.media_dir = media_dir
         self.scenes: dict[tuple[str, str], Any] = {}
 
+    @staticmethod
+    def key(lesson: Any) -> tuple[str, str]:
+        return lesson.name, repr(lesson.params)
+
     def __call__(self, lesson: Any) -> Any:
-        key = (lesson.name, repr(lesson.params))
+        key = self.key(lesson)
         if key not in self.scenes:
             self.scenes[key] = build(lesson, self.media_dir)
         return self.scenes[key]
@@ -114,8 +118,7 @@ class Builds:
         for name, lesson in load_lessons().items():
             # C functions are never project code; leaving them out makes profiling 15 % cheaper.
             profile = cProfile.Profile(builtins=False)
-            self.scenes[(lesson.name, repr(lesson.params))] = build(lesson, self.media_dir,
-                                                                    profile)
+            self.scenes[self.key(lesson)] = build(lesson, self.media_dir, profile)
             found[name] = {kind: sorted([m, n] for m, n in pairs)
                            for kind, pairs in project_calls(profile).items()}
         return found

@@ -262,8 +262,9 @@ def _runs(masks: np.ndarray) -> list[list[tuple[int, int]]]:
     each, in order."""
     padded = np.zeros((masks.shape[0], masks.shape[1] + 2), dtype=np.int8)
     padded[:, 1:-1] = masks
-    rows, starts = np.nonzero(np.diff(padded, axis=1) == 1)
-    _, ends = np.nonzero(np.diff(padded, axis=1) == -1)
+    edges = np.diff(padded, axis=1)
+    rows, starts = np.nonzero(edges == 1)
+    _, ends = np.nonzero(edges == -1)
     found: list[list[tuple[int, int]]] = [[] for _ in range(masks.shape[0])]
     for row, a, b in zip(rows, starts, ends - 1, strict=True):
         found[int(row)].append((int(a), int(b)))

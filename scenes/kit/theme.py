@@ -244,7 +244,7 @@ def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -
     try:
         made = _made_text(content, size, colour, options)
     except TypeError:  # an option that cannot be a cache key (a dict of colours, say)
-        made = _made_text.__wrapped__(content, size, colour, options)
+        return _made_text.__wrapped__(content, size, colour, options)  # made for this call only
     return made.copy()
 
 

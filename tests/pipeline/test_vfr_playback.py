@@ -213,9 +213,9 @@ def test_the_video_plays_to_its_end_showing_the_constant_rate_pictures_in_time(
         near = [difference(image, expected[j])
                 for j in range(max(0, k - 3), min(FRAMES, k + 4))]
         assert min(near) < SAME, (name, t, near)
-        # The player updates its active cues when "time marches on" (at most CUE_LAG_S
-        # late while playing), and currentTime may be read a little
-        # before the cues change: what is shown must be cues active within that window.
+        # The player updates its active cues when "time marches on" (at most CUE_LAG_S late
+        # while playing), and currentTime may be read a little before the cues change: what
+        # is shown must be cues active within that window.
         shown = set(sample["cue"].split(" | ")) if sample["cue"] else set()
         allowed = {text for start, end, text in cues()
                    if start <= t + CUE_LEAD_S and end > t - CUE_LAG_S}
