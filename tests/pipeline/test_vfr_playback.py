@@ -5,7 +5,9 @@ captions on the pictures they belong to.
 Pictures are sampled during playback (a seek while paused repaints nothing in headless
 Chromium): at every frame the player presents (``requestVideoFrameCallback``, with the
 frame's own media time) and every 100 ms (``currentTime``, so the stills are sampled while
-they are held). A short scripted video, written through both encoders as a render writes
+they are held; each such picture is compared around the frame presented last, the clock the
+picture itself keeps, since currentTime can drift more than a few frames from the picture on a
+loaded machine). A short scripted video, written through both encoders as a render writes
 them, is played both ways; a real lesson (the suite's render) is played over its end.
 """
 
@@ -105,11 +107,12 @@ _PLAY = """async ([src, vtt, seekTo]) => {
   const context = canvas.getContext('2d', {willReadFrequently: true});
   const samples = [];
   const cue = () => [...element.track.activeCues].map(c => c.text).join(' | ');
+  let presented = null;  // the media time of the last frame presented
   const grab = (kind, time) => {
     context.drawImage(video, 0, 0);
-    samples.push({kind, time, cue: cue(), png: canvas.toDataURL('image/png')});
+    samples.push({kind, time, presented, cue: cue(), png: canvas.toDataURL('image/png')});
   };
-  const onFrame = (now, meta) => { grab('frame', meta.mediaTime);
+  const onFrame = (now, meta) => { presented = meta.mediaTime; grab('frame', meta.mediaTime);
                                    video.requestVideoFrameCallback(onFrame); };
   const ended = new Promise(ok => video.addEventListener('ended', ok, {once: true}));
   await video.play();
@@ -206,10 +209,13 @@ def test_the_video_plays_to_its_end_showing_the_constant_rate_pictures_in_time(
         assert difference(rgb(sample), expected[k]) < SAME, (name, sample["time"])
     boundaries = [start for start, _, _ in cues()][1:]
     for sample in ticks:
-        # currentTime and the picture drawn are read at slightly different moments (either
-        # may be ahead): three frames of slack either way.
+        # The picture drawn is the frame presented last (or one presented since): three frames
+        # of slack either way around it. On a loaded machine currentTime can be further from
+        # the picture than that; before the first frame is presented, it is all there is.
         t, image = sample["time"], rgb(sample)
-        k = min(math.floor(t * FPS), FRAMES - 1)
+        # (A frame's media time is its start; currentTime lies inside the frame shown.)
+        k = min(math.floor(t * FPS) if sample["presented"] is None
+                else round(sample["presented"] * FPS), FRAMES - 1)
         near = [difference(image, expected[j])
                 for j in range(max(0, k - 3), min(FRAMES, k + 4))]
         assert min(near) < SAME, (name, t, near)
