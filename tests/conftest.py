@@ -147,13 +147,13 @@ def rendered_repo(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def built(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Any:
     """``built(lesson)``: the lesson's scene built without video, once per session
     (tests/scene_builds.py). If the run needs ``lesson_calls``, the first worker to make this
-    builds every lesson under cProfile now, for its own tests and every worker's calls."""
+    builds every lesson with its calls recorded now, for its own tests and every worker's calls."""
     from scene_builds import Builds
 
     builds = Builds(tmp_path_factory.mktemp("media"))
     if any(CALLS_FIXTURE in getattr(item, "fixturenames", ()) for item in request.session.items):
         def write_calls(folder: Path) -> None:
-            (folder / "calls.json").write_text(json.dumps(builds.profile_lessons()),
+            (folder / "calls.json").write_text(json.dumps(builds.record_lessons()),
                                                encoding="utf-8")
 
         SharedJob(tmp_path_factory, _job_name(CALLS_FIXTURE)).run_here(write_calls)
@@ -165,7 +165,7 @@ def lesson_calls(
     request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory,
 ) -> dict[str, dict[str, set[tuple[str, str]]]]:
     """Every lesson of lessons.toml -> {"called", "direct"}: the project functions its build ran
-    (tests/scene_builds.py: project_calls), from the builds of ``built``, made in this worker
+    (tests/call_recorder.py), from the builds of ``built``, made in this worker
     unless another worker has. ``built`` is asked for here, not named as a parameter: a test of
     these calls would otherwise join the unit of the scene builds (tests/xdist_groups.py)."""
     request.getfixturevalue("built")

@@ -6,25 +6,24 @@ captions are made, but no frame is drawn or encoded (about a second per scene).
 
 When the run needs ``lesson_calls`` (what each lesson's build called, which the render's depfile
 must hold: tests/pipeline/test_render_lessons.py, test_core_edits.py), the worker that makes
-``built`` first builds every lesson of ``scenes/lessons.toml`` under cProfile
-(:meth:`Builds.profile_lessons`), which records every function called and its callers at C
-speed, keeps those scenes for the tests, and shares :func:`project_calls` of each with the
-other workers (tests/conftest.py): one build of each lesson serves both.
+``built`` first builds every lesson of ``scenes/lessons.toml`` with the project's functions
+instrumented (:meth:`Builds.record_lessons`, tests/call_recorder.py), which records every
+project function that ran and whether another package called it, keeps those scenes for the
+tests, and shares the calls of each with the other workers (tests/conftest.py): one build of
+each lesson serves both.
 """
 
 from __future__ import annotations
 
-import ast
-import cProfile
-import functools
+import contextlib
 import importlib
-import pstats
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 from unittest.mock import patch
 
 import numpy as np
+from call_recorder import CallRecorder
 
 ROOT = Path(__file__).resolve().parents[1]
 QUIET = {"progress_bar": "none", "verbosity": "ERROR", "disable_caching": True}
@@ -42,8 +41,9 @@ class Advance:
     radii: list[float]
 
 
-def build(lesson: Any, media_dir: Path, profile: cProfile.Profile | None = None) -> Any:
-    """Run ``construct`` of ``lesson``'s scene without encoding video (under ``profile``).
+def build(lesson: Any, media_dir: Path, recorder: CallRecorder | None = None) -> Any:
+    """Run ``construct`` of ``lesson``'s scene without encoding video (its calls recorded by
+    ``recorder``).
 
     The scene gets two test-only attributes: ``test_advances`` (an :class:`Advance` per run
     each ``advance`` or ``advance_together`` moved) and ``test_tex_calls`` (how many formulas
@@ -80,13 +80,8 @@ def build(lesson: Any, media_dir: Path, profile: cProfile.Profile | None = None)
             patch.object(LessonScene, "advance_together", spy_advance), \
             patch.object(tex_mobject, "tex_to_svg_file", spy_tex):
         scene = cls(lesson=lesson, skip_animations=True)
-        if profile is not None:
-            profile.enable()
-        try:
+        with contextlib.nullcontext() if recorder is None else recorder.recording():
             scene.render()
-        finally:
-            if profile is not None:
-                profile.disable()
     scene.test_advances = advances  # type: ignore[attr-defined]
     scene.test_tex_calls = len(tex_calls)  # type: ignore[attr-defined]
     return scene
@@ -109,64 +104,23 @@ class Builds:
             self.scenes[key] = build(lesson, self.media_dir)
         return self.scenes[key]
 
-    def profile_lessons(self) -> dict[str, dict[str, list[list[str]]]]:
-        """Build every lesson of the lessons file under cProfile (kept like any other build);
-        per lesson, :func:`project_calls` as JSON-ready lists."""
-        from scenes.kit.lessons import load_lessons
+    def record_lessons(self) -> dict[str, dict[str, list[list[str]]]]:
+        """Build every lesson of the lessons file with its calls recorded (kept like any other
+        build); per lesson, ``{"called", "direct"}`` (tests/call_recorder.py) as JSON-ready
+        lists."""
+        from scenes.kit.lessons import load_lessons, scene_modules
 
+        lessons = load_lessons()
+        modules = scene_modules()
+        for lesson in lessons.values():  # imported before the project's code is instrumented
+            importlib.import_module(modules[lesson.scene])
         found = {}
-        for name, lesson in load_lessons().items():
-            # C functions are never project code; leaving them out makes profiling 15 % cheaper.
-            profile = cProfile.Profile(builtins=False)
-            self.scenes[self.key(lesson)] = build(lesson, self.media_dir, profile)
-            found[name] = {kind: sorted([m, n] for m, n in pairs)
-                           for kind, pairs in project_calls(profile).items()}
+        with CallRecorder(ROOT, PROJECT) as recorder:
+            for name, lesson in lessons.items():
+                self.scenes[self.key(lesson)] = build(lesson, self.media_dir, recorder)
+                found[name] = {kind: sorted([m, n] for m, n in pairs)
+                               for kind, pairs in recorder.take().items()}
         return found
 
 
-def module_of(filename: str) -> str:
-    return ".".join(Path(filename).relative_to(ROOT).with_suffix("").parts).removesuffix(
-        ".__init__")
-
-
-@functools.cache
-def _top_level(filename: str) -> list[tuple[int, int, str]]:
-    tree = ast.parse(Path(filename).read_bytes())
-    return [(node.lineno, node.end_lineno or node.lineno, node.name) for node in tree.body
-            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef)]
-
-
-def top_level_name(filename: str, line: int) -> str | None:
-    """The top-level def or class of ``filename`` holding ``line`` (a method counts as its
-    class, a nested function as the function that holds it); None for module-level code."""
-    for first, last, name in _top_level(filename):
-        if first <= line <= last:
-            return name
-    return None
-
-
 PROJECT = ("collision_core", "scenes")
-
-
-def project_calls(profile: cProfile.Profile) -> dict[str, set[tuple[str, str]]]:
-    """``{"called": every (module, top-level name) of project code that ran, "direct": those
-    of them that code of another package called (the core functions a scene calls itself)}``.
-    """
-    prefix = str(ROOT) + "/"
-    stats = pstats.Stats(profile).stats  # type: ignore[attr-defined]
-    called: set[tuple[str, str]] = set()
-    direct: set[tuple[str, str]] = set()
-    for (filename, line, _), (*_, callers) in stats.items():
-        if not filename.startswith(prefix):
-            continue
-        module = module_of(filename)
-        top = top_level_name(filename, line)
-        if top is None or module.split(".")[0] not in PROJECT:
-            continue
-        called.add((module, top))
-        package = module.split(".")[0]
-        for caller_file, _, _ in callers:
-            if (caller_file.startswith(prefix)
-                    and module_of(caller_file).split(".")[0] != package):
-                direct.add((module, top))
-    return {"called": called, "direct": direct}

@@ -1,9 +1,9 @@
 """Work a test run does once, however many pytest-xdist workers run its tests.
 
 The suite runs on every core (``-n logical`` in pyproject.toml). A session fixture is made once per
-*worker*, so what is expensive and read-only (the preview render of every lesson, the profiled
-builds, the rendered fixture project) is made once per *run* instead, in the folder all workers
-of the run share (the run's base temporary folder), under a lock:
+*worker*, so what is expensive and read-only (the preview render of every lesson, the lessons'
+recorded builds, the rendered fixture project) is made once per *run* instead, in the folder
+all workers of the run share (the run's base temporary folder), under a lock:
 
 * :func:`shared_folder`: made by the first worker that asks, synchronously; the others wait
   for it, then use it. A failure is kept, so the other workers report it without trying again.

@@ -10,7 +10,7 @@ and the controlling process reads it when it splits the tests into units.
 
 Order: xdist hands out the largest units first, one at a time as workers free up. The units with
 a test of the shared render (``rendered_repo``, made in the background from the start) or of
-the lessons' profiled builds (``lesson_calls``) are handed out after all the others, so the
+the lessons' recorded builds (``lesson_calls``) are handed out after all the others, so the
 workers run what needs nothing while those are made; the single tests go last. A worker is
 handed its next unit while it still runs the last two tests of its current one (xdist's worker
 holds one test back until it knows the next), so a long unit handed out last would leave the
@@ -34,7 +34,7 @@ __all__ = ["LATE_FIXTURES", "PER_TEST_FLAG", "PER_WORKER_UNITS", "UNITS_FILE", "
 PER_WORKER_UNITS = {"built": "scene-builds", "synthetic": "synthetic-videos"}
 UNITS_FILE = "xdist-units.json"
 #: The tests of what is made once per run while the tests run (the shared render, the lessons'
-#: profiled builds): their units go last.
+#: recorded builds): their units go last.
 LATE_FIXTURES = ("rendered_repo", "lesson_calls")
 #: A test module's flag: each of its tests is a unit.
 PER_TEST_FLAG = "ONE_UNIT_PER_TEST"

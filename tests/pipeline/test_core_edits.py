@@ -1,8 +1,8 @@
 """Editing a core function re-renders the lessons that call it: every function of the core a
 lesson ran, edited one at a time in a copy of the rendered repository, against the plan.
 
-The lessons' own calls come from their builds under cProfile (``lesson_calls``,
-tests/scene_builds.py). The functions are edited in PARTS tests, each its own xdist unit
+The lessons' own calls are recorded in their builds (``lesson_calls``,
+tests/call_recorder.py). The functions are edited in PARTS tests, each its own xdist unit
 (``ONE_UNIT_PER_TEST``, tests/xdist_groups.py): a hundred plans in one test were the longest
 unit of the run.
 """

@@ -207,7 +207,7 @@ Calls = dict[str, dict[str, set[tuple[str, str]]]]
 def calls(lesson_calls: Calls) -> Calls:
     """lesson -> {"called": every (module, top-level name) of project code its scene ran,
     "direct": those called from another package (core functions a scene calls itself)}: from
-    the session's builds of the lessons under cProfile (tests/scene_builds.py)."""
+    the session's builds of the lessons, with their calls recorded (tests/call_recorder.py)."""
     return lesson_calls
 
 
