@@ -69,14 +69,11 @@ def _copy_repository(folder: Path) -> None:
     copy_tree(REPO, folder / "repo")
 
 
-def _job_commands(folder: Path) -> dict[str, tuple[list[str], Any]]:
-    """Each shared job: its command, and what prepares its folder."""
-    return {
-        # Every lesson at preview quality by the real command, two workers.
-        RENDERS_FIXTURE: ([sys.executable, "-m", "collision_lessons", "--root",
-                           str(folder / "repo"), "render", "--quality", "preview", "--jobs", "2"],
-                          _copy_repository),
-    }
+def _render_command(folder: Path) -> list[str]:
+    """The shared render's command: every lesson at preview quality by the real command, two
+    workers, in the copy of the repository ``_copy_repository`` makes in ``folder``."""
+    return [sys.executable, "-m", "collision_lessons", "--root", str(folder / "repo"), "render",
+            "--quality", "preview", "--jobs", "2"]
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
@@ -101,8 +98,8 @@ def pytest_collection_finish(session: pytest.Session) -> None:
     factory = session.config._tmp_path_factory  # type: ignore[attr-defined]
     if RENDERS_FIXTURE in needed and RENDERS_FIXTURE not in _JOBS:
         job = SharedJob(factory, _job_name(RENDERS_FIXTURE))
-        argv, prepare = _job_commands(job.folder)[RENDERS_FIXTURE]
-        job.start(argv, cwd=Path(__file__).resolve().parents[1], prepare=prepare)
+        job.start(_render_command(job.folder), cwd=Path(__file__).resolve().parents[1],
+                  prepare=_copy_repository)
         _JOBS[RENDERS_FIXTURE] = job
     if _JOBS and "PYTEST_XDIST_WORKER" in os.environ:
         # Once per worker (collection finishes once). Most pipeline tests wait for the shared

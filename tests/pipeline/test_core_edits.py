@@ -14,6 +14,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from call_recorder import module_of
 from pipeline_helpers import REPO, copy_rendered, lessons_to_render
 
 pytestmark = pytest.mark.render
@@ -49,10 +50,6 @@ def all_core_functions() -> Iterator[tuple[str, str, int, int]]:
             yield relative, name, end, indent
 
 
-def module_of(relative: str) -> str:
-    return relative.removesuffix(".py").replace("/", ".").removesuffix(".__init__")
-
-
 def callers_of(calls: Calls, module: str, name: str) -> tuple[set[str], bool]:
     """The lessons that ran ``module.name``, and whether a scene called it itself."""
     callers = {lesson for lesson, sets in calls.items() if (module, name) in sets["called"]}
@@ -71,7 +68,7 @@ def test_the_edits_cover_the_core_the_lessons_run(lesson_calls: Calls) -> None:
     them called by one scene itself."""
     ran = exact = 0
     for relative, name, _, _ in all_core_functions():
-        callers, direct = callers_of(lesson_calls, module_of(relative), name)
+        callers, direct = callers_of(lesson_calls, module_of(str(REPO / relative), REPO), name)
         ran += bool(callers)
         exact += direct and len(callers) == 1
     assert ran >= 10 and exact >= 4
@@ -88,7 +85,7 @@ def test_editing_a_core_function_re_renders_the_lessons_that_call_it(
     runs."""
     root, edited = edited_copy, False
     for i, (relative, name, end, indent) in enumerate(all_core_functions()):
-        module = module_of(relative)
+        module = module_of(str(REPO / relative), REPO)
         callers, direct = callers_of(lesson_calls, module, name)
         if i % PARTS != part or not callers:
             continue
