@@ -81,7 +81,7 @@ def narration_renders(copy: ProjectCopy, quality: str
 def _breakdown(quality: str, lessons: dict[str, dict[str, Any]]) -> Table:
     table = Table(f"Where a narrated render's time goes, per lesson at {quality}",
                   ["lesson", "video silent / narrated", "render silent", "render narrated "
-                   "(empty cache)", "rehearsal", "synthesis", "sound (mix, AAC)",
+                   "(empty cache)", "synthesis", "sound (mix, AAC)",
                    "render narrated (cached)"])
     cold, warm = "narrated, empty speech cache", "narrated, speech cached"
     for name, runs in sorted(lessons.items()):
@@ -92,7 +92,7 @@ def _breakdown(quality: str, lessons: dict[str, dict[str, Any]]) -> Table:
                         f"{fmt_time(runs[cold]['duration'])}",
                   fmt_time(runs["silent"]["render_seconds"]),
                   fmt_time(runs[cold]["render_seconds"]),
-                  fmt_time(parts.get("rehearsal", 0.0)), fmt_time(parts.get("synthesis", 0.0)),
+                  fmt_time(parts.get("synthesis", 0.0)),
                   fmt_time(parts.get("sound", 0.0)), fmt_time(runs[warm]["render_seconds"]))
     table.notes.append("From the manifests: the worker's time per lesson, and the parts of a "
                        "narrated render the kit and the sound step record (audio.seconds).")
@@ -123,10 +123,9 @@ def run_narration(copy: ProjectCopy, quality: str, section: Section, *, renders:
         for label, run in runs.items():
             table.add(label, fmt_time(run.seconds), run.returncode,
                       fmt_ratio(run.seconds / silent) if silent > 0 else "n/a")
-        table.notes.append("Narrated renders also rehearse each scene (a build that draws "
-                           "nothing, to check and synthesise every caption before the first "
-                           "frame), mix and normalise the sound and encode it as AAC; their "
-                           "videos are longer (the picture waits for the voice).")
+        table.notes.append("Narrated renders also synthesise every caption the speech cache "
+                           "does not have, mix and normalise the sound and encode it as AAC; "
+                           "their videos are longer (the picture waits for the voice).")
         section.tables.append(table)
         data["renders"] = {k: {"seconds": r.seconds, "returncode": r.returncode}
                            for k, r in runs.items()}

@@ -1,6 +1,6 @@
 """``SkippingRenderer``: Manim's Cairo renderer, drawing no picture while it skips animations.
 
-A scene built with ``skip_animations`` (a narrated lesson's rehearsal, a build without video)
+A scene built with ``skip_animations`` (a build without video: the tests' builds, ``dry_run``)
 still has Manim draw every play: the still mobjects into a background image, then the moving
 ones over it, and a copy of the canvas for each frozen wait, all thrown away, because
 ``CairoRenderer.update_frame`` ignores skipping unless told not to. That drawing was a third of

@@ -238,8 +238,8 @@ def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -
     """Text in the lesson font (Pango, no LaTeX).
 
     Each distinct text is made once per process and copied (as Manim's own SVG cache does for
-    formulas): parsing Pango's SVG is most of the cost, a copy a tenth of it, and a narrated
-    render builds its scene twice (the rehearsal, then the frames)."""
+    formulas): parsing Pango's SVG is most of the cost, a copy a tenth of it, and many texts
+    recur (labels, numbers, and every lesson a render worker builds after its first)."""
     options = tuple(sorted(kwargs.items()))
     try:
         made = _made_text(content, size, colour, options)

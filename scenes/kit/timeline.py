@@ -12,13 +12,15 @@
   captions overlap; Manim writes them as an ``.srt`` beside the MP4.
 * Narration (``Scene(narration={"model", "config", "cache"})``, as the pipeline does unless
   ``render --no-narration``): every caption is also spoken, in the words of
-  :mod:`scenes.kit.spoken` (or a scene's own ``spoken=`` text). Before the first frame the scene
-  is rehearsed (built once more without drawing, :meth:`TimelineScene.rehearse`): every
-  caption's spoken text is checked (a character the rule cannot say fails the lesson, naming
-  the caption) and synthesised (:mod:`scenes.kit.voice`, cached). Then each caption lasts as
-  long as its speech plus :data:`NARRATION_PAUSE_S`, with one cue per sentence timed to that
-  sentence's speech, and the picture waits for the voice. The scene ends with a
-  :class:`scenes.kit.soundtrack.Soundtrack` in ``self.soundtrack`` (None when silent).
+  :mod:`scenes.kit.spoken` (or a scene's own ``spoken=`` text). When the scene reaches a
+  caption, its spoken text is checked (a character the rule cannot say fails the lesson there,
+  naming the caption, before the caption's first frame) and synthesised (:mod:`scenes.kit.voice`,
+  cached); the caption then lasts as long as its speech plus :data:`NARRATION_PAUSE_S`, with
+  one cue per sentence timed to that sentence's speech, and the picture waits for the voice.
+  The scene is built once: an earlier design rehearsed it first (one more build, drawing
+  nothing) to fail before any frame, which cost every narrated render a build of its scene.
+  The scene ends with a :class:`scenes.kit.soundtrack.Soundtrack` in ``self.soundtrack`` (None
+  when silent).
 
 Motion and the frame track are added by :class:`scenes.kit.motion.LessonScene`.
 """
@@ -26,14 +28,13 @@ Motion and the frame track are added by :class:`scenes.kit.motion.LessonScene`.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar, cast
 
-from manim import Animation, FadeOut, ManimColor, Mobject, Scene, Text, Wait, config, tempconfig
+from manim import Animation, FadeOut, ManimColor, Mobject, Scene, Text, Wait, config
 from manim.camera.camera import Camera
 from manim.constants import RendererType
 from manim.mobject.opengl.opengl_mobject import OpenGLMobject
@@ -117,13 +118,11 @@ class TimelineScene(Scene):
             self.narrator = narrator(settings, Path(narration["cache"]))
         #: What the scene says and sounds, once it has rendered narrated.
         self.soundtrack: Soundtrack | None = None
-        #: Narrated: seconds spent rehearsing, synthesising (cache misses) and speech made.
+        #: Narrated: seconds spent synthesising (cache misses) and seconds of speech made.
         self.narration_seconds: dict[str, float] = {}
         self._narrated: list[NarratedLine] = []
-        #: While rehearsing: every caption, shown text and hand-written spoken text (or None).
-        self._rehearsal: list[tuple[str, str | None]] | None = None
         if "renderer" not in kwargs and config.renderer == RendererType.CAIRO:
-            # Draws nothing while skipping (a rehearsal, a build without video).
+            # Draws nothing while skipping (a build without video).
             kwargs["renderer"] = SkippingRenderer(
                 camera_class=kwargs.get("camera_class", Camera),
                 skip_animations=kwargs.get("skip_animations", False))
@@ -148,36 +147,21 @@ class TimelineScene(Scene):
         """Compute the scene's physics from ``self.params`` (no drawing)."""
 
     def render(self, preview: bool = False) -> bool:
-        """Render; a narrated scene is rehearsed and its speech made first (how long each took
-        is kept in ``narration_seconds``)."""
-        if self.narrator is not None:
-            started = time.perf_counter()
-            lines = self.rehearse()
-            rehearsed = time.perf_counter()
-            synthesis, speech = (self.narrator.synthesis_seconds,
-                                 self.narrator.synthesized_seconds)
-            for shown, spoken in lines:
-                for sentence in self._sentences(shown, spoken):
-                    self.narrator.speak(sentence[1])
+        """Render; a narrated scene keeps in ``narration_seconds`` how long its speech took to
+        synthesise (the sentences the cache did not have) and how many seconds were made."""
+        if self.narrator is None:
+            return super().render(preview)
+        synthesis, speech = self.narrator.synthesis_seconds, self.narrator.synthesized_seconds
+        try:
+            return super().render(preview)
+        finally:
             self.narration_seconds = {
-                "rehearsal": rehearsed - started,
                 "synthesis": self.narrator.synthesis_seconds - synthesis,
                 "speech_synthesised": self.narrator.synthesized_seconds - speech,
             }
-        return super().render(preview)
-
-    def rehearse(self) -> list[tuple[str, str | None]]:
-        """Every caption of this lesson, in order (shown text, hand-written spoken text or
-        None), from a build of the scene that draws nothing (Manim's ``dry_run`` and
-        ``skip_animations``); each caption's spoken form is checked on the way."""
-        with tempconfig({"dry_run": True}):
-            rehearsal = type(self)(lesson=self.lesson, skip_animations=True)
-            rehearsal._rehearsal = []
-            rehearsal.render()
-        return rehearsal._rehearsal or []
 
     def tear_down(self) -> None:
-        if self.narrator is not None and self._rehearsal is None:
+        if self.narrator is not None:
             # A scene that ends on a caption still being spoken holds its last frame until the
             # voice is done: the video never cuts a sentence short.
             self.finish_caption()
@@ -276,9 +260,6 @@ class TimelineScene(Scene):
         elif at_frame < self._caption_end_frame:
             raise RuntimeError(f"caption {content!r} would start while the previous one is "
                                "still showing; call finish_caption() first")
-        if self._rehearsal is not None:
-            self._sentences(content, spoken)  # fails here, before any frame, if unsayable
-            self._rehearsal.append((content, spoken))
         offset = at_frame / self.frame_rate - self.time
         if self.narrator is None:
             words = len(content.split())

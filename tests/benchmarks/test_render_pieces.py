@@ -61,7 +61,7 @@ def test_the_narration_breakdown_shows_each_lessons_parts_from_the_manifests() -
     from benchmarks.narration_bench import _breakdown
     from benchmarks.report_model import fmt_time
 
-    parts = {"rehearsal": 4.0, "synthesis": 6.5, "sound": 1.2}
+    parts = {"synthesis": 6.5, "sound": 1.2}
     runs = {"silent": {"duration": 60.0, "render_seconds": 20.0, "seconds": {}},
             "narrated, empty speech cache": {"duration": 74.0, "render_seconds": 40.0,
                                              "seconds": parts},
@@ -70,5 +70,5 @@ def test_the_narration_breakdown_shows_each_lessons_parts_from_the_manifests() -
     table = _breakdown("preview", {"a": runs, "partial": {"silent": runs["silent"]}})
     assert len(table.rows) == 1 and table.rows[0][0] == "a"
     assert table.rows[0] == ["a", f"{fmt_time(60.0)} / {fmt_time(74.0)}", fmt_time(20.0),
-                             fmt_time(40.0), fmt_time(4.0), fmt_time(6.5), fmt_time(1.2),
+                             fmt_time(40.0), fmt_time(6.5), fmt_time(1.2),
                              fmt_time(31.0)]

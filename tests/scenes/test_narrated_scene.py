@@ -1,6 +1,6 @@
 """A narrated scene (scenes/kit/timeline.py): the picture waits for the voice, one cue per
 sentence timed to its speech, a hand-written spoken text wins, and a caption the rule cannot say
-stops the lesson before any frame is drawn."""
+stops the lesson where it comes, before a frame of it is drawn."""
 
 from __future__ import annotations
 
@@ -58,7 +58,8 @@ class EndsSpeaking(HeavyOnLightTwiceU):
 class Unsayable(HeavyOnLightTwiceU):
     def construct(self) -> None:
         self.play(FadeIn(self.title_card()), run_time=0.5)
-        self.say("This caption is fine.")
+        self.fine_caption_ends = self.frames + round(self.say("This caption is fine.")
+                                                     * self.frame_rate)
         self.say("But x^2 cannot be said.")
 
 
@@ -110,7 +111,7 @@ def test_a_scene_ending_on_a_caption_holds_its_last_frame_until_the_voice_is_don
     assert scene.video_duration >= line.cues[-1].end_s + NARRATION_PAUSE_S - 1e-9
 
 
-def test_a_caption_the_rule_cannot_say_fails_the_lesson_before_any_frame(
+def test_a_caption_the_rule_cannot_say_fails_the_lesson_there_naming_it_and_writes_no_video(
         tmp_path: Path) -> None:
     with tempconfig({**QUIET, "quality": "low_quality", "media_dir": str(tmp_path / "media")}):
         scene = Unsayable(lesson=LESSON, narration=narration(tmp_path))
@@ -119,8 +120,9 @@ def test_a_caption_the_rule_cannot_say_fails_the_lesson_before_any_frame(
     message = str(caught.value)
     assert "lesson 'heavy-on-light-twice-u'" in message
     assert "'But x^2 cannot be said.'" in message and "'^'" in message
-    assert scene.frames == 0  # the rehearsal found it: the real scene drew nothing
-    assert not list((tmp_path / "media").rglob("*.mp4"))
+    # It stopped at that caption, once the caption before it was over: no frame of its own.
+    assert scene.frames == scene.fine_caption_ends > 0
+    assert not list((tmp_path / "media").rglob(f"{type(scene).__name__}.mp4"))
 
 
 def test_without_narration_captions_keep_todays_reading_pace_and_no_sound(
