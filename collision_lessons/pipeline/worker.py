@@ -22,7 +22,9 @@ leave the outputs as they were. SIGTERM (from the main process, or from the kern
 process dies, even by SIGKILL: ``PR_SET_PDEATHSIG``, and a watchdog thread elsewhere) stops it
 at once and deletes the work folder of the lesson it was rendering.
 
-What it records for the depfile: see :mod:`collision_lessons.pipeline.record`.
+What it records for the depfile: see :mod:`collision_lessons.pipeline.record`. Its formulas are
+cached in ``media/.cache/worker-<slot>/Tex``, each file written whole
+(:mod:`collision_lessons.pipeline.tex_cache`).
 
 Other outputs: the project's ``artefacts`` setting (:mod:`collision_lessons.pipeline.project`) names
 functions ``f(scene, out_dir, stem)`` called after a render with the finished scene; the files
@@ -49,6 +51,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TextIO
 
+from collision_lessons.pipeline import tex_cache
 from collision_lessons.pipeline.audio import publish_sound
 from collision_lessons.pipeline.captions import srt_to_vtt
 from collision_lessons.pipeline.narration import scene_narration
@@ -130,6 +133,7 @@ class Worker:
         import manim
 
         self.manim_version = manim.__version__
+        tex_cache.install()  # before the recorder's hook, which then sees every formula
         self.recorder.install_manim_hooks()
         self.loader: Callable[..., dict[str, Any]] = resolve(project.loader)
         self.scenes = scene_modules(project)
