@@ -29,7 +29,7 @@ from typing import Any
 import pytest
 from hypothesis import settings
 from hypothesis_examples import examples
-from shared_runs import SharedJob, run_folder
+from shared_runs import CHECKOUT_SPEECH, SharedJob, run_folder, seed_speech_cache, seed_tex_cache
 from worst_cases import merge_worker, send_to_controller, summarise
 from xdist_groups import UnitScheduling, write_units
 
@@ -46,12 +46,14 @@ settings.load_profile(_profile)
 #: One speech cache for the whole run, shared by every copy of the repository the tests render,
 #: by their render workers and by the xdist workers (made in the controlling process, before
 #: the xdist workers start: they inherit its environment; the cache is safe for parallel
-#: writers): each sentence is synthesised once per run. A cache named by the caller's own
-#: $COLLISION_SPEECH_CACHE is used instead.
+#: writers): each sentence is synthesised at most once per run, and not at all if the
+#: checkout's cache has it (``make lessons`` fills it; tests/shared_runs.py:seed_speech_cache).
+#: A cache named by the caller's own $COLLISION_SPEECH_CACHE is used instead.
 SPEECH_CACHE_ENV = "COLLISION_SPEECH_CACHE"
 _OWN_SPEECH_CACHE = SPEECH_CACHE_ENV not in os.environ
 if _OWN_SPEECH_CACHE:
     os.environ[SPEECH_CACHE_ENV] = tempfile.mkdtemp(prefix="collision-speech-")
+    seed_speech_cache(Path(os.environ[SPEECH_CACHE_ENV]), CHECKOUT_SPEECH)
 
 
 #: What many tests read and none changes, made once per run however many workers run the tests
@@ -64,16 +66,24 @@ WORKER_NICENESS = 3
 
 
 def _copy_repository(folder: Path) -> None:
+    """The shared render's copy of the repository, its workers' formula caches seeded from the
+    checkout's (tests/shared_runs.py:seed_tex_cache)."""
     from pipeline_helpers import REPO, copy_tree
 
-    copy_tree(REPO, folder / "repo")
+    copy = copy_tree(REPO, folder / "repo")
+    for slot in range(SHARED_RENDER_JOBS):
+        seed_tex_cache(copy / "media" / ".cache" / f"worker-{slot}" / "Tex")
+
+
+#: The shared render's workers.
+SHARED_RENDER_JOBS = 2
 
 
 def _render_command(folder: Path) -> list[str]:
     """The shared render's command: every lesson at preview quality by the real command, two
     workers, in the copy of the repository ``_copy_repository`` makes in ``folder``."""
     return [sys.executable, "-m", "collision_lessons", "--root", str(folder / "repo"), "render",
-            "--quality", "preview", "--jobs", "2"]
+            "--quality", "preview", "--jobs", str(SHARED_RENDER_JOBS)]
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:

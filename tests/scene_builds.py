@@ -91,8 +91,11 @@ class Builds:
     """Scenes built once per session, by lesson name and parameters."""
 
     def __init__(self, media_dir: Path) -> None:
+        from shared_runs import seed_tex_cache
+
         self.media_dir = media_dir
         self.scenes: dict[tuple[str, str], Any] = {}
+        seed_tex_cache(media_dir / "Tex")  # Manim's tex_dir under media_dir, as build() sets it
 
     @staticmethod
     def key(lesson: Any) -> tuple[str, str]:

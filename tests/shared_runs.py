@@ -22,18 +22,23 @@ import os
 import signal
 import subprocess
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
 import pytest
 from filelock import FileLock
 
-__all__ = ["JOB_TIMEOUT_S", "SharedJob", "run_folder", "shared_folder"]
+__all__ = ["CHECKOUT_CACHE", "CHECKOUT_SPEECH", "JOB_TIMEOUT_S", "SharedJob", "run_folder",
+           "seed_speech_cache", "seed_tex_cache", "shared_folder"]
 
 #: The longest a shared piece of work may take before the tests that need it fail.
 JOB_TIMEOUT_S = 1200.0
 #: How often a waiting worker looks for the end of a background job.
 POLL_S = 0.2
+#: The checkout's own cache folder, which ``make lessons`` fills: its speech
+#: (narration.speech_cache_dir) and its render workers' formulas (``worker-<slot>/Tex``).
+CHECKOUT_CACHE = Path(__file__).resolve().parents[1] / "media" / ".cache"
+CHECKOUT_SPEECH = CHECKOUT_CACHE / "speech"
 
 
 def run_folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
@@ -159,3 +164,45 @@ class SharedJob:
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(self.process.pid, signal.SIGKILL)
             self.process.wait()
+
+
+def _link_all(files: Iterable[Path], target: Callable[[Path], Path]) -> int:
+    """Link each of ``files`` at ``target(file)`` (skipping names already there); how many."""
+    linked = 0
+    for source in files:
+        place = target(source)
+        if place.exists() or place.is_symlink():
+            continue
+        place.parent.mkdir(parents=True, exist_ok=True)
+        place.symlink_to(source)
+        linked += 1
+    return linked
+
+
+def seed_speech_cache(run_cache: Path, checkout_cache: Path) -> int:
+    """Link every sentence of the checkout's speech cache into the run's; how many.
+
+    A cache file is named by the SHA-256 of all its samples depend on (the text, the voice's
+    files, the settings, the versions: scenes/kit/voice.py) and written whole under a temporary
+    name, then renamed; so a file found under its name is what synthesis would make now, and a
+    run after ``make lessons`` says the lessons' sentences without synthesising them again: the
+    same results, a minute less CPU. Symbolic links leave the checkout's cache as it is (a new
+    sentence is written into the run's folder, replacing no file of the checkout). The suite's
+    own tests of synthesis (tests/scenes/test_voice.py, the benchmarks) use folders of their
+    own."""
+    return _link_all(sorted(checkout_cache.glob("??/*.npy")),
+                     lambda source: run_cache / source.parent.name / source.name)
+
+
+def seed_tex_cache(tex_dir: Path, checkout_cache: Path = CHECKOUT_CACHE) -> int:
+    """Link every formula the checkout's render workers compiled (``worker-*/Tex/*.svg`` of its
+    cache folder) into ``tex_dir``; how many.
+
+    Manim names a compiled formula by the hash of its whole ``.tex`` code and uses a file found
+    under that name; a worker writes each one whole (collision_lessons/pipeline/tex_cache.py).
+    So a build or render of the suite after ``make lessons`` typesets no formula the lessons
+    already had (about 20 s of CPU each for the shared render and the tests' builds). LaTeX
+    itself is still run by the suite: every derivation step is compiled from scratch by
+    tests/core/test_derivations.py, and the fixture project's formula by its renders."""
+    return _link_all(sorted(checkout_cache.glob("worker-*/Tex/*.svg")),
+                     lambda source: tex_dir / source.name)

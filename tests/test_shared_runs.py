@@ -1,5 +1,6 @@
 """The work shared by the xdist workers of a run (tests/shared_runs.py): made once, its failure
-reported to every worker, its background process stopped when the run is interrupted."""
+reported to every worker, its background process stopped when the run is interrupted; the run's
+speech and formula caches seeded from the checkout's."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
-from shared_runs import SharedJob, shared_folder
+from shared_runs import SharedJob, seed_speech_cache, seed_tex_cache, shared_folder
 
 #: How long a killed job's child may take to be gone (it must first get the core).
 CHILD_EXIT_S = 10.0
@@ -140,3 +141,43 @@ def _running(pid: int) -> bool:
     except FileNotFoundError:
         return False
     return fields[0] != "Z"
+
+
+def test_the_run_says_what_the_checkouts_cache_holds_and_writes_only_into_its_own(
+        tmp_path: Path) -> None:
+    import numpy as np
+
+    from scenes.kit.voice import SpeechCache
+
+    checkout, run = tmp_path / "checkout", tmp_path / "run"
+    run.mkdir()
+    assert seed_speech_cache(run, checkout) == 0  # no cache yet: nothing to link
+    kept = np.linspace(-0.5, 0.5, 7, dtype=np.float32)
+    SpeechCache(checkout).get("ab" + "0" * 62, lambda: kept)
+    (checkout / "ab" / "not-speech.lock").touch()  # locks and stray files are not sentences
+    assert seed_speech_cache(run, checkout) == 1
+
+    cache = SpeechCache(run)
+    assert np.array_equal(cache.get("ab" + "0" * 62, lambda: pytest.fail("synthesised")), kept)
+    fresh = np.ones(3, dtype=np.float32)
+    cache.get("ab" + "1" * 62, lambda: fresh)
+    assert (cache.hits, cache.misses) == (1, 1)
+    assert [p.name for p in (checkout / "ab").glob("*.npy")] == [f"ab{'0' * 62}.npy"]
+    assert not (run / "ab" / f"ab{'1' * 62}.npy").is_symlink()
+
+
+def test_every_formula_the_checkouts_workers_compiled_is_linked_once_into_a_tex_folder(
+        tmp_path: Path) -> None:
+    cache, tex = tmp_path / "checkout" / ".cache", tmp_path / "media" / "Tex"
+    for slot, names in ((0, ["a1.svg", "b2.svg", "a1.tex"]), (1, ["b2.svg", "c3.svg"])):
+        folder = cache / f"worker-{slot}" / "Tex"
+        folder.mkdir(parents=True)
+        for name in names:
+            (folder / name).write_text(f"{slot}:{name}", encoding="utf-8")
+    (cache / "speech").mkdir()  # not a worker's
+    (cache / "speech" / "d4.svg").touch()
+    assert seed_tex_cache(tex, cache) == 3
+    assert sorted(p.name for p in tex.iterdir()) == ["a1.svg", "b2.svg", "c3.svg"]
+    assert (tex / "b2.svg").read_text(encoding="utf-8") == "0:b2.svg"
+    assert seed_tex_cache(tex, cache) == 0  # already there
+    assert seed_tex_cache(tmp_path / "other", tmp_path / "no-cache") == 0

@@ -68,8 +68,8 @@ def test_the_preview_lessons_rendered_on_a_tls_cluster_are_the_local_render_byte
             k: v for k, v in here["deps"].items() if k != "imported"}
     again = run_cli(client_root, "render", "--quality", "preview", *lessons)
     assert again.code == 0 and f"nothing to render; {len(lessons)} up to date" in again.out
-    checked = run_cli(client_root, "verify", "--quality", "preview", *lessons)
-    assert checked.code == 0, checked.out + checked.err
+    # Not verified again here: every published file is the local render's, byte for byte, and
+    # test_verify_preview.py verifies those.
 
 
 def test_a_client_whose_certificate_another_ca_signed_is_turned_away(
