@@ -261,30 +261,39 @@ class ModuleGraph:
         work: list[tuple[Target, tuple[str, ...]]] = [(root, ()) for root in roots]
         done: set[tuple[Target, tuple[str, ...]]] = set()
         missing: set[str] = set()
+        # This walk visits each unit of a lesson's modules about once and asks for modules tens
+        # of thousands of times (a hundred plans in the tests): the answers are looked up here.
+        project_names: dict[str, bool] = {}
+
+        def is_project(name: str) -> bool:
+            found = project_names.get(name)
+            if found is None:
+                found = project_names[name] = self.is_project(name)
+            return found
 
         def touch(module: str) -> None:
+            if module in touched:  # its packages were touched before it
+                return
             parts = module.split(".")
             for i in range(1, len(parts) + 1):
                 name = ".".join(parts[:i])
-                if name in touched or not self.is_project(name):
+                if name in touched or not is_project(name):
                     continue
                 touched.add(name)
                 info = self.module(name)
                 if info is None:
                     continue
                 for index in info.roots:
-                    reach(name, index)
+                    reach(name, index, info)
                 for unit in info.units:
                     for executed in unit.on_import:
                         touch(executed)
 
-        def reach(module: str, index: int) -> None:
+        def reach(module: str, index: int, info: Module) -> None:
             indices = reached.setdefault(module, set())
             if index in indices:
                 return
             indices.add(index)
-            info = self.module(module)
-            assert info is not None
             unit = info.units[index]
             for executed in unit.when_run:
                 touch(executed)
@@ -312,7 +321,7 @@ class ModuleGraph:
                     continue
                 # The module as a value: every name in it may be used.
                 for index in range(len(info.units)):
-                    reach(module, index)
+                    reach(module, index, info)
                 work.extend(((module, bound), ()) for bound in info.bindings)
                 work.extend(((star, None), ()) for star in info.stars)
                 continue
@@ -321,7 +330,7 @@ class ModuleGraph:
                     work.append((target, rest))
                     continue
                 for index in info.bindings[name]:
-                    reach(module, index)
+                    reach(module, index, info)
                     work.extend(((imp.target, imp.attr), rest)
                                 for imp in info.units[index].imports.get(name, []))
 
