@@ -1,4 +1,4 @@
-"""Two of the course's lessons (CLUSTER_LESSONS) rendered on a real Dask cluster over TLS on
+"""One of the course's lessons (CLUSTER_LESSONS) rendered on a real Dask cluster over TLS on
 this machine (a scheduler and two workers on 127.0.0.1, certificates made by the test,
 tests/cluster_helpers.py) come out exactly as the local render of the session made them; a
 client with a certificate another CA signed is turned away. The faults:
@@ -16,11 +16,13 @@ from pipeline_helpers import FIXTURE, REPO, copy_tree, run_cli
 
 pytestmark = pytest.mark.render
 
-#: The course's lessons rendered through the TLS cluster: one lesson of two balls with its
-#: clicks, and the lanes lesson (three runs in one frame). Every lesson takes the same path
-#: (the same task, worker process and publisher); rendering all ten again would double the
-#: suite's render time (it must stay under 5 minutes).
-CLUSTER_LESSONS = ("equal-mass-exchange", "restitution-compared")
+#: The course's lessons rendered through the TLS cluster: a narrated lesson of two balls with
+#: its clicks. Every lesson takes the same path (the same task, worker process and publisher),
+#: and each cost a cluster worker 15 to 20 s of CPU here: the lanes lesson
+#: (restitution-compared), rendered here too until 2026-12-17, added no path of its own. Two
+#: workers sharing a cluster's lessons, and losing them, are tested with the fixture project
+#: (tests/pipeline/test_cluster_render.py).
+CLUSTER_LESSONS = ("equal-mass-exchange",)
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +48,7 @@ def test_the_preview_lessons_rendered_on_a_tls_cluster_are_the_local_render_byte
     outcome = render_on(tls_cluster, client_root, *lessons, timeout=600)
     output = outcome.stdout + outcome.stderr
     assert outcome.returncode == 0, output + tls_cluster.logs()
-    assert f"rendering {len(lessons)} lessons with 2 workers on the Dask cluster at " \
+    assert f"rendering 1 lesson with 2 workers on the Dask cluster at " \
            f"{tls_cluster.address}" in output
     for lesson in lessons:
         assert output.count(f"rendered {lesson}:") == 1, output
@@ -67,7 +69,7 @@ def test_the_preview_lessons_rendered_on_a_tls_cluster_are_the_local_render_byte
         assert {k: v for k, v in there["deps"].items() if k != "imported"} == {
             k: v for k, v in here["deps"].items() if k != "imported"}
     again = run_cli(client_root, "render", "--quality", "preview", *lessons)
-    assert again.code == 0 and f"nothing to render; {len(lessons)} up to date" in again.out
+    assert again.code == 0 and "nothing to render; 1 up to date" in again.out
     # Not verified again here: every published file is the local render's, byte for byte, and
     # test_verify_preview.py verifies those.
 
