@@ -250,7 +250,9 @@ def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -
 
 @functools.lru_cache(maxsize=TEXT_CACHE_SIZE)
 def _made_formula(latex: str, colour: str, size: int) -> MathTex:
-    return _without_svg_paths(MathTex(latex, font_size=size, color=colour))
+    # Not in Manim's own SVG cache: this function's cache holds each formula once already, and
+    # Manim's would first deep-copy the new glyphs with their parsed paths (0.1 s a formula).
+    return _without_svg_paths(MathTex(latex, font_size=size, color=colour, use_svg_cache=False))
 
 
 def formula(latex: str, colour: str = TEXT, size: int = MATH) -> MathTex:
