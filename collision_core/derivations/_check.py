@@ -19,7 +19,12 @@ from typing import Any
 import sympy
 
 from ._model import Derivation, Rule, Step
-from ._numeric import decimal_float, significant_figures
+from ._numeric import (
+    WRITTEN_TOLERANCE_UNITS,
+    decimal_float,
+    significant_figures,
+    unit_in_last_figure,
+)
 
 __all__ = ["DerivationError", "check_derivation", "check_step"]
 
@@ -160,7 +165,8 @@ def _check_numeric(d: Derivation, step: Step, resolve: Resolver) -> None:
                               f"to {input_figures} figures are {rounded}")
     # ... and with them the expression evaluates to the value shown, up to that rounding.
     shown = sympy.N(_evaluated(step.expr.rhs.xreplace({f: _decimal(f) for f in floats})), 30)
-    if not shown.is_number or abs(shown - exact) > 3 * _unit(exact, min(figures, input_figures)):
+    bound = WRITTEN_TOLERANCE_UNITS * _unit(exact, min(figures, input_figures))
+    if not shown.is_number or abs(shown - exact) > bound:
         raise DerivationError(f"{_where(d, step)}: the numbers written in give {shown}, "
                               f"not the exact value {exact}")
 
@@ -171,12 +177,7 @@ def _decimal(x: Any) -> Any:
     return sympy.Rational(str(x))
 
 
-def _unit(x: Any, figures: int) -> Any:
-    """One unit in the last of *figures* significant figures of *x*."""
-    if x.is_zero:
-        return sympy.Integer(10) ** (-figures)
-    exponent = sympy.floor(sympy.log(abs(x), 10))
-    return sympy.Integer(10) ** (exponent - figures + 1)
+_unit = unit_in_last_figure
 
 
 def check_step(d: Derivation, key: str, resolve: Resolver) -> None:

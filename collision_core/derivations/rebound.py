@@ -36,7 +36,7 @@ from ._model import (
     v2,
 )
 from ._model import h as h_symbol
-from ._numeric import decimal_float, substitute
+from ._numeric import decimal_float, input_figures, substitute
 
 __all__ = [
     "DEFAULT_DIGITS",
@@ -115,7 +115,9 @@ def rebound_height_substitution(
     digits : int
         Significant figures of e, computed from the exact heights.
     height_digits : int
-        Significant figures of the heights written in.
+        Significant figures of the heights written in, or more where the heights so rounded
+        would not give e to ``digits`` figures (``sqrt(11.6/12.8)`` is 0.952, not the 0.949
+        of 12.83 m and 11.55 m: those are written with four).
     derivation : Derivation, optional
         The ``rebound_height`` derivation (built when not given).
 
@@ -136,11 +138,14 @@ def rebound_height_substitution(
 
         derivation = cached("rebound_height")
     d = derivation
-    shown = ", ".join(f"{name} = {decimal_float(x, height_digits)} m"
+    step, inputs = d.step("e from heights"), {h_prime: h_rebound, h_symbol: h}
+    # The heights as substitute writes them: more figures where height_digits would not give e.
+    figures = input_figures(step.expr.rhs, inputs, digits, height_digits)
+    shown = ", ".join(f"{name} = {decimal_float(x, figures)} m"
                       for name, x in (("h", h), ("h'", h_rebound)))
     return substitute(
-        d.step("e from heights"),
-        {h_prime: h_rebound, h_symbol: h},
+        step,
+        inputs,
         digits=digits,
         input_digits=height_digits,
         units={h_symbol: metre, h_prime: metre},

@@ -237,12 +237,26 @@ def rounded(x: float, figures: int) -> str:
 )
 @example(h_drop=Fraction(1), share=Fraction(3, 5), digits=4)
 @example(h_drop=Fraction(1, 100), share=Fraction(4, 17), digits=2)  # 0.49 held as 0.4902...
+# make stress, 2026-12-17: 12.8 m and 11.6 m (the heights to 3 figures) give 0.952, not 0.949.
+@example(h_drop=Fraction(77, 6), share=Fraction(9, 10), digits=3)
 def test_the_shown_e_is_the_cores_e_rounded(h_drop: Fraction, share: Fraction, digits: int) -> None:
     h_rebound = float(h_drop * share)
     step = rebound_height_substitution(float(h_drop), h_rebound, digits=digits)
     core_e = core.restitution_from_heights(float(h_drop), h_rebound)
     assert step.latex.endswith(rf"\approx {rounded(core_e, digits)}")
     check_with("rebound_height", step)
+
+
+def test_heights_that_rounded_would_not_give_the_shown_e_are_written_with_one_more_figure(
+        ) -> None:
+    h_drop = Fraction(77, 6)  # 12.83 m; the rebound 11.55 m: e = sqrt(0.9) = 0.9487
+    step = rebound_height_substitution(float(h_drop), float(h_drop * Fraction(9, 10)))
+    assert step.latex == (r"e = \sqrt{\frac{11.55 \,\mathrm{m}}{12.83 \,\mathrm{m}}}"
+                          r" \approx 0.949")
+    assert step.reason == "the numbers: h = 12.83 m, h' = 11.55 m"
+    check_with("rebound_height", step)
+    # Where three figures give e, three are written (the lessons' heights).
+    assert rebound_height_substitution(1.0, 0.6).latex.startswith(r"e = \sqrt{\frac{0.600")
 
 
 def test_a_wrong_shown_value_fails_the_checker() -> None:
