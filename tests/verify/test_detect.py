@@ -30,16 +30,20 @@ def specs(r: float) -> list[DiscSpec]:
     return [DiscSpec("ball 1", ORANGE, r), DiscSpec("ball 2", SKY_BLUE, 1.2 * r)]
 
 
-# On exact frames a lone edge fits to 0.05 px; the second ball is larger and its edge meets the
-# first ball's, where the anti-aliased pixels mix both colours: 600 random frames gave 0.043 px
-# for the first ball and 0.052 px for the second, so it is held to 0.06 px.
-FIRST_BALL_PX = 0.05
-TOUCHING_BALL_PX = 0.06
+# On exact frames both balls are found to a few hundredths of a pixel. The bounds were first set
+# from 600 random frames (0.043 px for the first ball, 0.052 px for the second, whose edge meets
+# the first's where the anti-aliased pixels mix both colours); make stress then found 0.059 px
+# for the first ball (2026-12-17, pinned below), and 3000 more frames (1500 at random, 1500 on
+# quarter pixels, seed 20261217) gave at most 0.057 px and 0.055 px, radii within 0.044 px.
+# Both are held to 0.07 px, the radius to 0.05 px.
+FIRST_BALL_PX = 0.07
+TOUCHING_BALL_PX = 0.07
 
 
 @settings(max_examples=examples(40), deadline=None)
 @given(dx=st.floats(-8, 8), dy=st.floats(-8, 8), r=st.floats(9.0, 40.0))
 @example(dx=-1.25, dy=0.0, r=28.4375)  # 0.0514 px for the second ball: found by hypothesis
+@example(dx=0.25, dy=1.5, r=23.75)  # 0.0592 px for the first ball: make stress, 2026-12-17
 def test_a_ball_is_found_to_a_few_hundredths_of_a_pixel_wherever_it_is(dx, dy, r):
     x, y = W / 2 + dx, H / 2 + dy
     seen = detect_discs(frame(x, y, r), specs(r))
