@@ -29,7 +29,7 @@ from typing import Any
 import pytest
 from hypothesis import settings
 from hypothesis_examples import examples
-from shared_runs import CHECKOUT_SPEECH, SharedJob, run_folder, seed_speech_cache, seed_tex_cache
+from shared_runs import SharedJob, run_folder, seed_speech_cache, seed_tex_cache
 from worst_cases import merge_worker, send_to_controller, summarise
 from xdist_groups import UnitScheduling, write_units
 
@@ -53,7 +53,7 @@ SPEECH_CACHE_ENV = "COLLISION_SPEECH_CACHE"
 _OWN_SPEECH_CACHE = SPEECH_CACHE_ENV not in os.environ
 if _OWN_SPEECH_CACHE:
     os.environ[SPEECH_CACHE_ENV] = tempfile.mkdtemp(prefix="collision-speech-")
-    seed_speech_cache(Path(os.environ[SPEECH_CACHE_ENV]), CHECKOUT_SPEECH)
+    seed_speech_cache(Path(os.environ[SPEECH_CACHE_ENV]))
 
 
 #: What many tests read and none changes, made once per run however many workers run the tests

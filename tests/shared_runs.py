@@ -179,7 +179,7 @@ def _link_all(files: Iterable[Path], target: Callable[[Path], Path]) -> int:
     return linked
 
 
-def seed_speech_cache(run_cache: Path, checkout_cache: Path) -> int:
+def seed_speech_cache(run_cache: Path, checkout_cache: Path = CHECKOUT_SPEECH) -> int:
     """Link every sentence of the checkout's speech cache into the run's; how many.
 
     A cache file is named by the SHA-256 of all its samples depend on (the text, the voice's

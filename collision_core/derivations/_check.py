@@ -146,7 +146,8 @@ def _check_numeric(d: Derivation, step: Step, resolve: Resolver) -> None:
     figures = significant_figures(step.value)
     exact = sympy.N(used.expr.rhs.subs(inputs), 30)
     # The value shown is the exact value rounded to the figures shown ...
-    if abs(_decimal(step.value) - exact) > sympy.Rational(1, 2) * _unit(exact, figures):
+    half_unit = sympy.Rational(1, 2) * unit_in_last_figure(exact, figures)
+    if abs(_decimal(step.value) - exact) > half_unit:
         raise DerivationError(f"{_where(d, step)}: shows {step.value} but the exact value is "
                               f"{exact} (to {figures} figures)")
     # ... the numbers written into the expression are the inputs, rounded to the figures shown.
@@ -165,7 +166,7 @@ def _check_numeric(d: Derivation, step: Step, resolve: Resolver) -> None:
                               f"to {input_figures} figures are {rounded}")
     # ... and with them the expression evaluates to the value shown, up to that rounding.
     shown = sympy.N(_evaluated(step.expr.rhs.xreplace({f: _decimal(f) for f in floats})), 30)
-    bound = WRITTEN_TOLERANCE_UNITS * _unit(exact, min(figures, input_figures))
+    bound = WRITTEN_TOLERANCE_UNITS * unit_in_last_figure(exact, min(figures, input_figures))
     if not shown.is_number or abs(shown - exact) > bound:
         raise DerivationError(f"{_where(d, step)}: the numbers written in give {shown}, "
                               f"not the exact value {exact}")
@@ -175,9 +176,6 @@ def _decimal(x: Any) -> Any:
     """The decimal a Float prints as, exactly (its binary value has only that many figures'
     worth of bits, so it is not the decimal itself)."""
     return sympy.Rational(str(x))
-
-
-_unit = unit_in_last_figure
 
 
 def check_step(d: Derivation, key: str, resolve: Resolver) -> None:

@@ -73,11 +73,11 @@ def input_figures(expr: Any, inputs: Mapping[Any, Number], digits: int, start: i
     ValueError
         If even :data:`MAX_INPUT_FIGURES` figures do not bring it within the bound.
     """
-    exact_inputs = {s: _exact(x) for s, x in inputs.items()}
-    exact = sympy.N(expr.doit().subs(exact_inputs), 30)
+    evaluated = expr.doit()
+    exact = sympy.N(evaluated.subs({s: _exact(x) for s, x in inputs.items()}), 30)
     for figures in range(start, MAX_INPUT_FIGURES + 1):
         written = {s: sympy.Rational(str(decimal_float(x, figures))) for s, x in inputs.items()}
-        worked = sympy.N(expr.doit().subs(written), 30)
+        worked = sympy.N(evaluated.subs(written), 30)
         bound = WRITTEN_TOLERANCE_UNITS * unit_in_last_figure(exact, min(digits, figures))
         if worked.is_number and abs(worked - exact) <= bound:
             return figures

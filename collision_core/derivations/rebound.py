@@ -147,7 +147,7 @@ def rebound_height_substitution(
         step,
         inputs,
         digits=digits,
-        input_digits=height_digits,
+        input_digits=figures,  # already the fewest that give e: substitute keeps them
         units={h_symbol: metre, h_prime: metre},
         reason=f"the numbers: {shown}",
         key="e with numbers",
