@@ -3,7 +3,7 @@
 Part of section 2 (:mod:`benchmarks.render_bench`), in the same copy of the project:
 
 * synthesis: every sentence the lessons say (their transcripts), synthesised by a freshly
-  loaded voice with no cache (:class:`scenes.kit.voice.Voice`), one thread as in the render
+  loaded voice with no cache (:class:`scenes.speech.voice.Voice`), one thread as in the render
   workers; the real-time factor is synthesis seconds per second of speech;
 * renders: all lessons with ``--no-narration`` (today's silent videos), narrated with an empty
   speech cache (every sentence synthesised), and narrated again with the cache warm (what a
@@ -35,7 +35,7 @@ def synthesis_rtf(sentences: Sequence[str]) -> dict[str, Any]:
     """Load the default voice and synthesise ``sentences`` with no cache: load seconds,
     synthesis seconds, speech seconds and the real-time factor."""
     from collision_lessons.pipeline.narration import DEFAULT_VOICE, resolve_voice
-    from scenes.kit.voice import Voice, VoiceSettings
+    from scenes.speech.voice import Voice, VoiceSettings
 
     files = resolve_voice(DEFAULT_VOICE)
     start = time.perf_counter()
@@ -101,7 +101,7 @@ def _breakdown(quality: str, lessons: dict[str, dict[str, Any]]) -> Table:
 
 def _sentences(copy: ProjectCopy, quality: str) -> list[str]:
     from collision_lessons.pipeline.transcript import read_transcript
-    from scenes.kit.spoken import sentences
+    from scenes.speech.spoken import sentences
 
     found = []
     for path in sorted((copy.media / "lessons").glob(f"*/{quality}/*.transcript.txt")):

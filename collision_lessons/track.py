@@ -26,7 +26,7 @@ a move ``(video_t0, video_t1, x0, x1)`` frame ``k0 <= k <= k1`` shows
 ``x0 (x1/x0)^((k - k0)/(k1 - k0))`` on a logarithmic axis (``x0 + (x1 - x0) (k - k0)/(k1 - k0)``
 on a linear one), ``x1`` at ``k1``; in a rest frames ``k0 <= k < k1`` show ``x``. Every frame
 lists the markers it shows with their ``x``, ``y = f(x)`` and pixel centre
-(:mod:`collision_lessons.track_markers` builds them).
+(:func:`marker_frames` builds them).
 
 Which part of the frame a run is drawn in
 -----------------------------------------
@@ -39,7 +39,7 @@ Format (``FORMAT``, checked by :func:`check_format` against :data:`SCHEMA`)
 --------------------------------------------------------------------------
 One JSON object::
 
-    format, lesson, scene            "collision-lessons-track/2", the lesson, the scene class
+    format, lesson, scene            "collision-lessons-track/3", the lesson, the scene class
     width, height, fps, n_frames     the render: pixels, frames per second, frames in all
     background                       the background colour
     runs: {key: {                    every Run the scene drew, by its key
@@ -92,6 +92,9 @@ __all__ = [
     "build_track",
     "check_format",
     "frame_times",
+    "marker_frames",
+    "marker_x",
+    "plot_record",
     "read_track",
     "track_path",
     "write_artefact",
@@ -292,8 +295,6 @@ def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
     for (k, _), entry in sorted(shown.items(), key=lambda item: (item[0][0],
                                                                   order[item[0][1]])):
         per_frame.setdefault(k, []).append(entry)
-    from collision_lessons.track_markers import marker_frames, plot_record
-
     marked = marker_frames(scene, fps, n_frames)
     frames_out = [{"frame": k, "t_video": k / fps, "shown": per_frame.get(k, []),
                    "markers": marked.get(k, [])} for k in range(n_frames)]
@@ -407,3 +408,49 @@ def read_track(path: str | os.PathLike[str]) -> Track:
         raise ValueError(f"{path} is not a valid frame track ({error}); render the lesson "
                          "again") from None
     return Track(data)
+
+
+# -- markers on plots ------------------------------------------------------------------------
+def marker_x(move: Any, k: int, fps: float, x_log: bool) -> float:
+    """The x a marker move shows at frame ``k`` (the module docstring's rule, the same
+    expression as the scene's: so the floats agree bit for bit)."""
+    k0, k1 = round(move[0] * fps), round(move[1] * fps)
+    x0, x1 = float(move[2]), float(move[3])
+    if k == k1:
+        return x1
+    fraction = int(k - k0) / (k1 - k0)
+    return float(x0 * (x1 / x0) ** fraction) if x_log else float(x0 + (x1 - x0) * fraction)
+
+
+def marker_frames(scene: Any, fps: float, n_frames: int) -> dict[int, list[dict[str, Any]]]:
+    """frame -> every marker it shows: x, y = f(x) and its pixel centre."""
+    markers = getattr(scene, "track_markers", {})
+    shown: dict[tuple[int, str], float] = {}
+    for move in getattr(scene, "track_marker_moves", []):
+        plot = markers[move[4]].plot
+        frames, _ = frame_times((move[0], move[1], 0.0, 1.0), False, fps, n_frames)
+        for k in frames:
+            shown.setdefault((int(k), move[4]), marker_x(move, int(k), fps, plot.x_log))
+    for hold in getattr(scene, "track_marker_holds", []):
+        frames, _ = frame_times((hold[0], hold[1], 0.0), True, fps, n_frames)
+        for k in frames:
+            shown.setdefault((int(k), hold[3]), float(hold[2]))
+    out: dict[int, list[dict[str, Any]]] = {}
+    for (k, key), x in sorted(shown.items()):
+        marker = markers[key]
+        y = float(marker.f(x))
+        px, py = np.asarray(scene.scene_to_pixel(marker.plot.point(x, y)), dtype=float)
+        out.setdefault(k, []).append({"marker": key, "x": x, "y": y, "px": float(px),
+                                      "py": float(py)})
+    return out
+
+
+def plot_record(scene: Any, marker: Any, px_per_unit: float) -> dict[str, Any]:
+    """The track's record of a marker's plot: its function, axes and where they are drawn."""
+    plot = marker.plot
+    origin = np.asarray(scene.scene_to_pixel(plot.point(plot.x_min, plot.y_min)), dtype=float)
+    return {"function": marker.function, "x_log": bool(plot.x_log), "x_min": float(plot.x_min),
+            "x_max": float(plot.x_max), "y_min": float(plot.y_min), "y_max": float(plot.y_max),
+            "origin_px": [float(origin[0]), float(origin[1])],
+            "size_px": [float(plot.width * px_per_unit), float(plot.height * px_per_unit)],
+            "colour": marker.colour, "radius_px": float(marker.radius * px_per_unit)}

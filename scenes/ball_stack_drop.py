@@ -26,7 +26,7 @@ from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
 from scenes.kit.derive import as_given, step_row
-from scenes.kit.motion import LessonScene, TrackBody
+from scenes.kit.motion import DrawnBody, LessonScene
 from scenes.kit.numbers import SIG_FIGS, fmt, quantity
 from scenes.kit.params import ExpectedRun, LessonParams, param
 from scenes.kit.two_ball import choose_slowdown, slowed_text
@@ -88,17 +88,16 @@ MARK_WIDTH = 1.1
 
 
 class BallStackDrop(LessonScene):
-    """A 0.0570 kg tennis ball on a 0.600 kg basketball from 1.00 m (lessons.toml)."""
+    """A tennis ball on a basketball, dropped together (lessons.toml)."""
 
     Params = BallStackDropParams
 
     def prepare(self) -> None:
         p = self.params
-        self.M, self.m, self.h, self.g = float(p.M), float(p.m), float(p.h), float(p.g)
-        self.es = (1.0, float(p.e))
+        self.es = (1.0, p.e)
         d = self.derivation = derivation("ball_stack")
-        heavy_r, light_r = theme.ball_radii(self.M, self.m, big=HEAVY_RADIUS)
-        given = {sym.M: as_given(self.M), sym.m: as_given(self.m), sym.h: as_given(self.h)}
+        heavy_r, light_r = theme.ball_radii(p.M, p.m, big=HEAVY_RADIUS)
+        given = {sym.M: as_given(p.M), sym.m: as_given(p.m), sym.h: as_given(p.h)}
         self.ideal_step = substitute(d.step("H elastic"), given, digits=SIG_FIGS,
                                      key="H elastic with numbers")
         self.real_steps = [substitute(d.step("H"), {**given, sym.e: as_given(e)},
@@ -108,21 +107,21 @@ class BallStackDrop(LessonScene):
         # The scale: the ideal ball's top fits under the header (the rise does not depend on
         # the balls' drawn size, so the physics may take the drawn size).
         top = APEX_ROOM - FLOOR_Y - 2 * heavy_r - light_r
-        self.scale = top / (rise + self.h)
+        self.scale = top / (rise + p.h)
         R, r = heavy_r / self.scale, light_r / self.scale
         self.runs = []
-        self.bodies: list[list[TrackBody]] = []
+        self.bodies: list[list[DrawnBody]] = []
         for column, e in zip(COLUMN_X, self.es, strict=True):
             bodies = [Body(math.inf, 0.0, 0.0, radius=0.0, name="floor"),
-                      Body(self.M, self.h + R, 0.0, radius=R, name="heavy ball"),
-                      Body(self.m, self.h + 2 * R + r, 0.0, radius=r, name="light ball")]
-            self.runs.append(simulate(bodies, restitution=e, gravity=self.g, t_end=PAUSES[-1]))
+                      Body(p.M, p.h + R, 0.0, radius=R, name="heavy ball"),
+                      Body(p.m, p.h + 2 * R + r, 0.0, radius=r, name="light ball")]
+            self.runs.append(simulate(bodies, restitution=e, gravity=p.g, t_end=PAUSES[-1]))
             self.bodies.append([
-                TrackBody(name=name, mass=mass, radius=radius, colour=colour, index=index,
+                DrawnBody(name=name, mass=mass, radius=radius, colour=colour, index=index,
                           origin=(column, FLOOR_Y, 0.0), axis=(0.0, 1.0, 0.0), scale=self.scale)
                 for name, mass, radius, colour, index in (
-                    ("heavy ball", self.M, R, theme.BALL_COLOURS[0], 1),
-                    ("light ball", self.m, r, theme.BALL_COLOURS[1], 2))])
+                    ("heavy ball", p.M, R, theme.BALL_COLOURS[0], 1),
+                    ("light ball", p.m, r, theme.BALL_COLOURS[1], 2))])
         # The fastest ball sets the pace: the ideal light ball leaving the stack.
         fastest = max(abs(float(ev.v_j)) for run in self.runs for ev in run.events)
         self.slowdown = choose_slowdown(fastest, scale=self.scale)
@@ -131,7 +130,7 @@ class BallStackDrop(LessonScene):
                          for run in self.runs]
         # And at the top of its flight, when its speed up from the bounce has gone.
         self.top_x = [float(run.positions(np.array([run.events[1].time + run.events[1].v_j
-                                                    / self.g]))[0][2]) for run in self.runs]
+                                                    / p.g]))[0][2]) for run in self.runs]
 
     # -- pieces --------------------------------------------------------------------------------
 
@@ -176,10 +175,10 @@ class BallStackDrop(LessonScene):
         return VGroup(top, base, span, label)
 
     def _drop_mark(self) -> VGroup:
-        y0, y1 = FLOOR_Y, FLOOR_Y + self.scale * self.h
+        y0, y1 = FLOOR_Y, FLOOR_Y + self.scale * self.params.h
         x = AXIS_X + 0.35
         span = Line((x, y0, 0.0), (x, y1, 0.0), color=theme.TEXT, stroke_width=3)
-        label = theme.text(f"h = {quantity(self.h, 'm')}", theme.SMALL)
+        label = theme.text(f"h = {quantity(self.params.h, 'm')}", theme.SMALL)
         label.next_to(span, RIGHT, buff=0.08)
         return VGroup(span, label)
 
@@ -191,7 +190,7 @@ class BallStackDrop(LessonScene):
         self.play(FadeIn(title), run_time=0.8)
         # The balls are drawn (and simulated) larger than life so that they can be seen; the
         # rise does not depend on their size, and the screen says so.
-        given = theme.slowed_label(f"g = {quantity(self.g, 'acceleration')}    balls drawn "
+        given = theme.slowed_label(f"g = {quantity(p.g, 'acceleration')}    balls drawn "
                                    f"larger than life    {slowed_text(self.slowdown)}")
         floor = theme.floor(FLOOR_Y, AXIS_X, COLUMN_X[1] + COLUMN_HALF)
         drawn = []
@@ -206,23 +205,21 @@ class BallStackDrop(LessonScene):
                    ("ideal: e = 1", f"real: e = {fmt(self.es[1])}")]
         for header, x in zip(headers, COLUMN_X, strict=True):
             header.move_to((x, HEADER_Y, 0.0))
-        masses = theme.lines([f"basketball: M = {quantity(self.M, 'kg')}",
-                              f"tennis ball: m = {quantity(self.m, 'kg')}"], theme.BODY,
+        masses = theme.lines([f"basketball: M = {quantity(p.M, 'kg')}",
+                              f"tennis ball: m = {quantity(p.m, 'kg')}"], theme.BODY,
                              width=PANEL_WIDTH)
         for line in masses:
             line.align_to(masses, LEFT)
         masses.move_to((PANEL_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
         self.play(*[FadeIn(m) for m in (self._axis(), floor, *drawn, *headers, given, masses)],
                   run_time=1.0)
-        self.say(f"A tennis ball of {quantity(self.m, 'kg')} rests on a basketball of "
-                 f"{quantity(self.M, 'kg')}. They are dropped together.")
-        self.finish_caption()
+        self.narrate(caption=f"A tennis ball of {quantity(p.m, 'kg')} rests on a basketball of "
+                             f"{quantity(p.M, 'kg')}. They are dropped together.")
         drop = self._drop_mark()
-        self.play(FadeIn(drop), run_time=0.6,
-                  subcaption=f"On the left the balls are perfectly elastic; on the right, "
+        self.narrate(FadeIn(drop), run_time=0.6,
+                     caption=f"On the left the balls are perfectly elastic; on the right, "
                              f"real balls with e = {fmt(self.es[1])}. Both fall "
-                             f"{quantity(self.h, 'm')}.")
-        self.finish_caption()
+                             f"{quantity(p.h, 'm')}.")
         keys = list(self.track_runs)
         self.play(FadeOut(drop), run_time=0.5)
         self.advance_together(keys, PAUSES[0],
@@ -231,16 +228,14 @@ class BallStackDrop(LessonScene):
         self.finish_caption()
         ideal, real = float(self.ideal_step.value), float(self.real_steps[0].value)
         real_mark = self._rise_mark(1, real)
-        self.play(FadeIn(real_mark), run_time=0.6,
-                  subcaption=f"The real tennis ball rises {quantity(real, 'm')} above where it "
+        self.narrate(FadeIn(real_mark), run_time=0.6,
+                     caption=f"The real tennis ball rises {quantity(real, 'm')} above where it "
                              "was at the bounce.")
-        self.finish_caption()
         self.advance_together(keys, PAUSES[1])
         ideal_mark = self._rise_mark(0, ideal)
-        self.play(FadeIn(ideal_mark), run_time=0.6,
-                  subcaption=f"The perfectly elastic one rises {quantity(ideal, 'm')}.")
-        self.mark_poster()
-        self.finish_caption()
+        self.narrate(FadeIn(ideal_mark), run_time=0.6,
+                     caption=f"The perfectly elastic one rises {quantity(ideal, 'm')}.",
+                     poster=True)
 
         d = self.derivation
         # Two pages on the right: the perfectly elastic balls, then the real ones.
@@ -249,15 +244,12 @@ class BallStackDrop(LessonScene):
                                            d.step("limit"))])
         ideal_rows.arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
         ideal_rows.move_to((PANEL_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
-        self.play(FadeOut(masses), FadeIn(ideal_rows[0]), FadeIn(ideal_rows[1]), run_time=0.8,
-                  subcaption="For perfectly elastic balls the rise is ((3M − m)/(M + m))² h.",
-                  spoken="For perfectly elastic balls the rise is the square of 3 M minus m, "
-                         "over M plus m, times h.")
-        self.finish_caption()
-        self.play(FadeIn(ideal_rows[2]), run_time=0.8,
-                  subcaption="The heavier the ball below, the closer it gets to 9h, "
-                             "never more.")
-        self.finish_caption()
+        self.narrate(FadeOut(masses), FadeIn(ideal_rows[0]), FadeIn(ideal_rows[1]),
+                     caption="For perfectly elastic balls the rise is ((3M − m)/(M + m))² h.",
+                     spoken="For perfectly elastic balls the rise is the square of 3 M minus "
+                            "m, over M plus m, times h.")
+        self.narrate(FadeIn(ideal_rows[2]),
+                     caption="The heavier the ball below, the closer it gets to 9h, never more.")
         high = float(self.real_steps[1].value)
         real_rows = VGroup(step_row([d.step("H")], width=PANEL_WIDTH, size=MATH_SIZE),
                            theme.lines([f"e = {fmt(self.es[1])}: {quantity(real, 'm')}",
@@ -267,17 +259,15 @@ class BallStackDrop(LessonScene):
             line.align_to(real_rows[1], LEFT)
         real_rows.arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
         real_rows.move_to((PANEL_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
-        self.play(FadeOut(ideal_rows), FadeIn(real_rows), run_time=0.8,
-                  subcaption=f"Real balls have e from about {fmt(self.es[1])} to "
+        self.narrate(FadeOut(ideal_rows), FadeIn(real_rows),
+                     caption=f"Real balls have e from about {fmt(self.es[1])} to "
                              f"{fmt(p.e_high)}: a rise of {quantity(real, 'm')} to "
-                             f"{quantity(high, 'm')}: the module's figure of about 3 m.")
-        self.finish_caption(extra=0.5)
+                             f"{quantity(high, 'm')}: the module's figure of about 3 m.", hold=0.5)
         takeaway = theme.lines(["Stacked balls: the light ball",
                                 "leaves far faster than it fell.",
                                 "Ideal balls: up to 9h;",
                                 "real balls: about 3 m."], width=PANEL_WIDTH)
         takeaway.move_to((PANEL_LEFT + PANEL_WIDTH / 2, PANEL_TOP, 0.0), aligned_edge=UP)
-        self.play(FadeOut(real_rows), FadeIn(takeaway), run_time=0.8,
-                  subcaption="A light ball on a heavy one shoots up far higher than it was "
-                             "dropped from.")
-        self.finish_caption(extra=1.0)
+        self.narrate(FadeOut(real_rows), FadeIn(takeaway),
+                     caption="A light ball on a heavy one shoots up far higher than it was "
+                             "dropped from.", hold=1.0)

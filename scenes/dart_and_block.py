@@ -22,10 +22,10 @@ from collision_core import fractional_energy_loss, kinetic_energy, kinetic_energ
 from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
-from scenes.kit.derive import Beat, as_given, play_pages, step_row
+from scenes.kit.derive import WHOLE_PAGE, Beat, as_given, play_pages, step_row
 from scenes.kit.numbers import SIG_FIGS, fmt, quantity
 from scenes.kit.params import ExpectedRun, LessonParams, param
-from scenes.kit.two_ball import TwoBallScene, plan_collision, slowed_text
+from scenes.kit.two_ball import TwoBallScene, plan_collision
 
 __all__ = ["DartAndBlock", "DartAndBlockParams", "numeric_steps"]
 
@@ -41,9 +41,7 @@ class DartAndBlockParams(LessonParams):
     def __post_init__(self) -> None:
         self.require_positive("m")
         self.require_positive("M")
-        if self.require_number("v") <= 0:
-            raise self.fail("v", "> 0 m/s (the block is at rest on the dart's right; otherwise "
-                                 "they never meet)")
+        self.require_meeting("v")
 
     def expected_runs(self) -> list[ExpectedRun]:
         return [ExpectedRun("the dart sticking in the block", (self.m, self.M), (self.v, 0.0),
@@ -52,11 +50,6 @@ class DartAndBlockParams(LessonParams):
 
 #: The block is drawn as tall as it is wide.
 BLOCK_ASPECT = 1.0
-#: The derivation's area: the whole frame under the title, above the captions' band.
-AREA_LEFT = -6.7
-AREA_TOP = theme.TITLE_BOTTOM - 0.25
-AREA_BOTTOM = theme.CAPTION_SAFE_Y + 0.2
-AREA_WIDTH = 13.4
 TAKEAWAY_GAP = 0.6
 #: Keys of the numeric steps (numeric_steps) in the pages.
 SPEED, LOST = "V with numbers", "answer with numbers"
@@ -81,25 +74,24 @@ def numeric_steps(m: float, v: float, M: float) -> tuple[Any, Any]:
 
 
 class DartAndBlock(TwoBallScene):
-    """A 0.0200 kg dart at +15.0 m/s into a 1.00 kg block (lessons.toml)."""
+    """A dart into a block at rest (lessons.toml)."""
 
     Params = DartAndBlockParams
 
     def prepare(self) -> None:
         p = self.params
-        self.m, self.v, self.M = float(p.m), float(p.v), float(p.M)
-        radii = theme.ball_radii(self.m, self.M)
-        self.hit = plan_collision("dart", self.m, self.M, self.v, 0.0, e=0.0,
+        radii = theme.ball_radii(p.m, p.M)
+        self.hit = plan_collision("dart", p.m, p.M, p.v, 0.0, e=0.0,
                                   radii=(radii[0], radii[1]), shapes=("disc", "block"),
                                   across=BLOCK_ASPECT * radii[1])
         self.derivation = derivation("dart_and_block")
-        self.numbers = numeric_steps(self.m, self.v, self.M)
+        self.numbers = numeric_steps(p.m, p.v, p.M)
         # As the bars add them: each body's kinetic energy.
-        self.k_before = kinetic_energy(self.m, self.v)
-        self.k_after = math.fsum(kinetic_energy(m, x) for m, x in zip((self.m, self.M),
-                                                                     self.hit.v, strict=True))
-        self.k_lost = kinetic_energy_lost(self.m, self.M, self.v, 0.0, 0.0)
-        self.lost = fractional_energy_loss(self.m, self.M, self.v, 0.0, 0.0)
+        self.k_before = kinetic_energy(p.m, p.v)
+        self.k_after = math.fsum(kinetic_energy(m, x) for m, x in zip((p.m, p.M), self.hit.v,
+                                                                     strict=True))
+        self.k_lost = kinetic_energy_lost(p.m, p.M, p.v, 0.0, 0.0)
+        self.lost = fractional_energy_loss(p.m, p.M, p.v, 0.0, 0.0)
 
     def _check(self) -> VGroup:
         """The fraction lost read off the collision's own numbers."""
@@ -112,17 +104,14 @@ class DartAndBlock(TwoBallScene):
         ], theme.BODY)
 
     def construct(self) -> None:
-        hit = self.hit
+        p, hit = self.params, self.hit
         s = hit.closing_scale
         V = hit.v[1]
-        title = self.title_card()
-        slowed = theme.slowed_label(slowed_text(hit.slowdown))
-        track = theme.track()
-        self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
+        stage = self.open_stage(hit)
         shown = self.collision_part(
             hit,
-            intro=f"A {quantity(self.m, 'kg')} dart flies at "
-                  f"{quantity(self.v, 'm/s', signed=True)} into a {quantity(self.M, 'kg')} "
+            intro=f"A {quantity(p.m, 'kg')} dart flies at "
+                  f"{quantity(p.v, 'm/s', signed=True)} into a {quantity(p.M, 'kg')} "
                   "block at rest.",
             motion="The dart sticks in the block.",
             after=f"Together they move on slowly, at V = "
@@ -134,29 +123,21 @@ class DartAndBlock(TwoBallScene):
             before_names=("v", None),
             after_names=(None, "V"),
         )
-        self.clear_part(shown, track, slowed)
-        play_pages(self, self.derivation, PAGES, left=AREA_LEFT, top=AREA_TOP,
-                   bottom=AREA_BOTTOM, width=AREA_WIDTH, keep_last=False,
+        self.clear_part(shown, stage.rail, stage.slowed)
+        play_pages(self, self.derivation, PAGES, keep_last=False,
                    extra={SPEED: self.numbers[0]})
         # The answer with the numbers, checked against the collision's readouts.
-        answer = step_row([self.derivation.step("answer")], width=AREA_WIDTH)
-        numbers = step_row([self.numbers[1]], width=AREA_WIDTH)
+        answer = step_row([self.derivation.step("answer")], width=WHOLE_PAGE.width)
+        numbers = step_row([self.numbers[1]], width=WHOLE_PAGE.width)
         check = self._check()
         takeaway = theme.lines(["A heavy block (M ≫ m) stops the dart: almost all",
                                 "its kinetic energy is lost, M/(m + M) of it."])
         page = VGroup(VGroup(answer, numbers).arrange(RIGHT, buff=0.9), check, takeaway)
         page.arrange(DOWN, buff=TAKEAWAY_GAP)
-        page.move_to((0.0, (AREA_TOP + AREA_BOTTOM) / 2, 0.0))
+        page.move_to(WHOLE_PAGE.centre)
         self.play(FadeIn(answer), run_time=0.6)
-        self.play(FadeIn(numbers), run_time=0.8,
-                  subcaption=f"With the numbers, about {fmt(self.lost)} of the kinetic energy "
-                             "is lost.")
-        self.finish_caption()
-        self.play(FadeIn(check), run_time=0.8,
-                  subcaption="The collision's own readouts agree.")
-        self.mark_poster()
-        self.finish_caption()
-        self.play(FadeIn(takeaway), run_time=0.8,
-                  subcaption="A much heavier block turns almost all the dart's kinetic energy "
-                             "into heat and sound.")
-        self.finish_caption(extra=1.0)
+        self.narrate(FadeIn(numbers), caption=f"With the numbers, about {fmt(self.lost)} of the "
+                                              "kinetic energy is lost.")
+        self.narrate(FadeIn(check), caption="The collision's own readouts agree.", poster=True)
+        self.narrate(FadeIn(takeaway), caption="A much heavier block turns almost all the dart's "
+                                               "kinetic energy into heat and sound.", hold=1.0)

@@ -14,39 +14,26 @@ Render: ``manim -ql scenes/elastic_collision_formulas.py ElasticCollisionFormula
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 from manim import DOWN, FadeIn, FadeOut, VGroup
 
 from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
-from scenes.kit.derive import Beat, as_given, play_pages, step_row
+from scenes.kit.derive import WHOLE_PAGE, Beat, as_given, play_pages, step_row
 from scenes.kit.numbers import SIG_FIGS, quantity
-from scenes.kit.params import ExpectedRun, LessonParams, param
-from scenes.kit.two_ball import TwoBallScene, plan_collision, slowed_text
+from scenes.kit.params import HeadOnParams
+from scenes.kit.two_ball import TwoBallScene, plan_collision
 
 __all__ = ["ElasticCollisionFormulas", "ElasticCollisionFormulasParams", "numeric_steps"]
 
 
 @dataclass(frozen=True)
-class ElasticCollisionFormulasParams(LessonParams):
+class ElasticCollisionFormulasParams(HeadOnParams):
     """Two balls colliding elastically: ball 1 on the left, each with its own velocity."""
 
-    m1: float = param("kg", "mass of ball 1 (on the left)")
-    m2: float = param("kg", "mass of ball 2")
-    u1: float = param("m/s", "velocity of ball 1 before the collision")
-    u2: float = param("m/s", "velocity of ball 2 before the collision")
-
-    def __post_init__(self) -> None:
-        self.require_positive("m1")
-        self.require_positive("m2")
-        u1, u2 = self.require_number("u1"), self.require_number("u2")
-        if not u1 > u2:
-            raise self.fail("u1", f"greater than u2 = {u2!r} m/s (ball 1 starts on the left; "
-                                  "otherwise the balls never meet)")
-
-    def expected_runs(self) -> list[ExpectedRun]:
-        return [ExpectedRun("the worked example", (self.m1, self.m2), (self.u1, self.u2))]
+    collision: ClassVar[str] = "the worked example"
 
 
 #: The derivation as pages of beats (step keys of ``elastic_velocities``); a page starts with
@@ -65,11 +52,6 @@ PAGES = (
           "as 2m₁m₂."),
      Beat((("(7)",), ("(8)",)), "Divide by m₁ + m₂ for v₁ (7), and then v₂ (8).")),
 )
-#: The derivation's area: the whole frame under the title, above the captions' band.
-AREA_LEFT = -6.7
-AREA_TOP = theme.TITLE_BOTTOM - 0.25
-AREA_BOTTOM = theme.CAPTION_SAFE_Y + 0.2
-AREA_WIDTH = 13.4
 #: The given values above the substituted (7) and (8), and the gaps between them.
 GIVEN_GAP = 0.6
 NUMBERS_GAP = 0.5
@@ -85,46 +67,41 @@ def numeric_steps(m1: float, m2: float, u1: float, u2: float) -> tuple[object, o
 
 
 class ElasticCollisionFormulas(TwoBallScene):
-    """0.0100 kg at +5.00 m/s meets 0.0300 kg at −5.00 m/s (lessons.toml)."""
+    """Ball 1 meets ball 2 head on (lessons.toml): the derivation, then the example."""
 
     Params = ElasticCollisionFormulasParams
 
     def prepare(self) -> None:
         p = self.params
-        self.m1, self.m2 = float(p.m1), float(p.m2)
-        self.u1, self.u2 = float(p.u1), float(p.u2)
         self.derivation = derivation("elastic_velocities")
-        self.numbers = numeric_steps(self.m1, self.m2, self.u1, self.u2)
-        self.hit = plan_collision("example", self.m1, self.m2, self.u1, self.u2)
+        self.numbers = numeric_steps(p.m1, p.m2, p.u1, p.u2)
+        self.hit = plan_collision("example", p.m1, p.m2, p.u1, p.u2)
 
     def _given(self) -> VGroup:
-        s = self.hit.closing_scale
-        u1 = quantity(self.u1, "m/s", signed=True, scale=s)
-        u2 = quantity(self.u2, "m/s", signed=True, scale=s)
-        return theme.lines([f"m₁ = {quantity(self.m1, 'kg')} at u₁ = {u1}",
-                            f"m₂ = {quantity(self.m2, 'kg')} at u₂ = {u2}"])
+        p, s = self.params, self.hit.closing_scale
+        u1 = quantity(p.u1, "m/s", signed=True, scale=s)
+        u2 = quantity(p.u2, "m/s", signed=True, scale=s)
+        return theme.lines([f"m₁ = {quantity(p.m1, 'kg')} at u₁ = {u1}",
+                            f"m₂ = {quantity(p.m2, 'kg')} at u₂ = {u2}"])
 
     def _example(self) -> None:
+        p = self.params
         given = self._given()
-        rows = VGroup(*[step_row([step], width=AREA_WIDTH) for step in self.numbers])
+        rows = VGroup(*[step_row([step], width=WHOLE_PAGE.width) for step in self.numbers])
         rows.arrange(DOWN, buff=NUMBERS_GAP)
         page = VGroup(given, rows).arrange(DOWN, buff=GIVEN_GAP)
-        page.move_to((0.0, (AREA_TOP + AREA_BOTTOM) / 2, 0.0))
-        self.play(FadeIn(given), run_time=0.8,
-                  subcaption=f"The module's example: {quantity(self.m1, 'kg')} at "
-                             f"{quantity(self.u1, 'm/s', signed=True)} meets "
-                             f"{quantity(self.m2, 'kg')} at "
-                             f"{quantity(self.u2, 'm/s', signed=True)}.")
-        self.finish_caption()
+        page.move_to(WHOLE_PAGE.centre)
+        self.narrate(FadeIn(given), caption=f"The module's example: {quantity(p.m1, 'kg')} at "
+                                            f"{quantity(p.u1, 'm/s', signed=True)} meets "
+                                            f"{quantity(p.m2, 'kg')} at "
+                                            f"{quantity(p.u2, 'm/s', signed=True)}.")
         v1, v2 = self.hit.v
         s = self.hit.closing_scale
-        self.play(FadeIn(rows[0]), run_time=1.0,
-                  subcaption=f"Into (7): v₁ = {quantity(v1, 'm/s', signed=True, scale=s)}.")
-        self.finish_caption()
-        self.play(FadeIn(rows[1]), run_time=1.0,
-                  subcaption=f"Into (8): v₂ = {quantity(v2, 'm/s', signed=True, scale=s)}. "
-                             "The heavy ball stops.")
-        self.finish_caption(extra=0.5)
+        self.narrate(FadeIn(rows[0]), run_time=1.0,
+                     caption=f"Into (7): v₁ = {quantity(v1, 'm/s', signed=True, scale=s)}.")
+        self.narrate(FadeIn(rows[1]), run_time=1.0,
+                     caption=f"Into (8): v₂ = {quantity(v2, 'm/s', signed=True, scale=s)}. "
+                             "The heavy ball stops.", hold=0.5)
         self.play(FadeOut(page), run_time=0.6)
 
     def construct(self) -> None:
@@ -132,13 +109,10 @@ class ElasticCollisionFormulas(TwoBallScene):
         s = hit.closing_scale
         title = self.title_card()
         self.play(FadeIn(title), run_time=0.8)
-        play_pages(self, self.derivation, PAGES, left=AREA_LEFT, top=AREA_TOP,
-                   bottom=AREA_BOTTOM, width=AREA_WIDTH, keep_last=False)
+        play_pages(self, self.derivation, PAGES, keep_last=False)
         self._example()
 
-        slowed = theme.slowed_label(slowed_text(hit.slowdown))
-        track = theme.track()
-        self.play(FadeIn(track), FadeIn(slowed), run_time=0.6)
+        self.open_stage(hit, title=False, run_time=0.6)
         v1, v2 = hit.v
         shown = self.collision_part(
             hit,
@@ -152,7 +126,6 @@ class ElasticCollisionFormulas(TwoBallScene):
                                 "both conserved, give v₁ (7) and v₂ (8)."])
         takeaway.move_to((0.0, theme.TAKEAWAY_Y, 0.0))
         assert shown.readouts is not None
-        self.play(FadeOut(shown.readouts), FadeIn(takeaway), run_time=0.8,
-                  subcaption="Conserving momentum and kinetic energy gives both velocities "
-                             "after an elastic collision.")
-        self.finish_caption(extra=1.0)
+        self.narrate(FadeOut(shown.readouts), FadeIn(takeaway),
+                     caption="Conserving momentum and kinetic energy gives both velocities "
+                             "after an elastic collision.", hold=1.0)

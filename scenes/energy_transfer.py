@@ -60,9 +60,7 @@ class EnergyTransferParams(LessonParams):
 
     def __post_init__(self) -> None:
         self.require_positive("m2")
-        if self.require_number("u1") <= 0:
-            raise self.fail("u1", "> 0 m/s (ball 2 is at rest on its right; otherwise they "
-                                  "never meet)")
+        self.require_meeting("u1")
         for name in ("light_ratio", "heavy_ratio", "ratio_min", "ratio_max"):
             self.require_positive(name)
         if not self.ratio_max >= 100 * self.ratio_min:
@@ -78,7 +76,7 @@ class EnergyTransferParams(LessonParams):
     @property
     def ratios(self) -> tuple[float, float, float]:
         """The ratios the collision replays for: light on heavy, equal, heavy on light."""
-        return (float(self.light_ratio), 1.0, float(self.heavy_ratio))
+        return (self.light_ratio, 1.0, self.heavy_ratio)
 
     def expected_runs(self) -> list[ExpectedRun]:
         return [ExpectedRun(f"the collision at m1/m2 = {r}", (r * self.m2, self.m2),
@@ -91,7 +89,7 @@ def fraction_of_ratio(ratio: float) -> float:
 
 
 #: The collision above the plot, and the plot (scene units).
-TRACK_Y = 2.05
+RAIL_Y = 2.05
 STAGE_REGION = (theme.FRAME_LEFT, 1.3, theme.FRAME_RIGHT, 3.0)
 BIG_BALL = 0.5
 PLOT_LEFT = -5.4
@@ -123,14 +121,14 @@ KEY = "fraction"
 
 
 class EnergyTransfer(MarkerScene, TwoBallScene):
-    """m1/m2 from 0.0100 to 100 on the axis; replays at 0.0100, 1 and 100 (lessons.toml)."""
+    """The fraction against m1/m2 on a logarithmic axis, with replays at the light-on-heavy
+    ratio, equal masses and the heavy-on-light ratio (lessons.toml)."""
 
     Params = EnergyTransferParams
 
     def prepare(self) -> None:
         p = self.params
-        self.m2, self.u1 = float(p.m2), float(p.u1)
-        self.lo, self.hi = float(p.ratio_min), float(p.ratio_max)
+        self.lo, self.hi = p.ratio_min, p.ratio_max
         self.plot = PlotAxes(self.lo, self.hi, 0.0, 1.0, PLOT_LEFT, PLOT_BOTTOM, PLOT_WIDTH,
                              PLOT_HEIGHT, x_log=True)
         xs = np.geomspace(self.lo, self.hi, CURVE_POINTS)
@@ -139,11 +137,11 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         self.curve_x = xs
         self.replays: list[Collision] = []
         for n, r in enumerate(p.ratios):
-            m1 = r * self.m2
-            radii = theme.ball_radii(m1, self.m2, big=BIG_BALL)
+            m1 = r * p.m2
+            radii = theme.ball_radii(m1, p.m2, big=BIG_BALL)
             self.replays.append(plan_collision(
-                f"ratio {n + 1}", m1, self.m2, self.u1, 0.0, radii=(radii[0], radii[1]),
-                track_y=TRACK_Y, region=STAGE_REGION, arrows=False))
+                f"ratio {n + 1}", m1, p.m2, p.u1, 0.0, radii=(radii[0], radii[1]),
+                rail_y=RAIL_Y, region=STAGE_REGION, arrows=False))
         self.derivation = derivation("energy_transfer")
 
     # -- pieces --------------------------------------------------------------------------------
@@ -183,7 +181,7 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         f = fraction_of_ratio(ratio)
         lines = theme.lines([f"m₁ = {quantity(c.masses[0], 'kg')},  m₂ = "
                              f"{quantity(c.masses[1], 'kg')}",
-                             f"u₁ = {quantity(self.u1, 'm/s', signed=True)},  u₂ = 0",
+                             f"u₁ = {quantity(self.params.u1, 'm/s', signed=True)},  u₂ = 0",
                              f"m₁/m₂ = {fmt(ratio)}", f"K₂′/K₁ = {fmt(f)}"], theme.SMALL,
                             width=FORMULA_WIDTH)
         for line in lines:
@@ -199,8 +197,8 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         self.move_marker(KEY, ratio, MOVE_S, subcaption=caption)
         readout = self._readout(c, ratio)
         balls = self.balls_for(c)
-        track = theme.track(TRACK_Y)
-        fades: list[Animation] = [FadeIn(track), *[FadeIn(b) for b in balls], FadeIn(readout)]
+        rail = theme.rail(RAIL_Y)
+        fades: list[Animation] = [FadeIn(rail), *[FadeIn(b) for b in balls], FadeIn(readout)]
         if slowed is None or new_slowed.original_text != slowed.original_text:
             fades += [FadeOut(slowed)] if slowed is not None else []
             fades.append(FadeIn(new_slowed))
@@ -211,7 +209,7 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         self.finish_caption()
         if n == 1:
             self.mark_poster()
-        self.play(*[FadeOut(m) for m in (track, *balls, readout)], run_time=0.6)
+        self.play(*[FadeOut(m) for m in (rail, *balls, readout)], run_time=0.6)
         return slowed
 
     # -- the lesson ----------------------------------------------------------------------------
@@ -225,10 +223,9 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         formula = self.formula = self._formula()
         self.formula_top = formula[0]
         self.play(FadeIn(title), FadeIn(axes), run_time=0.8)
-        self.play(FadeIn(formula), run_time=0.8,
-                  subcaption="Ball 1 hits ball 2 at rest, elastically. Ball 2 gets this "
-                             "fraction of the kinetic energy of ball 1.")
-        self.finish_caption()
+        self.narrate(FadeIn(formula), caption="Ball 1 hits ball 2 at rest, elastically. Ball 2 "
+                                              "gets this fraction of the kinetic energy of "
+                                              "ball 1.")
         line = curve(self.plot, self.curve_x, self.curve_y)
         dot = self.add_marker(KEY, self.plot, fraction_of_ratio, "energy_transfer_fraction",
                               self.lo, PLOT_REGION)
@@ -239,10 +236,9 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         self.finish_caption()
         marks = [self._mark(light, ("light on", "heavy")),
                  self._mark(heavy, ("heavy on", "light"))]
-        self.play(*[FadeIn(m) for m in marks], run_time=0.8,
-                  subcaption=f"The light-on-heavy and heavy-on-light lessons are at "
+        self.narrate(*[FadeIn(m) for m in marks],
+                     caption=f"The light-on-heavy and heavy-on-light lessons are at "
                              f"m₁/m₂ = {fmt(light)} and {fmt(heavy)}.")
-        self.finish_caption()
 
         # The replays need the room under the formula: the fraction of m1/m2 alone stays.
         formula[1].generate_target()
@@ -264,8 +260,7 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
             "The light ball shoots off fast, but it is light: little energy.")
         takeaway = theme.lines(["Energy handed over: all of it only for equal masses;",
                                 "very unequal masses hand over little, either way round."])
-        takeaway.move_to((0.0, TRACK_Y, 0.0))
-        self.play(FadeOut(slowed), FadeIn(takeaway), run_time=0.8,
-                  subcaption="Only equal masses hand over all the kinetic energy. The more "
-                             "unequal, the less, whichever ball is heavier.")
-        self.finish_caption(extra=1.0)
+        takeaway.move_to((0.0, RAIL_Y, 0.0))
+        self.narrate(FadeOut(slowed), FadeIn(takeaway),
+                     caption="Only equal masses hand over all the kinetic energy. The more "
+                             "unequal, the less, whichever ball is heavier.", hold=1.0)

@@ -33,14 +33,8 @@ class EqualMassExchangeParams(LessonParams):
 
     def __post_init__(self) -> None:
         self.require_positive("m")
-        for first, second in (("u1", "u2"), ("second_u1", "second_u2")):
-            u1, u2 = self.require_number(first), self.require_number(second)
-            if not u1 > u2:
-                raise self.fail(
-                    first,
-                    f"greater than {second} = {u2!r} m/s (ball 1 starts on the left; "
-                    "otherwise the balls never meet)",
-                )
+        self.require_meeting("u1", "u2")
+        self.require_meeting("second_u1", "second_u2")
 
     def expected_runs(self) -> list[ExpectedRun]:
         return [ExpectedRun("the first collision", (self.m, self.m), (self.u1, self.u2)),
@@ -49,16 +43,14 @@ class EqualMassExchangeParams(LessonParams):
 
 
 class EqualMassExchange(TwoBallScene):
-    """1 kg and 1 kg (lessons.toml): u2 = 0, then both moving."""
+    """Two identical balls (lessons.toml): first with ball 2 at rest, then both moving."""
 
     Params = EqualMassExchangeParams
 
     def prepare(self) -> None:
         p = self.params
-        m = float(p.m)
-        self.m = m
-        self.first = plan_collision("first", m, m, float(p.u1), float(p.u2))
-        self.second = plan_collision("second", m, m, float(p.second_u1), float(p.second_u2))
+        self.first = plan_collision("first", p.m, p.m, p.u1, p.u2)
+        self.second = plan_collision("second", p.m, p.m, p.second_u1, p.second_u2)
 
     def _swap(self, key: str) -> str:
         c = self.first if key == "first" else self.second
@@ -71,11 +63,8 @@ class EqualMassExchange(TwoBallScene):
     def construct(self) -> None:
         first, second = self.first, self.second
         s1, s2 = first.closing_scale, second.closing_scale
-        title = self.title_card()
-        slowed = theme.slowed_label(slowed_text(first.slowdown))
-        track = theme.track()
-        self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
-        self.say(f"Two identical balls, each of mass {quantity(self.m, 'kg')}, collide "
+        slowed = self.open_stage(first).slowed
+        self.say(f"Two identical balls, each of mass {quantity(self.params.m, 'kg')}, collide "
                  "elastically.")
 
         shown = self.collision_part(
@@ -120,7 +109,5 @@ class EqualMassExchange(TwoBallScene):
         self.play(FadeOut(shown.readouts), FadeIn(swap2), run_time=0.8)
         self.wait(1.5)
         takeaway.next_to(swap2, DOWN, buff=0.25)
-        self.play(FadeIn(takeaway), run_time=0.8,
-                  subcaption="Whatever their velocities, two equal balls in an elastic "
-                             "collision swap velocities.")
-        self.finish_caption(extra=1.0)
+        self.narrate(FadeIn(takeaway), caption="Whatever their velocities, two equal balls in an "
+                                               "elastic collision swap velocities.", hold=1.0)

@@ -17,7 +17,7 @@ from collision_core import collide
 from scenes.kit import theme
 from scenes.kit.numbers import fmt, quantity
 from scenes.kit.params import OneBallOnAnotherParams
-from scenes.kit.two_ball import TwoBallScene, grid, plan_collision, slowed_text
+from scenes.kit.two_ball import TwoBallScene, grid, plan_collision
 
 __all__ = ["HeavyOnLightTwiceU", "HeavyOnLightTwiceUParams"]
 
@@ -34,29 +34,26 @@ class HeavyOnLightTwiceUParams(OneBallOnAnotherParams):
 
 
 class HeavyOnLightTwiceU(TwoBallScene):
-    """10 kg on 0.1 kg (lessons.toml): exact v1, v2 beside the limits u1 and 2 u1."""
+    """A heavy ball on a light one at rest (lessons.toml): exact v1, v2 beside the limits u1
+    and 2 u1."""
 
     Params = HeavyOnLightTwiceUParams
 
     def prepare(self) -> None:
         p = self.params
-        self.m1, self.m2, self.u1 = float(p.m1), float(p.m2), float(p.u1)
-        self.hit = plan_collision("balls", self.m1, self.m2, self.u1, 0.0)
-        self.limit = collide(math.inf, self.m2, self.u1, 0.0)
+        self.hit = plan_collision("balls", p.m1, p.m2, p.u1, 0.0)
+        self.limit = collide(math.inf, p.m2, p.u1, 0.0)
 
     def construct(self) -> None:
-        hit, u1 = self.hit, self.u1
+        p, hit, u1 = self.params, self.hit, self.params.u1
         v1, v2 = hit.v
         s = hit.closing_scale
-        title = self.title_card()
-        slowed = theme.slowed_label(slowed_text(hit.slowdown))
-        track = theme.track()
-        self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
+        self.open_stage(hit)
         shown = self.collision_part(
             hit,
-            intro=f"A heavy ball, {quantity(self.m1, 'kg')}, moves at "
+            intro=f"A heavy ball, {quantity(p.m1, 'kg')}, moves at "
                   f"{quantity(u1, 'm/s', signed=True)} towards a light ball, "
-                  f"{quantity(self.m2, 'kg')}, at rest. The collision is elastic.",
+                  f"{quantity(p.m2, 'kg')}, at rest. The collision is elastic.",
             motion="Watch both balls after they touch.",
             after=f"The heavy ball hardly slows down: {quantity(v1, 'm/s', signed=True, scale=s)}. "
                   f"The light ball shoots off at {quantity(v2, 'm/s', signed=True, scale=s)}.",
@@ -66,7 +63,7 @@ class HeavyOnLightTwiceU(TwoBallScene):
         lim1, lim2 = self.limit
         t = theme.text
         panel = grid([
-            [t(f"m₁/m₂ = {fmt(self.m1 / self.m2)}", theme.SMALL), VGroup(), VGroup()],
+            [t(f"m₁/m₂ = {fmt(p.m1 / p.m2)}", theme.SMALL), VGroup(), VGroup()],
             # The exact velocities in m/s are on the arrows above; here as multiples of u₁.
             [t("exact:", theme.SMALL, theme.HIGHLIGHT),
              t(f"v₁ = {fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
@@ -79,20 +76,17 @@ class HeavyOnLightTwiceU(TwoBallScene):
         panel.move_to((0, theme.READOUT_TOP, 0.0), aligned_edge=UP)
         assert shown.readouts is not None  # collision_part drew the readouts
         self.play(FadeOut(shown.readouts), run_time=0.6)
-        self.play(FadeIn(panel[0]), FadeIn(panel[1]), run_time=0.8,
-                  subcaption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁ and v₂ = "
-                             f"{fmt(v2 / u1, signed=True)} u₁: close "
-                             "to u₁ and 2u₁, but not equal.")
-        self.finish_caption()
-        self.play(FadeIn(panel[2]), run_time=0.8,
-                  subcaption="Only an infinitely heavy ball 1 would keep exactly u₁ and send "
-                             "ball 2 off at exactly 2u₁.")
-        self.finish_caption(extra=0.5)
+        self.narrate(FadeIn(panel[0]), FadeIn(panel[1]),
+                     caption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁ and v₂ = "
+                             f"{fmt(v2 / u1, signed=True)} u₁: close to u₁ and 2u₁, but not "
+                             "equal.")
+        self.narrate(FadeIn(panel[2]), caption="Only an infinitely heavy ball 1 would keep "
+                                               "exactly u₁ and send ball 2 off at exactly 2u₁.",
+                     hold=0.5)
 
         takeaway = theme.lines(["Heavy on light: the heavy ball keeps almost u₁;",
                                 "the light one leaves at almost 2u₁."])
         takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
-        self.play(FadeOut(panel), FadeIn(takeaway), run_time=0.8,
-                  subcaption="The heavy ball hardly notices the light one, which leaves at "
-                             "almost twice the heavy ball's speed.")
-        self.finish_caption(extra=1.0)
+        self.narrate(FadeOut(panel), FadeIn(takeaway),
+                     caption="The heavy ball hardly notices the light one, which leaves at "
+                             "almost twice the heavy ball's speed.", hold=1.0)

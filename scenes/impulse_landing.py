@@ -26,7 +26,7 @@ from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
 from scenes.kit.derive import as_given, step_row
-from scenes.kit.motion import LessonScene, TrackBody
+from scenes.kit.motion import DrawnBody, LessonScene
 from scenes.kit.numbers import SIG_FIGS, fmt, quantity
 from scenes.kit.params import ExpectedRun, LessonParams, param
 from scenes.kit.plot import PlotAxes
@@ -111,35 +111,34 @@ def numeric(d: Any, key: str, inputs: dict[Any, Any], name: str) -> Any:
 
 
 class ImpulseLanding(LessonScene):
-    """50.0 kg from 5.00 m, g = 10.0 m/s²: stopped in 0.100 s or 1.00 s (lessons.toml)."""
+    """A person lands from a jump and is stopped in one of two times (lessons.toml)."""
 
     Params = ImpulseLandingParams
 
     def prepare(self) -> None:
         p = self.params
-        self.m, self.h, self.g = float(p.m), float(p.h), float(p.g)
-        self.stops = (float(p.stiff_stop), float(p.bent_stop))
-        self.v = landing_speed(self.h, self.g)
+        self.stops = (p.stiff_stop, p.bent_stop)
+        self.v = landing_speed(p.h, p.g)
         # Momentum goes from m v (down) to 0: the impulse up, and the net force over each stop.
-        self.J = impulse(self.m, -self.v, 0.0)
-        self.forces = tuple(average_force(self.m, -self.v, 0.0, dt) for dt in self.stops)
-        self.scale = AXIS_HEIGHT / self.h
+        self.J = impulse(p.m, -self.v, 0.0)
+        self.forces = tuple(average_force(p.m, -self.v, 0.0, dt) for dt in self.stops)
+        self.scale = AXIS_HEIGHT / p.h
         radius = PERSON_HALF_HEIGHT / self.scale
         floor = Body(math.inf, 0.0, 0.0, radius=0.0, name="floor")
-        person = Body(self.m, self.h + radius, 0.0, radius=radius, name="person")
-        self.run = simulate([floor, person], restitution=0.0, gravity=self.g)
+        person = Body(p.m, p.h + radius, 0.0, radius=radius, name="person")
+        self.run = simulate([floor, person], restitution=0.0, gravity=p.g)
         self.t_land = float(self.run.events[0].time)
-        self.body = TrackBody(name="person", mass=self.m, radius=radius,
+        self.body = DrawnBody(name="person", mass=p.m, radius=radius,
                               colour=theme.BALL_COLOURS[0], index=1,
                               origin=(PERSON_X, FLOOR_Y, 0.0), axis=(0.0, 1.0, 0.0),
                               scale=self.scale, shape="block",
                               across=PERSON_HALF_WIDTH / self.scale)
         d = self.derivation = derivation("landing")
-        given = {sym.g: as_given(self.g), sym.h: as_given(self.h)}
+        given = {sym.g: as_given(p.g), sym.h: as_given(p.h)}
         self.v_step = numeric(d, "v", given, "v with numbers")
-        self.J_step = numeric(d, "impulse", {sym.m: as_given(self.m), sym.v: self.v},
+        self.J_step = numeric(d, "impulse", {sym.m: as_given(p.m), sym.v: self.v},
                               "impulse with numbers")
-        self.W_step = numeric(d, "weight", {sym.m: as_given(self.m), sym.g: as_given(self.g)},
+        self.W_step = numeric(d, "weight", {sym.m: as_given(p.m), sym.g: as_given(p.g)},
                               "weight with numbers")
         self.F_steps = [numeric(d, "force", {sym.J: self.J, sym.dt: as_given(dt)},
                                 f"force with numbers {n}") for n, dt in enumerate(self.stops)]
@@ -162,7 +161,7 @@ class ImpulseLanding(LessonScene):
         axis = Line((AXIS_X, FLOOR_Y, 0.0), (AXIS_X, FLOOR_Y + AXIS_HEIGHT, 0.0),
                     color=theme.MUTED, stroke_width=3)
         group = VGroup(axis)
-        for y_m in (0.0, self.h):
+        for y_m in (0.0, self.params.h):
             y = FLOOR_Y + self.scale * y_m
             tick = Line((AXIS_X - 0.1, y, 0.0), (AXIS_X, y, 0.0), color=theme.MUTED,
                         stroke_width=3)
@@ -175,19 +174,20 @@ class ImpulseLanding(LessonScene):
         person = theme.block(PERSON_HALF_WIDTH, 2 * PERSON_HALF_HEIGHT, self.body.colour)
         self.add_run("jump", self.run, [self.body], [person], slowdown=SLOWDOWN,
                      region=FALL_REGION)
+        p = self.params
         floor = theme.floor(FLOOR_Y, AXIS_X, FALL_REGION[2] - 0.2)
-        mass = theme.text(quantity(self.m, "kg"), theme.SMALL)
+        mass = theme.text(quantity(p.m, "kg"), theme.SMALL)
         offset = np.array([PERSON_HALF_WIDTH + LABEL_GAP + mass.width / 2, 0.0, 0.0])
         mass.move_to(person.get_center() + offset)
-        module_g = self.g == MODULE_G
+        module_g = p.g == MODULE_G
         whose = " (the module's)" if module_g else ""
-        given = theme.slowed_label(f"g = {quantity(self.g, 'acceleration')}{whose}    "
+        given = theme.slowed_label(f"g = {quantity(p.g, 'acceleration')}{whose}    "
                                    f"{slowed_text(SLOWDOWN)}")
         self.play(FadeIn(self._height_axis()), FadeIn(floor), FadeIn(person), FadeIn(mass),
                   FadeIn(given), run_time=1.0)
-        self.say(f"A person of mass {quantity(self.m, 'kg')} jumps down from a height of "
-                 f"{quantity(self.h, 'm')}. "
-                 f"Take g = {quantity(self.g, 'acceleration')}"
+        self.say(f"A person of mass {quantity(p.m, 'kg')} jumps down from a height of "
+                 f"{quantity(p.h, 'm')}. "
+                 f"Take g = {quantity(p.g, 'acceleration')}"
                  f"{', as the module does' if module_g else ''}.")
         width = RIGHT_WIDTH - PAGE_INDENT
         rows = [step_row([self.derivation.step("fall"), self.derivation.step("v")], width=width),
@@ -202,13 +202,10 @@ class ImpulseLanding(LessonScene):
                      subcaption=f"He falls for {quantity(self.t_land, 's')} and lands at "
                                 f"{quantity(self.v, 'm/s')}.")
         self.finish_caption()
-        self.play(FadeIn(rows[1]), run_time=0.8,
-                  subcaption=f"v = √(2gh) = {quantity(self.v, 'm/s')}.")
-        self.finish_caption()
-        self.play(FadeIn(rows[2]), run_time=0.8,
-                  subcaption=f"To stop him, the net force on him must take away his momentum, "
-                             f"{quantity(self.J, 'momentum')}: that is the impulse.")
-        self.finish_caption(extra=0.5)
+        self.narrate(FadeIn(rows[1]), caption=f"v = √(2gh) = {quantity(self.v, 'm/s')}.")
+        self.narrate(FadeIn(rows[2]),
+                     caption=f"To stop him, the net force on him must take away his momentum, "
+                             f"{quantity(self.J, 'momentum')}: that is the impulse.", hold=0.5)
         self.play(FadeOut(page), run_time=0.6)
 
     # -- the stops -------------------------------------------------------------------------------
@@ -262,23 +259,19 @@ class ImpulseLanding(LessonScene):
         self._fall()
         stiff, bent = self._graph(0), self._graph(1)
         f_stiff, f_bent = self.forces
-        self.play(FadeIn(stiff[0]), FadeIn(bent[0]), run_time=0.8,
-                  subcaption="Two ways to stop him, with one change of momentum: the net "
+        self.narrate(FadeIn(stiff[0]), FadeIn(bent[0]),
+                     caption="Two ways to stop him, with one change of momentum: the net "
                              "force against time.")
-        self.finish_caption()
         weights = [fmt(float(step.value)) for step in self.ratio_steps]
-        self.play(FadeIn(stiff[1]), FadeIn(stiff[2]), run_time=0.8,
-                  subcaption=f"Stiff legs stop him in {quantity(self.stops[0], 's')}: "
+        self.narrate(FadeIn(stiff[1]), FadeIn(stiff[2]),
+                     caption=f"Stiff legs stop him in {quantity(self.stops[0], 's')}: "
                              f"F = {quantity(f_stiff, 'N')}, {weights[0]} times his weight.")
-        self.finish_caption()
-        self.play(FadeIn(bent[1]), FadeIn(bent[2]), run_time=0.8,
-                  subcaption=f"Bent knees take {quantity(self.stops[1], 's')}: "
-                             f"F = {quantity(f_bent, 'N')}, {weights[1]} times his weight.")
-        self.mark_poster()
-        self.finish_caption()
-        self.say(f"The shaded areas are equal: force times time, "
-                 f"{quantity(self.J, 'N·s')}, the impulse.")
-        self.finish_caption()
+        self.narrate(FadeIn(bent[1]), FadeIn(bent[2]),
+                     caption=f"Bent knees take {quantity(self.stops[1], 's')}: "
+                             f"F = {quantity(f_bent, 'N')}, {weights[1]} times his weight.",
+                     poster=True)
+        self.narrate(caption=f"The shaded areas are equal: force times time, "
+                             f"{quantity(self.J, 'N·s')}, the impulse.")
         floor = VGroup(*[step_row([step], width=FLOOR_WIDTH, size=GRAPH_MATH)
                          for step in self.floor_steps])
         for row, plot in zip(floor, self.graphs, strict=True):
@@ -287,16 +280,13 @@ class ImpulseLanding(LessonScene):
             if row.get_right()[0] > theme.FRAME_RIGHT:
                 row.shift((theme.FRAME_RIGHT - row.get_right()[0]) * RIGHT)
         pushes = [float(step.value) for step in self.floor_steps]
-        self.play(FadeOut(stiff[2]), FadeOut(bent[2]), FadeIn(floor), run_time=0.8,
-                  subcaption="The graphs show the module's F, the net force, taken constant "
+        self.narrate(FadeOut(stiff[2]), FadeOut(bent[2]), FadeIn(floor),
+                     caption="The graphs show the module's F, the net force, taken constant "
                              f"over the stop. The floor pushes with F plus his weight: "
                              f"{fmt(pushes[0])} N and {fmt(pushes[1])} N.")
-        self.finish_caption()
         takeaway = theme.lines(["Bent knees: the same impulse over a longer time,",
                                 "so a smaller force."], width=RIGHT_WIDTH - 0.6)
         takeaway.move_to((RIGHT_LEFT + RIGHT_WIDTH / 2 - 0.3, TAKEAWAY_Y, 0.0))
-        self.play(*[FadeOut(m) for m in (floor, *stiff[:2], *bent[:2])], FadeIn(takeaway),
-                  run_time=0.8,
-                  subcaption="Bending the knees makes the stop longer, so the force is "
-                             "smaller for the same change of momentum.")
-        self.finish_caption(extra=1.0)
+        self.narrate(*[FadeOut(m) for m in (floor, *stiff[:2], *bent[:2])], FadeIn(takeaway),
+                     caption="Bending the knees makes the stop longer, so the force is "
+                             "smaller for the same change of momentum.", hold=1.0)

@@ -18,7 +18,7 @@ from collision_core import collide, kinetic_energy
 from scenes.kit import theme
 from scenes.kit.numbers import fmt, quantity
 from scenes.kit.params import ExpectedRun, OneBallOnAnotherParams
-from scenes.kit.two_ball import TwoBallScene, grid, plan_collision, slowed_text
+from scenes.kit.two_ball import TwoBallScene, grid, plan_collision
 
 __all__ = ["LightOnHeavyRebound", "LightOnHeavyReboundParams"]
 
@@ -38,32 +38,33 @@ class LightOnHeavyReboundParams(OneBallOnAnotherParams):
 
 
 class LightOnHeavyRebound(TwoBallScene):
-    """0.1 kg on 10 kg (lessons.toml): exact values beside the limit, then the wall."""
+    """A light ball on a heavy one at rest (lessons.toml): exact values beside the limit, then
+    the wall."""
 
     Params = LightOnHeavyReboundParams
 
     def prepare(self) -> None:
         p = self.params
-        self.m1, self.m2, self.u1 = float(p.m1), float(p.m2), float(p.u1)
-        self.hit = plan_collision("balls", self.m1, self.m2, self.u1, 0.0)
-        self.limit = collide(self.m1, math.inf, self.u1, 0.0)
+        self.hit = plan_collision("balls", p.m1, p.m2, p.u1, 0.0)
+        self.limit = collide(p.m1, math.inf, p.u1, 0.0)
         # The same ball as in the first part: the same drawn size.
-        self.wall_hit = plan_collision("wall", self.m1, math.inf, self.u1, 0.0, wall=True,
+        self.wall_hit = plan_collision("wall", p.m1, math.inf, p.u1, 0.0, wall=True,
                                        contact_x=self.hit.origin_x, slowdown=self.hit.slowdown,
                                        radii=(self.hit.bodies[0].radius_scene, 0.0))
 
     def _panel(self) -> VGroup:
         """Exact values, the limit, and the wall, one row each, columns aligned. The exact
         velocities in m/s are on the arrows above; here they are written as multiples of u₁."""
-        hit, u1, s = self.hit, self.u1, self.hit.closing_scale
+        p, hit, s = self.params, self.hit, self.hit.closing_scale
+        u1 = p.u1
         v1, v2 = hit.v
         lim1, lim2 = self.limit
         w1 = self.wall_hit.v[0]
-        k_before = kinetic_energy(self.m1, u1)
-        k_after = kinetic_energy(self.m1, w1)
+        k_before = kinetic_energy(p.m1, u1)
+        k_after = kinetic_energy(p.m1, w1)
         t = theme.text
         return grid([
-            [t(f"m₂/m₁ = {fmt(self.m2 / self.m1)}", theme.SMALL), VGroup(), VGroup()],
+            [t(f"m₂/m₁ = {fmt(p.m2 / p.m1)}", theme.SMALL), VGroup(), VGroup()],
             [t("exact:", theme.SMALL, theme.HIGHLIGHT),
              t(f"v₁ = {fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
              t(f"v₂ = {fmt(v2 / u1, signed=True)} u₁", theme.SMALL)],
@@ -77,19 +78,16 @@ class LightOnHeavyRebound(TwoBallScene):
         ], equations=False)
 
     def construct(self) -> None:
-        hit, wall_hit, u1 = self.hit, self.wall_hit, self.u1
+        p, hit, wall_hit, u1 = self.params, self.hit, self.wall_hit, self.params.u1
         v1, v2 = hit.v
         s = hit.closing_scale
-        title = self.title_card()
-        slowed = theme.slowed_label(slowed_text(hit.slowdown))
-        track = theme.track()
-        self.play(FadeIn(title), FadeIn(track), FadeIn(slowed), run_time=1.0)
+        stage = self.open_stage(hit)
 
         shown = self.collision_part(
             hit,
-            intro=f"A light ball, {quantity(self.m1, 'kg')}, moves at "
+            intro=f"A light ball, {quantity(p.m1, 'kg')}, moves at "
                   f"{quantity(u1, 'm/s', signed=True)} towards a heavy ball, "
-                  f"{quantity(self.m2, 'kg')}, at rest. The collision is elastic.",
+                  f"{quantity(p.m2, 'kg')}, at rest. The collision is elastic.",
             motion="Watch the light ball.",
             after=f"It comes back at {quantity(v1, 'm/s', signed=True, scale=s)}. The heavy "
                   f"ball moves off slowly, at {quantity(v2, 'm/s', signed=True, scale=s)}.",
@@ -100,14 +98,13 @@ class LightOnHeavyRebound(TwoBallScene):
         panel.move_to((0, theme.READOUT_TOP, 0.0), aligned_edge=UP)
         assert shown.readouts is not None  # collision_part drew the readouts
         self.play(FadeOut(shown.readouts), run_time=0.5)
-        self.play(FadeIn(panel[0]), FadeIn(panel[1]), FadeIn(panel[2]), run_time=0.8,
-                  subcaption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁: close to −u₁, but not "
-                             "equal. Only an infinitely heavy ball gives exactly −u₁.")
-        self.finish_caption(extra=0.5)
+        self.narrate(FadeIn(panel[0]), FadeIn(panel[1]), FadeIn(panel[2]),
+                     caption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁: close to −u₁, but not "
+                             "equal. Only an infinitely heavy ball gives exactly −u₁.", hold=0.5)
 
-        self.clear_part(shown, track)
-        wall = theme.wall(wall_hit.origin_x, theme.TRACK_Y - 1.1, theme.TRACK_Y + 1.1)
-        short_track = theme.track(x1=wall_hit.origin_x)
+        self.clear_part(shown, stage.rail)
+        wall = theme.wall(wall_hit.origin_x, theme.RAIL_Y - 1.1, theme.RAIL_Y + 1.1)
+        short_rail = theme.rail(x1=wall_hit.origin_x)
         self.collision_part(
             wall_hit,
             intro="A wall fixed to the ground is that limit: a body of infinite mass.",
@@ -116,15 +113,14 @@ class LightOnHeavyRebound(TwoBallScene):
                   "−u₁, with all its kinetic energy.",
             agree=None,
             readouts=False,
-            extra=[short_track, wall],
+            extra=[short_rail, wall],
         )
-        self.play(FadeIn(panel[3]), run_time=0.8,
-                  subcaption="The wall sends the ball back with all its kinetic energy.")
-        self.finish_caption(extra=0.5)
+        self.narrate(FadeIn(panel[3]),
+                     caption="The wall sends the ball back with all its kinetic energy.",
+                     hold=0.5)
         takeaway = theme.lines(["Light on heavy: the light ball comes back at almost −u₁.",
                                 "A wall (m₂ → ∞) is the limit."])
         takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
-        self.play(FadeOut(panel), FadeIn(takeaway), run_time=0.8,
-                  subcaption="A light ball hitting a much heavier one bounces back with almost "
-                             "its own speed.")
-        self.finish_caption(extra=1.0)
+        self.narrate(FadeOut(panel), FadeIn(takeaway),
+                     caption="A light ball hitting a much heavier one bounces back with almost "
+                             "its own speed.", hold=1.0)

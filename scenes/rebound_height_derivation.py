@@ -32,7 +32,7 @@ from manim import (
 from collision_core import Body, bounce_schedule, bounce_totals, restitution_from_heights, simulate
 from collision_core.derivations import derivation, rebound_height_substitution
 from scenes.kit import theme
-from scenes.kit.motion import LessonScene, TrackBody
+from scenes.kit.motion import DrawnBody, LessonScene
 from scenes.kit.numbers import SIG_FIGS, fmt, quantity
 from scenes.kit.params import Apexes, ExpectedRun, LessonParams, param
 from scenes.kit.two_ball import slowed_text
@@ -68,7 +68,7 @@ class ReboundHeightDerivationParams(LessonParams):
                             drop_height=self.h)]
 
     def apexes(self) -> Apexes:
-        return Apexes(float(self.h), float(self.h_rebound) / float(self.h), int(self.bounces))
+        return Apexes(self.h, self.h_rebound / self.h, self.bounces)
 
 BALL_MASS = 0.057  # kg, a tennis ball; e and h' do not depend on it
 SLOWDOWN = 2.0
@@ -119,47 +119,47 @@ def nice_step(top: float) -> float:
     return float(10 * base)
 
 class ReboundHeightDerivation(LessonScene):
-    """Dropped from h = 1.00 m, rebounding to 0.600 m (lessons.toml): e = √0.6."""
+    """A ball dropped from h rebounding to h′ (lessons.toml): e = √(h′/h)."""
 
     Params = ReboundHeightDerivationParams
 
     def prepare(self) -> None:
         p = self.params
-        self.h, self.h_rebound, self.g = float(p.h), float(p.h_rebound), float(p.g)
-        self.n = int(p.bounces)
-        self.e = restitution_from_heights(self.h, self.h_rebound)
-        self.schedule = bounce_schedule(self.h, self.e, self.g, self.n + 1)
-        t_rest, _ = bounce_totals(self.h, self.e, self.g)
+        self.n = p.bounces
+        self.e = restitution_from_heights(p.h, p.h_rebound)
+        self.schedule = bounce_schedule(p.h, self.e, p.g, self.n + 1)
+        t_rest, _ = bounce_totals(p.h, self.e, p.g)
         last_apex = float(self.schedule.apex_times[self.n - 1])
         if t_rest <= last_apex + REST_SHOWN_WITHIN_T0 * self.schedule.t0:
             self.t_show = t_rest
         else:
             # Nearly elastic: stop when the ball lands after the last marked bounce.
             self.t_show = float(self.schedule.impact_times[self.n])
-        self.scale = AXIS_HEIGHT / self.h
+        self.scale = AXIS_HEIGHT / p.h
         self.radius = BALL_RADIUS / self.scale
         floor = Body(math.inf, 0.0, 0.0, radius=0.0, name="floor")
-        ball = Body(BALL_MASS, self.h + self.radius, 0.0, radius=self.radius, name="ball")
+        ball = Body(BALL_MASS, p.h + self.radius, 0.0, radius=self.radius, name="ball")
         # e < 1: the run ends by itself when the ball comes to rest (exact at any later time).
         t_end = None if self.e < 1 else self.t_show
-        self.run = simulate([floor, ball], restitution=self.e, gravity=self.g, t_end=t_end)
-        self.body = TrackBody(name="ball", mass=BALL_MASS, radius=self.radius,
+        self.run = simulate([floor, ball], restitution=self.e, gravity=p.g, t_end=t_end)
+        self.body = DrawnBody(name="ball", mass=BALL_MASS, radius=self.radius,
                               colour=theme.BALL_COLOURS[0], index=1,
                               origin=(BALL_X, FLOOR_Y, 0.0), axis=(0.0, 1.0, 0.0),
                               scale=self.scale)
         self.derivation = derivation("rebound_height")
-        self.numbers = rebound_height_substitution(self.h, self.h_rebound, digits=SIG_FIGS,
+        self.numbers = rebound_height_substitution(p.h, p.h_rebound, digits=SIG_FIGS,
                                                    height_digits=SIG_FIGS)
 
     # -- the bounce --------------------------------------------------------------------------
 
     def _axis(self) -> VGroup:
+        h = self.params.h
         top = FLOOR_Y + AXIS_HEIGHT + 0.25
         axis = Line((AXIS_X, FLOOR_Y, 0.0), (AXIS_X, top, 0.0), color=theme.MUTED, stroke_width=3)
-        step = nice_step(self.h)
+        step = nice_step(h)
         ticks = VGroup()
         k = 0
-        while k * step <= self.h * (1 + 1e-9):
+        while k * step <= h * (1 + 1e-9):
             y = FLOOR_Y + self.scale * k * step
             tick = Line((AXIS_X - 0.1, y, 0.0), (AXIS_X, y, 0.0), color=theme.MUTED, stroke_width=3)
             label = theme.text(fmt(k * step), theme.SMALL, theme.MUTED)
@@ -172,7 +172,7 @@ class ReboundHeightDerivation(LessonScene):
 
     def _apex_marks(self) -> list[VGroup]:
         """Mark n = 0 (the drop height h) and the apexes e^(2n) h, n = 1 .. bounces."""
-        heights = [self.h, *self.schedule.apex_heights[: self.n]]
+        heights = [self.params.h, *self.schedule.apex_heights[: self.n]]
         marks = []
         label_y = math.inf
         for n, height in enumerate(heights):
@@ -193,18 +193,18 @@ class ReboundHeightDerivation(LessonScene):
         return marks
 
     def _bounce(self) -> None:
+        p = self.params
         ball = theme.ball(self.body.radius_scene, self.body.colour)
         self.add_run("bounce", self.run, [self.body], [ball], slowdown=SLOWDOWN)
         floor = theme.floor(FLOOR_Y, AXIS_X, PANEL_LEFT - 1.0)
-        given = theme.slowed_label(f"g = {quantity(self.g, 'acceleration')}    "
+        given = theme.slowed_label(f"g = {quantity(p.g, 'acceleration')}    "
                                    f"{slowed_text(SLOWDOWN)}")
         marks = self._apex_marks()
         # Marks go behind the ball: a dashed line never covers it.
         self.play(FadeIn(self._axis()), FadeIn(floor), FadeIn(marks[0]), FadeIn(ball),
                   FadeIn(given), run_time=1.0)
-        self.say(f"A ball dropped from h = {quantity(self.h, 'm')} bounces back up to "
-                 f"h′ = {quantity(self.h_rebound, 'm')}.")
-        self.finish_caption()
+        self.narrate(caption=f"A ball dropped from h = {quantity(p.h, 'm')} bounces back up to "
+                             f"h′ = {quantity(p.h_rebound, 'm')}.")
         apex_times = self.schedule.apex_times[: self.n]
         for n, t_apex in enumerate(apex_times, start=1):
             self.advance("bounce", float(t_apex),
@@ -215,8 +215,8 @@ class ReboundHeightDerivation(LessonScene):
         self.advance("bounce", self.t_show)
         self.finish_caption()
         ratios = ", ".join(quantity(x, "m") for x in self.schedule.apex_heights[: min(self.n, 3)])
-        self.say(f"The tops: {ratios}. Each is the same fraction of the one before. Why?")
-        self.finish_caption()
+        self.narrate(caption=f"The tops: {ratios}. Each is the same fraction of the one before. "
+                             "Why?")
 
     # -- the derivation ----------------------------------------------------------------------
 
@@ -241,8 +241,7 @@ class ReboundHeightDerivation(LessonScene):
             last = p == len(PAGES) - 1
             page = self._page([row for beat in beats for row in beat])
             for (_, caption), rows in zip(page_beats, beats, strict=True):
-                self.play(*[Write(row) for row in rows], run_time=1.5, subcaption=caption)
-                self.finish_caption()
+                self.narrate(*[Write(row) for row in rows], run_time=1.5, caption=caption)
             if last:
                 target = next(row for (rows, _), beat in zip(page_beats, beats, strict=True)
                               for keys, row in zip(rows, beat, strict=True)
@@ -251,11 +250,10 @@ class ReboundHeightDerivation(LessonScene):
                 numbers = theme.formula(self.numbers.latex, theme.HIGHLIGHT, MATH_SIZE)
                 theme.fit_width(numbers, PANEL_WIDTH)
                 numbers.next_to(target, DOWN, buff=ROW_GAP).align_to(target, LEFT)
-                self.play(FadeIn(numbers), run_time=0.8,
-                          subcaption=f"With h = {quantity(self.h, 'm')} and "
-                                     f"h′ = {quantity(self.h_rebound, 'm')}: e ≈ {fmt(self.e)}.")
-                self.mark_poster()
-                self.finish_caption()
+                self.narrate(FadeIn(numbers),
+                             caption=f"With h = {quantity(self.params.h, 'm')} and "
+                                     f"h′ = {quantity(self.params.h_rebound, 'm')}: "
+                                     f"e ≈ {fmt(self.e)}.", poster=True)
                 # The result stays, moved to the top; the steps before it make room for the
                 # takeaway.
                 kept = VGroup(*beats[-1], numbers)
@@ -274,6 +272,5 @@ class ReboundHeightDerivation(LessonScene):
         takeaway = theme.lines(["Each bounce rises to e² of the height",
                                 "before: h′ = e²h, so e = √(h′/h)."], width=PANEL_WIDTH)
         takeaway.next_to(kept, DOWN, buff=0.6).align_to(kept, LEFT)
-        self.play(FadeIn(takeaway), run_time=0.8,
-                  subcaption="So a rebound height tells us e, and e tells us every rebound.")
-        self.finish_caption(extra=1.0)
+        self.narrate(FadeIn(takeaway), caption="So a rebound height tells us e, and e tells us "
+                                               "every rebound.", hold=1.0)

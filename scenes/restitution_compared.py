@@ -27,7 +27,7 @@ from scenes.kit import theme
 from scenes.kit.bars import kept_bar
 from scenes.kit.derive import as_given, step_row
 from scenes.kit.numbers import SIG_FIGS, fmt, quantity
-from scenes.kit.params import ExpectedRun, LessonParams, param
+from scenes.kit.params import ExpectedRun, HeadOnParams, param
 from scenes.kit.two_ball import Collision, TwoBallScene, plan_collision, slowed_text
 
 __all__ = ["RestitutionCompared", "RestitutionComparedParams", "restitution_step"]
@@ -38,24 +38,15 @@ LANES = len(LANE_KEYS)
 
 
 @dataclass(frozen=True)
-class RestitutionComparedParams(LessonParams):
+class RestitutionComparedParams(HeadOnParams):
     """Two balls meeting head on, once for each coefficient of restitution."""
 
-    m1: float = param("kg", "mass of ball 1 (on the left)")
-    m2: float = param("kg", "mass of ball 2")
-    u1: float = param("m/s", "velocity of ball 1 before the collision")
-    u2: float = param("m/s", "velocity of ball 2 before the collision")
     e_top: float = param("", "coefficient of restitution in the top lane")
     e_middle: float = param("", "coefficient of restitution in the middle lane")
     e_bottom: float = param("", "coefficient of restitution in the bottom lane")
 
     def __post_init__(self) -> None:
-        self.require_positive("m1")
-        self.require_positive("m2")
-        u1, u2 = self.require_number("u1"), self.require_number("u2")
-        if not u1 > u2:
-            raise self.fail("u1", f"greater than u2 = {u2!r} m/s (ball 1 starts on the left; "
-                                  "otherwise the balls never meet)")
+        super().__post_init__()
         for name in LANE_KEYS:
             self.require_restitution(name)
         # The story reads from the most elastic lane down.
@@ -67,7 +58,7 @@ class RestitutionComparedParams(LessonParams):
     @property
     def restitutions(self) -> tuple[float, ...]:
         """e of each lane, from the top."""
-        return tuple(float(getattr(self, name)) for name in LANE_KEYS)
+        return tuple(getattr(self, name) for name in LANE_KEYS)
 
     def expected_runs(self) -> list[ExpectedRun]:
         return [ExpectedRun(f"the lane with e = {e}", (self.m1, self.m2), (self.u1, self.u2),
@@ -80,7 +71,7 @@ LANE_Y = (1.85, 0.3, -1.25)
 LANE_HALF = 0.75
 #: The takeaway, under the bottom lane's balls.
 TAKEAWAY_Y = -2.3
-TRACK_X = (-6.95, 1.0)
+RAIL_X = (-6.95, 1.0)
 COLUMN_X = 1.3
 COLUMN_WIDTH = theme.FRAME_RIGHT - COLUMN_X
 #: The heavier ball's drawn radius in a lane (the lighter by the cube root of the mass ratio).
@@ -105,16 +96,14 @@ def restitution_step(u1: float, u2: float, v1: float, v2: float) -> Any:
 
 
 class RestitutionCompared(TwoBallScene):
-    """0.0100 kg at +5.00 m/s meets 0.0300 kg at −5.00 m/s, with e = 1, 0.5, 0 (lessons.toml)."""
+    """Two balls meeting head on in three lanes, one e each (lessons.toml)."""
 
     Params = RestitutionComparedParams
 
     def prepare(self) -> None:
         p = self.params
-        self.m1, self.m2 = float(p.m1), float(p.m2)
-        self.u1, self.u2 = float(p.u1), float(p.u2)
         self.es = list(p.restitutions)
-        radii = theme.ball_radii(self.m1, self.m2, big=LANE_BALL)
+        radii = theme.ball_radii(p.m1, p.m2, big=LANE_BALL)
         # The lane with the fastest motion is laid out first; the others keep its pace,
         # contact point and timing, so that the three touch at the same instant.
         order = sorted(range(LANES), key=lambda k: self.es[k], reverse=True)
@@ -128,23 +117,23 @@ class RestitutionCompared(TwoBallScene):
                           "after_s": (first.t_end - first.t_contact) * first.slowdown,
                           "fit": False}
             planned[k] = plan_collision(
-                f"lane {k + 1}", self.m1, self.m2, self.u1, self.u2, e=self.es[k],
-                radii=(radii[0], radii[1]), track_y=LANE_Y[k], track_x=TRACK_X, arrows=False,
-                region=(theme.FRAME_LEFT, LANE_Y[k] - LANE_HALF, TRACK_X[1] + 0.1,
+                f"lane {k + 1}", p.m1, p.m2, p.u1, p.u2, e=self.es[k],
+                radii=(radii[0], radii[1]), rail_y=LANE_Y[k], rail_x=RAIL_X, arrows=False,
+                region=(theme.FRAME_LEFT, LANE_Y[k] - LANE_HALF, RAIL_X[1] + 0.1,
                         LANE_Y[k] + LANE_HALF),
                 **common)
             first = first or planned[k]
         self.lanes = [planned[k] for k in range(LANES)]
         # The widest lane's pace holds for all: a slower lane would have chosen its own.
         self.slowdown = self.lanes[order[0]].slowdown
-        self.steps = [restitution_step(self.u1, self.u2, *c.v) for c in self.lanes]
+        self.steps = [restitution_step(p.u1, p.u2, *c.v) for c in self.lanes]
 
     # -- pieces --------------------------------------------------------------------------------
 
     def _legend(self) -> VGroup:
-        s = self.lanes[0].closing_scale
+        p, s = self.params, self.lanes[0].closing_scale
         parts: list[VMobject] = []
-        for i, (m, u) in enumerate(((self.m1, self.u1), (self.m2, self.u2))):
+        for i, (m, u) in enumerate(((p.m1, p.u1), (p.m2, p.u2))):
             dot = theme.ball(LEGEND_BALL, theme.BALL_COLOURS[i])
             words = theme.text(f"{quantity(m, 'kg')} at {quantity(u, 'm/s', signed=True, scale=s)}",
                                theme.SMALL)
@@ -185,10 +174,11 @@ class RestitutionCompared(TwoBallScene):
         return out
 
     def _energies(self) -> list[VGroup]:
+        p = self.params
         out = []
         for k, c in enumerate(self.lanes):
-            before = kinetic_energy(self.m1, self.u1) + kinetic_energy(self.m2, self.u2)
-            after = kinetic_energy(self.m1, c.v[0]) + kinetic_energy(self.m2, c.v[1])
+            before = kinetic_energy(p.m1, p.u1) + kinetic_energy(p.m2, p.u2)
+            after = kinetic_energy(p.m1, c.v[0]) + kinetic_energy(p.m2, c.v[1])
             bar = kept_bar(before, after, "energy", width=BAR_WIDTH)
             bar.move_to((COLUMN_X, LANE_Y[k] + BAR_DY, 0.0), aligned_edge=LEFT + UP)
             e_label = theme.text(f"e = {fmt(self.es[k])}", theme.BODY, theme.HIGHLIGHT)
@@ -197,9 +187,10 @@ class RestitutionCompared(TwoBallScene):
         return out
 
     def _energy_caption(self) -> str:
+        p = self.params
         parts = []
         for e in self.es:
-            lost = fractional_energy_loss(self.m1, self.m2, self.u1, self.u2, e)
+            lost = fractional_energy_loss(p.m1, p.m2, p.u1, p.u2, e)
             how = ("all of it is kept" if fmt(lost, scale=1.0) == "0" else
                    "most of it is lost" if lost > 0.5 else "part of it is lost")
             stuck = " the balls stick together and" if e == 0 else ""
@@ -211,22 +202,21 @@ class RestitutionCompared(TwoBallScene):
     def construct(self) -> None:
         lanes = self.lanes
         s = lanes[0].closing_scale
-        approach = self.u1 - self.u2
+        approach = self.params.u1 - self.params.u2
         title = self.title_card()
         legend = self._legend()
         slowed = theme.slowed_label(slowed_text(self.slowdown))
         self.play(FadeIn(title), FadeIn(legend), run_time=0.8)
         self.say("The same two balls, with the same velocities, collide in three lanes at once. "
                  "Only e is different.")
-        tracks = [theme.track(LANE_Y[k], TRACK_X[0], TRACK_X[1]) for k in range(LANES)]
+        rails = [theme.rail(LANE_Y[k], RAIL_X[0], RAIL_X[1]) for k in range(LANES)]
         balls = [self.balls_for(c) for c in lanes]
         columns = [self._column(k) for k in range(LANES)]
-        self.play(*[FadeIn(m) for m in (*tracks, *(b for pair in balls for b in pair),
+        self.play(*[FadeIn(m) for m in (*rails, *(b for pair in balls for b in pair),
                                         *columns, slowed)], run_time=1.0)
         self.finish_caption()
-        self.say(f"In every lane they approach each other at u₁ − u₂ = "
-                 f"{quantity(approach, 'm/s', scale=s)}.")
-        self.finish_caption()
+        self.narrate(caption=f"In every lane they approach each other at u₁ − u₂ = "
+                             f"{quantity(approach, 'm/s', scale=s)}.")
         self.advance_together([c.key for c in lanes], lanes[0].t_end,
                               subcaption="Watch how fast they separate after the collision.")
         self.finish_caption()
@@ -234,29 +224,23 @@ class RestitutionCompared(TwoBallScene):
 
         separations = self._separations()
         seps = [quantity(c.v[1] - c.v[0], "m/s", scale=c.closing_scale) for c in lanes]
-        self.play(*[FadeOut(col) for col in columns], *[FadeIn(col) for col in separations],
-                  run_time=0.8,
-                  subcaption=f"They separate at {', '.join(seps)}: e times the speed of approach.")
-        self.finish_caption()
+        self.narrate(*[FadeOut(col) for col in columns], *[FadeIn(col) for col in separations],
+                     caption=f"They separate at {', '.join(seps)}: e times the speed of "
+                             "approach.")
 
         formulas = self._formulas()
-        self.play(*[FadeOut(col) for col in separations], *[FadeIn(f) for f in formulas],
-                  run_time=0.8,
-                  subcaption="Put each lane's velocities into e = (v₂ − v₁)/(u₁ − u₂): it "
-                             "gives back that lane's e.")
-        self.finish_caption(extra=1.0)
+        self.narrate(*[FadeOut(col) for col in separations], *[FadeIn(f) for f in formulas],
+                     caption="Put each lane's velocities into e = (v₂ − v₁)/(u₁ − u₂): it "
+                             "gives back that lane's e.", hold=1.0)
 
         energies = self._energies()
-        self.play(*[FadeOut(f) for f in formulas], *[FadeIn(e) for e in energies],
-                  run_time=0.8,
-                  subcaption=self._energy_caption())
-        self.finish_caption(extra=1.0)
+        self.narrate(*[FadeOut(f) for f in formulas], *[FadeIn(e) for e in energies],
+                     caption=self._energy_caption(), hold=1.0)
 
         takeaway = theme.text("e = separation / approach speed: smaller e, more energy lost.",
                               theme.BODY)
         theme.fit_width(takeaway)
         takeaway.move_to((0.0, TAKEAWAY_Y, 0.0))
-        self.play(FadeIn(takeaway), run_time=0.8,
-                  subcaption="The smaller e is, the slower they separate and the more kinetic "
-                             "energy is lost. Momentum is kept in every lane.")
-        self.finish_caption(extra=1.0)
+        self.narrate(FadeIn(takeaway),
+                     caption="The smaller e is, the slower they separate and the more kinetic "
+                             "energy is lost. Momentum is kept in every lane.", hold=1.0)

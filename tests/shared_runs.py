@@ -183,7 +183,7 @@ def seed_speech_cache(run_cache: Path, checkout_cache: Path = CHECKOUT_SPEECH) -
     """Link every sentence of the checkout's speech cache into the run's; how many.
 
     A cache file is named by the SHA-256 of all its samples depend on (the text, the voice's
-    files, the settings, the versions: scenes/kit/voice.py) and written whole under a temporary
+    files, the settings, the versions: scenes/speech/voice.py) and written whole under a temporary
     name, then renamed; so a file found under its name is what synthesis would make now, and a
     run after ``make lessons`` says the lessons' sentences without synthesising them again: the
     same results, a minute less CPU. Symbolic links leave the checkout's cache as it is (a new

@@ -147,7 +147,7 @@ def test_the_run_says_what_the_checkouts_cache_holds_and_writes_only_into_its_ow
         tmp_path: Path) -> None:
     import numpy as np
 
-    from scenes.kit.voice import SpeechCache
+    from scenes.speech.voice import SpeechCache
 
     checkout, run = tmp_path / "checkout", tmp_path / "run"
     run.mkdir()

@@ -8,7 +8,7 @@ Modules
 -------
 ``project``   the project's configuration, its lessons file (read raw), qualities, output layout
 ``deps``      which definitions of which project modules a lesson's render depends on
-``units``     a module as top-level units: what each binds, refers to and imports
+``statements`` a module as top-level statements: what each binds, refers to and imports
 ``record``    what a render touched that the source cannot show (in the worker)
 ``plan``      the inputs of every lesson and quality, their hashes, what is up to date and why
 ``manifest``  ``media/manifest.json`` and atomic JSON writes

@@ -1,7 +1,7 @@
 """The soundtrack in the MP4: mixed, loudness-normalised, AAC, beside the untouched video.
 
 A narrated scene ends with a soundtrack (``scene.soundtrack``, a
-:class:`scenes.kit.soundtrack.Soundtrack`: speech at the video times of its caption cues, clicks
+:class:`scenes.speech.soundtrack.Soundtrack`: speech at the video times of its caption cues, clicks
 at the collisions). :func:`add_soundtrack` runs after the silent, web-ready MP4 exists:
 
 1. the video's duration is read from the container (the video stream's own duration: frames

@@ -9,8 +9,8 @@ Why definitions and not whole modules
 -------------------------------------
 ``collision_core/__init__.py`` imports every core module, so every scene imports every core
 module. At module granularity, editing ``rebound_height`` would re-render the equal-mass lesson,
-which never calls it. Here the unit is a top-level statement: a ``def``, a ``class``, an
-assignment, one name of an import. A lesson depends on a unit when a chain of name references
+which never calls it. Here what is followed is a top-level statement: a ``def``, a ``class``, an
+assignment, one name of an import. A lesson depends on a statement when a chain of name references
 leads to it from the lesson's roots.
 
 Why static, and what the worker adds
@@ -26,7 +26,7 @@ computed name), which then counts as a whole.
 The rules, all conservative (in doubt, depend on more)
 -------------------------------------------------------
 * A reference is a loaded name or an attribute chain rooted at one (``theme.text``,
-  ``collision_core.bounce.rebound_height``). Names bound in the module lead to the units that
+  ``collision_core.bounce.rebound_height``). Names bound in the module lead to the statements that
   bind them (every one, if several); import bindings lead on to the imported module's name, or,
   for a submodule, to the module; the rest of an attribute chain is followed through modules.
 * A module used as a value (passed around, ``getattr``-ed) counts as a whole.
@@ -35,8 +35,8 @@ The rules, all conservative (in doubt, depend on more)
   missing.
 * Importing a module runs its top-level code, so every module a reached module imports at top
   level (and every parent package) is *touched*: its statements with side effects are reached
-  (what counts as one: :mod:`collision_lessons.pipeline.units`).
-* A unit's hash is the SHA-256 of ``ast.dump`` of its statement: comments and formatting do
+  (what counts as one: :mod:`collision_lessons.pipeline.statements`).
+* A statement's hash is the SHA-256 of ``ast.dump`` of its syntax tree: comments and formatting do
   not count; docstrings and the code do. A module that does not parse counts as a whole, by
   its text. Analyses are kept between runs in ``media/.cache/analysis.json``, by content.
 
@@ -56,7 +56,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from collision_lessons.pipeline.manifest import write_text_atomic
-from collision_lessons.pipeline.units import Module, analyse
+from collision_lessons.pipeline.statements import Module, analyse
 
 if TYPE_CHECKING:
     from collision_lessons.pipeline.project import Project
@@ -75,12 +75,12 @@ MAX_ANALYSED = 2048
 #: The same analyses kept between runs (``media/.cache/analysis.json``): without it a no-op
 #: render parses and dumps every project module again, most of its second (profiled).
 ANALYSIS_CACHE = "analysis.json"
-ANALYSIS_SCHEMA = "collision-lessons-analysis/1"
+ANALYSIS_SCHEMA = "collision-lessons-analysis/2"
 
 
 @dataclass
 class Closure:
-    """A lesson's dependencies: module -> hash of the units it reaches, and their names."""
+    """A lesson's dependencies: module -> hash of the statements it reaches, and their names."""
 
     digests: dict[str, str] = field(default_factory=dict)
     names: dict[str, list[str]] = field(default_factory=dict)
@@ -253,7 +253,8 @@ class ModuleGraph:
         return found
 
     def closure(self, roots: Iterable[Target]) -> Closure:
-        """Every unit reachable from ``roots``, hashed per module (see the module docstring)."""
+        """Every statement reachable from ``roots``, hashed per module (see the module
+        docstring)."""
         reached: dict[str, set[int]] = {}
         touched: set[str] = set()
         # Work items: (value, rest of an attribute chain). A value is a module's name (None) or
@@ -261,7 +262,7 @@ class ModuleGraph:
         work: list[tuple[Target, tuple[str, ...]]] = [(root, ()) for root in roots]
         done: set[tuple[Target, tuple[str, ...]]] = set()
         missing: set[str] = set()
-        # This walk visits each unit of a lesson's modules about once and asks for modules tens
+        # This walk visits each statement of a lesson's modules about once and asks for modules tens
         # of thousands of times (a hundred plans in the tests): the answers are looked up here.
         project_names: dict[str, bool] = {}
 
@@ -285,8 +286,8 @@ class ModuleGraph:
                     continue
                 for index in info.roots:
                     reach(name, index, info)
-                for unit in info.units:
-                    for executed in unit.on_import:
+                for statement in info.statements:
+                    for executed in statement.on_import:
                         touch(executed)
 
         def reach(module: str, index: int, info: Module) -> None:
@@ -294,12 +295,13 @@ class ModuleGraph:
             if index in indices:
                 return
             indices.add(index)
-            unit = info.units[index]
-            for executed in unit.when_run:
+            statement = info.statements[index]
+            for executed in statement.when_run:
                 touch(executed)
-            for chain in unit.chains:
+            for chain in statement.chains:
                 head, rest = chain[0], chain[1:]
-                work.extend(((imp.target, imp.attr), rest) for imp in unit.imports.get(head, []))
+                work.extend(((imp.target, imp.attr), rest)
+                            for imp in statement.imports.get(head, []))
                 if head in info.bindings or info.stars:  # a name not bound here may be a star's
                     work.append(((module, head), rest))
 
@@ -320,7 +322,7 @@ class ModuleGraph:
                     work.extend((target, rest[1:]) for target in self._attribute(module, rest[0]))
                     continue
                 # The module as a value: every name in it may be used.
-                for index in range(len(info.units)):
+                for index in range(len(info.statements)):
                     reach(module, index, info)
                 work.extend(((module, bound), ()) for bound in info.bindings)
                 work.extend(((star, None), ()) for star in info.stars)
@@ -332,7 +334,7 @@ class ModuleGraph:
                 for index in info.bindings[name]:
                     reach(module, index, info)
                     work.extend(((imp.target, imp.attr), rest)
-                                for imp in info.units[index].imports.get(name, []))
+                                for imp in info.statements[index].imports.get(name, []))
 
         closure = Closure()
         for module in sorted(touched | set(reached) | missing):
@@ -343,8 +345,8 @@ class ModuleGraph:
             indices = sorted(reached.get(module, ()))
             digest = hashlib.sha256()
             for index in indices:
-                digest.update(info.units[index].hash().encode())
+                digest.update(info.statements[index].hash().encode())
                 digest.update(b"\0")
             closure.digests[module] = digest.hexdigest()
-            closure.names[module] = sorted({n for i in indices for n in info.units[i].binds})
+            closure.names[module] = sorted({n for i in indices for n in info.statements[i].binds})
         return closure

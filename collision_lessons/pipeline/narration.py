@@ -12,7 +12,7 @@ The voice is a setting: ``--voice`` of ``render`` (and ``list``), else ``voice``
 with what to install. ``render --no-narration`` makes silent videos (today's, exactly).
 
 Speech is cached in ``media/.cache/speech`` (one file per sentence and voice, safe for parallel
-workers: :mod:`scenes.kit.voice`), or in the folder named by ``$COLLISION_SPEECH_CACHE`` (the
+workers: :mod:`scenes.speech.voice`), or in the folder named by ``$COLLISION_SPEECH_CACHE`` (the
 tests share one between their copies of the repository).
 
 What a narrated render depends on, besides the scene's code: the voice's two files (hashed, as

@@ -67,8 +67,7 @@ REASONS = (
 TOOLS = ("manim", "av", "manimpango", "pycairo")
 #: Modules of collision_lessons whose code shapes what a render writes.
 RENDER_MODULES = ("pipeline.worker", "pipeline.encoder", "pipeline.captions", "pipeline.poster",
-                  "pipeline.webready", "pipeline.audio", "pipeline.transcript", "track",
-                  "track_markers")
+                  "pipeline.webready", "pipeline.audio", "pipeline.transcript", "track")
 #: The system files a render recorded, by kind, and the reason a change of them gives.
 SYSTEM_KINDS = {"fonts": "fonts changed", "tex": "TeX changed", "voice": "voice changed"}
 

@@ -1,7 +1,7 @@
 """``<lesson>.transcript.txt``: what the voice says, in order, beside the captions.
 
 A text alternative of the narration (WCAG 1.2): the lesson's title, then every spoken line as
-its own paragraph, in the words the voice says them (``scenes.kit.spoken``: "v one equals minus
+its own paragraph, in the words the voice says them (``scenes.speech.spoken``: "v one equals minus
 0.980 u one"), UTF-8, one blank line between paragraphs. The captions (``.srt``, ``.vtt``) keep
 the text as it is shown.
 """

@@ -1,6 +1,6 @@
 """Bars for a total before and after a collision: momentum and kinetic energy as pictures.
 
-A ledger is a small chart with a header and one row per moment ("before", "after"). Each row
+A totals chart is a small chart with a header and one row per moment ("before", "after"). Each row
 draws the bodies' shares of the total tip to tail on one axis, ball 1's share on the upper
 sub-row and ball 2's on the lower one starting where ball 1's ends, so that a negative share
 (a ball moving left) points back; a green tick across the row marks where the shares end, the
@@ -25,11 +25,11 @@ from scenes.kit.numbers import fmt, quantity
 
 __all__ = [
     "BAR_HEIGHT",
-    "LEDGER_WIDTH",
-    "Ledger",
-    "LedgerRow",
+    "CHART_WIDTH",
+    "TotalsChart",
+    "TotalsRow",
     "kept_bar",
-    "ledger",
+    "totals_chart",
 ]
 
 #: Height of one share's bar, the gap between the two sub-rows and between rows (scene units).
@@ -37,8 +37,8 @@ BAR_HEIGHT = 0.17
 SUB_ROW_GAP = 0.05
 ROW_GAP = 0.2
 HEADER_GAP = 0.14
-#: Width of a whole ledger, and of its row-label column.
-LEDGER_WIDTH = 6.7
+#: Width of a whole chart, and of its row-label column.
+CHART_WIDTH = 6.7
 LABEL_WIDTH = 1.25
 COLUMN_GAP = 0.2
 #: The total's tick sticks out this far above and below the row.
@@ -48,8 +48,8 @@ ZERO_STROKE = 2
 
 
 @dataclass(frozen=True)
-class LedgerRow:
-    """One moment of a ledger: its label and each body's share, in body order."""
+class TotalsRow:
+    """One moment of a chart: its label and each body's share, in body order."""
 
     label: str
     shares: tuple[float, ...]
@@ -59,8 +59,8 @@ class LedgerRow:
         return math.fsum(self.shares)
 
 
-class Ledger(VGroup):
-    """A ledger as drawn: ``header`` and one group per row in ``rows`` (fade them in one by
+class TotalsChart(VGroup):
+    """A chart as drawn: ``header`` and one group per row in ``rows`` (fade them in one by
     one); ``lost`` is the grey bar of what the last row lacks of the first, if drawn."""
 
     def __init__(self, header: VMobject, rows: Sequence[VGroup], zero: VMobject,
@@ -76,19 +76,19 @@ class Ledger(VGroup):
         return [self.header, self.zero, self.rows[0]]
 
 
-def ledger(title: str, rows: Sequence[LedgerRow], unit: str, *, signed: bool,
-           lost: float | None = None, width: float = LEDGER_WIDTH) -> Ledger:
-    """A ledger of ``rows`` (see the module docstring), its top-left corner at the origin.
+def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bool,
+                 lost: float | None = None, width: float = CHART_WIDTH) -> TotalsChart:
+    """A chart of ``rows`` (see the module docstring), its top-left corner at the origin.
 
     ``unit`` is a key of :data:`scenes.kit.numbers.UNITS`; ``signed`` writes the totals with
     their sign (momentum). With ``lost`` (the core's kinetic energy lost) the last row shows in
     grey how much less its total is than the first row's, and the header writes it.
     """
     if not rows or any(len(r.shares) != len(rows[0].shares) for r in rows):
-        raise ValueError("a ledger needs rows with one share per body each")
+        raise ValueError("a chart needs rows with one share per body each")
     n_bodies = len(rows[0].shares)
     if n_bodies > len(theme.BALL_SHARE_COLOURS):
-        raise ValueError(f"a ledger draws at most {len(theme.BALL_SHARE_COLOURS)} bodies")
+        raise ValueError(f"a chart draws at most {len(theme.BALL_SHARE_COLOURS)} bodies")
     # Values smaller than a billionth of the largest are rounding residue (numbers rule 4).
     scale = max(max(abs(x) for r in rows for x in r.shares), 1e-300)
     totals = [r.total for r in rows]
@@ -99,7 +99,7 @@ def ledger(title: str, rows: Sequence[LedgerRow], unit: str, *, signed: bool,
     total_width = max(theme.text(w, theme.SMALL).width for w in written)
     bar_width = width - LABEL_WIDTH - total_width - 2 * COLUMN_GAP
     if bar_width <= 1.0:
-        raise ValueError(f"ledger {title!r} is too narrow for its totals")
+        raise ValueError(f"chart {title!r} is too narrow for its totals")
     # The axis covers 0 and every partial sum of every row.
     ends = [0.0]
     for r in rows:
@@ -158,9 +158,9 @@ def ledger(title: str, rows: Sequence[LedgerRow], unit: str, *, signed: bool,
         words = theme.text(lost_text, theme.SMALL, theme.MUTED)
         words.move_to((width, 0.0, 0.0), aligned_edge=UP + RIGHT)
         if words.get_left()[0] < header.get_right()[0] + COLUMN_GAP:
-            raise ValueError(f"ledger {title!r}: no room for {lost_text!r} beside the header")
+            raise ValueError(f"chart {title!r}: no room for {lost_text!r} beside the header")
         lost_bar = VGroup(gap, words)
-    return Ledger(header, drawn_rows, zero, lost_bar)
+    return TotalsChart(header, drawn_rows, zero, lost_bar)
 
 
 def kept_bar(before: float, after: float, unit: str, *, width: float,

@@ -27,6 +27,8 @@ from scenes.kit.timeline import TimelineScene
 __all__ = [
     "LABEL_GAP",
     "STEP_GAP",
+    "WHOLE_PAGE",
+    "Area",
     "Beat",
     "as_given",
     "play_pages",
@@ -41,6 +43,31 @@ ROW_GAP = 0.34
 WRITE_S = 1.5
 TURN_S = 0.6
 RECALL_S = 0.6
+
+
+@dataclass(frozen=True)
+class Area:
+    """A rectangle of the frame a page is centred in (scene units): its left edge, its width,
+    and its top and bottom."""
+
+    left: float
+    top: float
+    bottom: float
+    width: float
+
+    def __post_init__(self) -> None:
+        if not (self.width > 0 and self.top > self.bottom):
+            raise ValueError(f"an area needs width > 0 and top > bottom, got {self!r}")
+
+    @property
+    def centre(self) -> tuple[float, float, float]:
+        """The scene point at the middle of the area."""
+        return (self.left + self.width / 2, (self.top + self.bottom) / 2, 0.0)
+
+
+#: The whole frame under the title and above the captions' band: a derivation's page.
+WHOLE_PAGE = Area(left=-6.7, top=theme.TITLE_BOTTOM - 0.25, bottom=theme.CAPTION_SAFE_Y + 0.2,
+                  width=13.4)
 
 
 @dataclass(frozen=True)
@@ -79,14 +106,14 @@ def step_row(steps: Sequence[Any], *, width: float, colour: str = theme.TEXT,
 
 
 def play_pages(scene: TimelineScene, d: Any, pages: Sequence[Sequence[Beat]], *,
-               left: float, top: float, bottom: float, width: float, keep_last: bool = True,
-               size: int = theme.MATH, extra: Mapping[str, Any] | None = None) -> VGroup:
+               area: Area = WHOLE_PAGE, keep_last: bool = True, size: int = theme.MATH,
+               extra: Mapping[str, Any] | None = None) -> VGroup:
     """Write ``pages`` of derivation ``d`` in ``scene``: each beat's rows with its caption, a
-    page faded out before the next; each page centred in the area from ``left`` (``width``
-    wide) and between ``top`` and ``bottom``.
+    page faded out before the next; each page centred in ``area``.
     ``extra`` holds steps made outside ``d`` (numeric steps) by key. Returns the last page
     (still on screen if ``keep_last``)."""
     extra = extra or {}
+    left, top, bottom, width = area.left, area.top, area.bottom, area.width
     page = VGroup()
     for n, beats in enumerate(pages):
         rows = [[step_row([extra[k] if k in extra else d.step(k) for k in keys], width=width,
@@ -102,9 +129,8 @@ def play_pages(scene: TimelineScene, d: Any, pages: Sequence[Sequence[Beat]], *,
             if not beat.caption:
                 scene.play(*[FadeIn(row) for row in beat_rows], run_time=RECALL_S)
                 continue
-            scene.play(*[Write(row) for row in beat_rows], run_time=WRITE_S,
-                       subcaption=beat.caption)
-            scene.finish_caption()
+            scene.narrate(*[Write(row) for row in beat_rows], run_time=WRITE_S,
+                          caption=beat.caption)
         if n < len(pages) - 1 or not keep_last:
             scene.play(FadeOut(page), run_time=TURN_S)
     return page

@@ -6,6 +6,7 @@
     scene = "EqualMassExchange"
     title = "..."
     description = "..."
+    section = "9"             # the sections of the lesson module it follows (optional)
     [lessons.<name>.params]
     m = 1.0
 
@@ -32,10 +33,12 @@ own code, when the worker imports the scene file to render it, uses the same def
 from __future__ import annotations
 
 import ast
+import builtins
 import dataclasses
 import difflib
 import os
 import re
+import symtable
 import sys
 import tomllib
 import types
@@ -69,7 +72,9 @@ LESSONS_FILE_ENV = "COLLISION_LESSONS_FILE"
 MANIM_FREE = ("numpy", "collision_core", "scenes.kit.params", "scenes.kit.numbers")
 
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
-_LESSON_KEYS = ("scene", "title", "description", "params")
+_LESSON_KEYS = ("scene", "title", "description", "section", "params")
+#: The module's sections a lesson follows: "7", or a range "8-9".
+_SECTION = re.compile(r"^(\d+)(?:-(\d+))?$")
 #: The package the scene files form (the lessons file's folder).
 _PACKAGE = "scenes"
 
@@ -85,8 +90,16 @@ class Lesson:
     description: str
     params: Any
     values: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    #: The sections of the lesson module it follows ("7", "8-9"), if it names them.
+    section: str | None = None
 
     def __post_init__(self) -> None:
+        if self.section is not None:
+            found = _SECTION.match(self.section)
+            if found is None or (found[2] is not None and int(found[2]) <= int(found[1])):
+                raise LessonError(f"section must be a section number of the lesson module "
+                                  f"(\"7\") or a range (\"8-9\"), got {self.section!r}",
+                                  lesson=self.name, scene=self.scene)
         if not _NAME.match(self.name):
             raise LessonError(
                 f"lesson name {self.name!r} is not allowed: use letters, digits, '-' and '_'",
@@ -125,6 +138,7 @@ class _File:
     tree: ast.Module
     classes: dict[str, _Class]
     imported: dict[str, tuple[str, str | None]]  # local name -> (module, attribute or None)
+    symbols: symtable.SymbolTable  # the file's scopes, for the names each one needs
 
 
 def _imports(tree: ast.Module, module: str) -> dict[str, tuple[str, str | None]]:
@@ -199,7 +213,8 @@ def _parse_file(module: str, path: Path) -> _File:
                     and isinstance(stmt.value, ast.Name)):
                 params = stmt.value.id
         classes[node.name] = _Class(node.name, bases, params)
-    return _File(module, path, tree, classes, imported)
+    return _File(module, path, tree, classes, imported,
+                 symtable.symtable(source, str(path), "exec"))
 
 
 class _Folder:
@@ -293,10 +308,6 @@ def _allowed(module: str) -> bool:
             or any(module == m or module.startswith(m + ".") for m in MANIM_FREE))
 
 
-def _loaded_names(node: ast.AST) -> set[str]:
-    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
-
-
 def _binds(stmt: ast.stmt) -> set[str]:
     if isinstance(stmt, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
         return {stmt.name}
@@ -309,54 +320,138 @@ def _binds(stmt: ast.stmt) -> set[str]:
     return set()
 
 
+def _first_use(stmt: ast.stmt, name: str) -> int:
+    """The line of ``stmt`` where ``name`` is first loaded (the statement's line if nowhere)."""
+    lines = [n.lineno for n in ast.walk(stmt)
+             if isinstance(n, ast.Name) and n.id == name and isinstance(n.ctx, ast.Load)]
+    return min(lines) if lines else stmt.lineno
+
+
+def _outer_loads(node: ast.AST) -> set[str]:
+    """Names ``node`` loads in the scope it stands in: not inside the bodies of the functions,
+    classes, lambdas and comprehensions it holds (those are scopes of their own; their
+    decorators, bases, defaults and first iterables are evaluated here)."""
+    out: set[str] = set()
+    work: list[ast.AST] = [node]
+    while work:
+        n = work.pop()
+        if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load):
+            out.add(n.id)
+        if isinstance(n, ast.FunctionDef | ast.AsyncFunctionDef):
+            work += [*n.decorator_list, *n.args.defaults,
+                     *(d for d in n.args.kw_defaults if d is not None)]
+        elif isinstance(n, ast.ClassDef):
+            work += [*n.decorator_list, *n.bases, *(k.value for k in n.keywords)]
+        elif isinstance(n, ast.Lambda):
+            work += [*n.args.defaults, *(d for d in n.args.kw_defaults if d is not None)]
+        elif isinstance(n, ast.ListComp | ast.SetComp | ast.GeneratorExp | ast.DictComp):
+            work.append(n.generators[0].iter)
+        else:
+            work.extend(ast.iter_child_nodes(n))
+    return out
+
+
+def _scope_globals(table: symtable.SymbolTable) -> set[str]:
+    """Module names a scope and the scopes inside it refer to."""
+    names = {s.get_name() for s in table.get_symbols() if s.is_global() and s.is_referenced()}
+    for child in table.get_children():
+        names |= _scope_globals(child)
+    return names
+
+
+def _module_names(found: _File, stmt: ast.stmt) -> set[str]:
+    """Every module-level name top-level statement ``stmt`` needs when it runs, and when the
+    functions and classes it defines run."""
+    names = _outer_loads(stmt)
+    if isinstance(stmt, ast.ClassDef):
+        # A dataclass reads its fields' annotations (ClassVar, InitVar) in the module.
+        names |= {n.id for f in stmt.body if isinstance(f, ast.AnnAssign)
+                  for n in ast.walk(f.annotation) if isinstance(n, ast.Name)}
+    first, last = stmt.lineno, getattr(stmt, "end_lineno", None) or stmt.lineno
+    for child in found.symbols.get_children():
+        if first <= child.get_lineno() <= last:
+            names |= _scope_globals(child)
+    return names
+
+
 _LOADED: dict[tuple[str, str, int], type] = {}
+#: Names every module has without binding them.
+_MODULE_DUNDERS = frozenset({"__name__", "__file__", "__doc__", "__builtins__", "__spec__"})
 
 
 def _load_params_class(folder: _Folder, module: str, name: str) -> type:
-    """The parameter class ``name`` of scene file ``module``, executed from its file alone."""
+    """The parameter class ``name`` of scene file ``module``, executed from its file alone.
+
+    The rules a parameter class follows are checked here, each an error naming the file and
+    line that breaks it: what it uses must be a top-level import, definition or constant of
+    its file; an import must be of the standard library or of :data:`MANIM_FREE`; from another
+    scene file it may take only a parameter class."""
     found = folder.file(module)
     if found is None:
         raise LessonError(f"no scene file for module {module} in {folder.folder}")
     key = (str(found.path), name, found.path.stat().st_mtime_ns)
     if key in _LOADED:
         return _LOADED[key]
+    file = found.path.name
     by_name: dict[str, ast.stmt] = {}
     for stmt in found.tree.body:
         for bound in _binds(stmt):
             by_name[bound] = stmt
     if name not in by_name or not isinstance(by_name[name], ast.ClassDef):
-        raise LessonError(f"{found.path.name} defines no class {name}")
+        raise LessonError(f"{file} defines no class {name}")
     needed: list[ast.stmt] = []
-    work = [name]
+    work: list[tuple[str, ast.stmt | None]] = [(name, None)]
     seen: set[str] = set()
     sibling_imports: dict[str, tuple[str, str]] = {}
     while work:
-        wanted = work.pop()
-        if wanted in seen or wanted not in by_name:
-            continue  # a builtin, or a name bound in an inner scope
+        wanted, user = work.pop()
+        if wanted in seen:
+            continue
         seen.add(wanted)
+        if wanted not in by_name:
+            if wanted in _MODULE_DUNDERS or hasattr(builtins, wanted):
+                continue
+            assert user is not None  # the class itself is bound (checked above)
+            raise LessonError(
+                f"{file}:{_first_use(user, wanted)}: parameter class {name} needs "
+                f"{wanted!r}, which is not an import, definition or constant at the top level "
+                f"of {file}. The lessons are checked without running the scene files: a "
+                "parameter class sees only what its file binds at the top level, outside any "
+                f"if, for, with or try. Define {wanted} there, or import it")
         stmt = by_name[wanted]
         if isinstance(stmt, ast.Import | ast.ImportFrom):
             where = found.imported[wanted]
-            if folder.module_path(where[0]) is not None and where[1] is not None:
-                sibling_imports[wanted] = (where[0], where[1])  # another scene file: read it too
+            used = f"{file}:{_first_use(user, wanted)}" if user is not None else file
+            if folder.module_path(where[0]) is not None:
+                if where[1] is None:
+                    raise LessonError(
+                        f"{used}: parameter class {name} needs the scene file {where[0]} "
+                        f"(imported at {file}:{stmt.lineno}); from another scene file a "
+                        "parameter class may import only a parameter class by name")
+                sibling_imports[wanted] = (where[0], where[1])  # another scene file: read it
                 continue
             if not _allowed(where[0]):
                 raise LessonError(
-                    f"parameter class {name} in {found.path.name} needs {wanted!r} from "
-                    f"{where[0]}, which is not Manim-free: a parameter class may use only the "
-                    f"standard library and {', '.join(MANIM_FREE)} (so that lessons are checked "
-                    "without Manim)")
+                    f"{used}: parameter class {name} needs {wanted!r} from {where[0]} "
+                    f"(imported at {file}:{stmt.lineno}), which is not Manim-free: a parameter "
+                    f"class may use only the standard library and {', '.join(MANIM_FREE)} (so "
+                    "that lessons are checked without Manim). Move what it needs into the "
+                    "parameter class's file or one of those modules")
         if stmt not in needed:
             needed.append(stmt)
-        work.extend(_loaded_names(stmt))
+        work.extend((n, stmt) for n in _module_names(found, stmt))
     future = [s for s in found.tree.body if isinstance(s, ast.ImportFrom)
               and s.module == "__future__"]
     body = future + [s for s in found.tree.body if s in needed and s not in future]
     namespace = types.ModuleType(f"_collision_lesson_params.{module}")
     namespace.__file__ = str(found.path)
     for local, (other, attr) in sibling_imports.items():
-        setattr(namespace, local, _load_params_class(folder, other, attr))
+        try:
+            setattr(namespace, local, _load_params_class(folder, other, attr))
+        except LessonError as error:
+            raise LessonError(
+                f"{file}: parameter class {name} needs {local!r} from the scene file {other}, "
+                f"which is not a parameter class it can read: {error.detail}") from None
     # Registered while it runs: dataclasses resolves string annotations (ClassVar) through it.
     sys.modules[namespace.__name__] = namespace
     code = compile(ast.Module(body=body, type_ignores=[]), str(found.path), "exec")
@@ -364,7 +459,7 @@ def _load_params_class(folder: _Folder, module: str, name: str) -> type:
     cls = getattr(namespace, name)
     if not (isinstance(cls, type) and issubclass(cls, LessonParams)
             and dataclasses.is_dataclass(cls)):
-        raise LessonError(f"{name} in {found.path.name} must be a dataclass deriving from "
+        raise LessonError(f"{name} in {file} must be a dataclass deriving from "
                           "scenes.kit.params.LessonParams")
     _LOADED[key] = cls
     return cls
@@ -410,6 +505,11 @@ def make_params(cls: type, values: Mapping[str, Any], *, lesson: str | None = No
             f" must be given: {', '.join(allowed)}",
             lesson=lesson, scene=scene, parameter=missing[0],
         )
+    # A parameter declared float arrives as a float, whether the table wrote 2 or 2.0; a bool
+    # stays a bool, for the checks to refuse it.
+    floats = {f.name for f in dataclasses.fields(cls) if f.type in (float, "float")}
+    values = {key: float(value) if key in floats and type(value) is int else value
+              for key, value in values.items()}
     try:
         return cls(**values)
     except LessonError as error:
@@ -434,6 +534,9 @@ def _lesson(name: str, table: Any, scenes: Mapping[str, SceneInfo]) -> Lesson:
     for key in ("scene", "title", "description"):
         if not isinstance(table.get(key), str) or not table[key].strip():
             raise LessonError(f"{key} must be a non-empty string", lesson=name)
+    if "section" in table and not isinstance(table["section"], str):
+        raise LessonError(f"section must be a string such as \"8-9\", got {table['section']!r}",
+                          lesson=name)
     params = table.get("params")
     if not isinstance(params, dict):
         raise LessonError("[params] table is missing", lesson=name, scene=table["scene"])
@@ -448,6 +551,7 @@ def _lesson(name: str, table: Any, scenes: Mapping[str, SceneInfo]) -> Lesson:
         description=table["description"],
         params=make_params(cls, params, lesson=name, scene=table["scene"]),
         values=dict(params),
+        section=table.get("section"),
     )
 
 

@@ -93,13 +93,13 @@ class _MoveMarker(Animation):
 class MarkerScene(LessonScene):
     """A lesson scene with markers on plots (see the module docstring)."""
 
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
+    def setup(self) -> None:
         self.track_markers: dict[str, Marker] = {}
         self.track_marker_moves: list[MarkerMove] = []
         self.track_marker_holds: list[MarkerHold] = []
         self._marker_dots: dict[str, Mobject] = {}
         self._marker_x: dict[str, float] = {}
-        super().__init__(*args, **kwargs)
+        super().setup()
 
     def add_marker(self, key: str, plot: PlotAxes, f: Callable[[float], float],
                    function: str, x: float, region: Region, *,

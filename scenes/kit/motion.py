@@ -2,7 +2,7 @@
 track.
 
 * Motion: a ``ValueTracker`` holds physical time; during :meth:`LessonScene.advance` each
-  ball's updater places it at ``Run.positions([t])`` through its :class:`TrackBody` mapping.
+  ball's updater places it at ``Run.positions([t])`` through its :class:`DrawnBody` mapping.
   The core's trajectory is closed-form, so nothing is stepped. Updaters exist only during
   ``advance``; a wait with an updater attached is refused, so every wait is one frozen frame.
   :meth:`LessonScene.advance_together` moves several runs in one play (lanes side by side),
@@ -16,7 +16,7 @@ track.
 * Timeline and captions: :class:`scenes.kit.timeline.TimelineScene`.
 * Collision clicks (narrated renders): :meth:`LessonScene.collision_clicks` finds, for every
   collision of a run while its bodies move on screen, the frame that shows it and the impulse
-  (:mod:`scenes.kit.soundtrack` makes the sound).
+  (:mod:`scenes.speech.soundtrack` makes the sound).
 
 The frame track (read by the pipeline to write ``<lesson>.track.json``)
 ------------------------------------------------------------------------
@@ -33,7 +33,7 @@ After ``construct`` (or during it) a scene exposes:
 ``track_runs``
     ``run_key -> Run`` (the very ``Run`` the scene sampled).
 ``track_bodies``
-    ``run_key -> tuple[TrackBody, ...]``, every finite-mass body drawn: name, mass, radius (the
+    ``run_key -> tuple[DrawnBody, ...]``, every finite-mass body drawn: name, mass, radius (the
     physics radius in metres, equal to the drawn radius / scale), colour, shape (a disc, or a
     block with its half-size across the line), its column in ``Run.positions`` and its
     world-to-scene mapping.
@@ -57,14 +57,14 @@ import numpy as np
 from manim import Animation, Mobject, Scene, ValueTracker, linear
 from manim.camera.camera import Camera
 
-from scenes.kit.soundtrack import Click, clicks_from_contacts
 from scenes.kit.timeline import TimelineScene
+from scenes.speech.soundtrack import Click, clicks_from_contacts
 
 __all__ = [
     "SHAPES",
+    "DrawnBody",
     "LessonScene",
     "Region",
-    "TrackBody",
     "TrackHold",
     "TrackSegment",
 ]
@@ -95,7 +95,7 @@ class TrackHold(NamedTuple):
 
 
 @dataclass(frozen=True)
-class TrackBody:
+class DrawnBody:
     """One drawn body of a run and where the scene draws it.
 
     ``to_scene(x) = origin + axis * scale * x``: ``origin`` is the scene point of world position
@@ -174,16 +174,16 @@ class _AdvancePhysicalTime(Animation):
 class LessonScene(TimelineScene):
     """A lesson scene with bodies that move: runs, ``advance`` and the frame track."""
 
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
+    def setup(self) -> None:
         self.track_segments: list[TrackSegment] = []
         self.track_holds: list[TrackHold] = []
         self.track_runs: dict[str, Any] = {}
-        self.track_bodies: dict[str, tuple[TrackBody, ...]] = {}
+        self.track_bodies: dict[str, tuple[DrawnBody, ...]] = {}
         self.track_mobjects: dict[str, tuple[Mobject, ...]] = {}
         self.track_regions: dict[str, Region | None] = {}
         self._slowdown: dict[str, float] = {}
         self._phys_now: dict[str, float] = {}
-        super().__init__(*args, **kwargs)
+        super().setup()
 
     def after_frames(self, frame0: int, animations: Sequence[Animation]) -> None:
         """Record a rest hold for every run whose bodies were all on screen, untouched by the
@@ -210,7 +210,7 @@ class LessonScene(TimelineScene):
 
     # -- runs and motion -------------------------------------------------------------------
 
-    def add_run(self, key: str, run: Any, bodies: Sequence[TrackBody],
+    def add_run(self, key: str, run: Any, bodies: Sequence[DrawnBody],
                 drawn: Sequence[Mobject], *, slowdown: float, phys_t: float = 0.0,
                 region: Region | None = None) -> None:
         """Register ``run`` and the mobjects that draw its bodies (placed at ``phys_t``).

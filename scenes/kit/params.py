@@ -31,11 +31,12 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 __all__ = [
     "Apexes",
     "ExpectedRun",
+    "HeadOnParams",
     "LessonError",
     "LessonParams",
     "OneBallOnAnotherParams",
@@ -139,6 +140,21 @@ class LessonParams:
             raise self.fail(name, f"a whole number from {lo} to {hi}")
         return int(n)
 
+    def require_meeting(self, left: str, right: str | None = None) -> None:
+        """The body whose velocity is ``left`` starts on the left of the other one, whose
+        velocity is ``right`` (None: it is at rest): it must be the faster towards the right,
+        or they never meet."""
+        u_left = self.require_number(left)
+        if right is None:
+            if not u_left > 0:
+                raise self.fail(left, "> 0 m/s (the body on its right is at rest; otherwise "
+                                      "they never meet)")
+            return
+        u_right = self.require_number(right)
+        if not u_left > u_right:
+            raise self.fail(left, f"greater than {right} = {u_right!r} m/s (this body starts "
+                                  "on the left; otherwise the two never meet)")
+
     def require_restitution(self, name: str) -> float:
         e = self.require_number(name)
         if not 0.0 <= e <= 1.0:
@@ -163,6 +179,29 @@ def unit_of(cls: type, name: str) -> str:
 
 
 @dataclass(frozen=True)
+class HeadOnParams(LessonParams):
+    """Two balls on a line, ball 1 on the left, each with its own velocity: the shape of every
+    lesson that collides two given balls. A subclass adds its own parameters and checks (and
+    calls ``super().__post_init__()``)."""
+
+    #: What verify calls the collision (a subclass that draws it otherwise says so).
+    collision: ClassVar[str] = "the collision of the two balls"
+
+    m1: float = param("kg", "mass of ball 1 (on the left)")
+    m2: float = param("kg", "mass of ball 2")
+    u1: float = param("m/s", "velocity of ball 1 before the collision")
+    u2: float = param("m/s", "velocity of ball 2 before the collision")
+
+    def __post_init__(self) -> None:
+        self.require_positive("m1")
+        self.require_positive("m2")
+        self.require_meeting("u1", "u2")
+
+    def expected_runs(self) -> list[ExpectedRun]:
+        return [ExpectedRun(self.collision, (self.m1, self.m2), (self.u1, self.u2))]
+
+
+@dataclass(frozen=True)
 class OneBallOnAnotherParams(LessonParams):
     """Ball 1 moves at ``u1`` towards ball 2 at rest (``u2 = 0``), elastically: the shape of the
     light-on-heavy and heavy-on-light lessons."""
@@ -174,9 +213,7 @@ class OneBallOnAnotherParams(LessonParams):
     def __post_init__(self) -> None:
         self.require_positive("m1")
         self.require_positive("m2")
-        if self.require_number("u1") <= 0:
-            raise self.fail("u1", "> 0 m/s (ball 2 is at rest on its right; otherwise they "
-                                  "never meet)")
+        self.require_meeting("u1")
 
     def expected_runs(self) -> list[ExpectedRun]:
         return [ExpectedRun("the collision of the two balls", (self.m1, self.m2), (self.u1, 0.0))]

@@ -1,4 +1,4 @@
-"""The shared look of every lesson: palette, fonts, sizes, layout bands, track, floor, balls.
+"""The shared look of every lesson: palette, fonts, sizes, layout bands, rail, floor, balls.
 
 Palette
 -------
@@ -17,7 +17,7 @@ Layout bands (scene units, top to bottom), the same in every lesson:
 
 * the title above ``TITLE_BOTTOM``, and the pace ("slowed 10×") and g at ``SLOWED_Y``, right;
 * the stage, from ``STAGE_TOP`` down to ``STAGE_BOTTOM``: the objects of the physics, large and
-  central (the track at ``TRACK_Y``, its velocity arrows above the balls and masses below them);
+  central (the rail at ``RAIL_Y``, its velocity arrows above the balls and masses below them);
 * the readouts, from ``READOUT_TOP`` down to ``CAPTION_SAFE_Y``: bars of momentum and energy, the
   limits, the takeaway (``TAKEAWAY_Y``), just under what they describe;
 * nothing essential below ``CAPTION_SAFE_Y``, the bottom sixth of the frame: the player draws its
@@ -82,6 +82,9 @@ __all__ = [
     "MARKER",
     "MATH",
     "MUTED",
+    "RAIL",
+    "RAIL_HALF_WIDTH",
+    "RAIL_Y",
     "READOUT_TOP",
     "SLOWED_Y",
     "SMALL",
@@ -94,9 +97,6 @@ __all__ = [
     "TITLE",
     "TITLE_BOTTOM",
     "TITLE_Y",
-    "TRACK",
-    "TRACK_HALF_WIDTH",
-    "TRACK_Y",
     "WALL_THICKNESS",
     "ball",
     "ball_radii",
@@ -106,9 +106,9 @@ __all__ = [
     "floor",
     "formula",
     "lines",
+    "rail",
     "slowed_label",
     "text",
-    "track",
     "wall",
 ]
 
@@ -139,7 +139,7 @@ MARKER = VERMILLION
 ARROW = TEXT
 HIGHLIGHT = BLUISH_GREEN
 LIMIT = REDDISH_PURPLE
-TRACK = "#6E7681"
+RAIL = "#6E7681"
 FLOOR = "#8B949E"
 WALL_FILL = "#262C33"
 #: Kinetic energy lost, in the energy bars.
@@ -156,13 +156,13 @@ TITLE_Y = 3.5
 TITLE_BOTTOM = 3.15
 SLOWED_Y = 2.9
 STAGE_TOP = 3.1
-TRACK_Y = 0.9
+RAIL_Y = 0.9
 STAGE_BOTTOM = -0.85
 READOUT_TOP = -0.95
 #: The bottom sixth of the frame (y from -4 to -4 + 8/6): the player's captions and controls.
 CAPTION_SAFE_Y = -4.0 + 8.0 / 6.0
 TAKEAWAY_Y = -1.75
-TRACK_HALF_WIDTH = 6.7
+RAIL_HALF_WIDTH = 6.7
 TAKEAWAY_WIDTH = 13.6
 #: Left and right edges of the usable frame (the frame itself ends at +-7.11).
 FRAME_LEFT = -7.0
@@ -176,7 +176,7 @@ BALL_RADIUS_MAX = 1.1
 
 ARROW_STROKE = 6
 WALL_THICKNESS = 0.3
-TRACK_STROKE = 3
+RAIL_STROKE = 3
 
 
 def ball_radius(m: float) -> float:
@@ -207,7 +207,7 @@ def ball(radius: float, colour: str) -> Circle:
 
 def block(half_width: float, height: float, colour: str) -> Rectangle:
     """A filled block without outline (a body that is not a ball): its drawn faces are exactly
-    ``half_width`` from its centre along the track."""
+    ``half_width`` from its centre along the rail."""
     return Rectangle(width=2 * half_width, height=height, fill_color=colour, fill_opacity=1.0,
                      stroke_width=0)
 
@@ -270,10 +270,11 @@ def slowed_label(content: str) -> Text:
     return label
 
 
-def track(y: float = TRACK_Y, x0: float = -TRACK_HALF_WIDTH,
-          x1: float = TRACK_HALF_WIDTH) -> Line:
-    """The straight track from ``x0`` to ``x1``: a thin line through the balls' centres."""
-    return Line((x0, y, 0.0), (x1, y, 0.0), color=TRACK, stroke_width=TRACK_STROKE)
+def rail(y: float = RAIL_Y, x0: float = -RAIL_HALF_WIDTH,
+         x1: float = RAIL_HALF_WIDTH) -> Line:
+    """The straight rail the bodies move along, from ``x0`` to ``x1``: a thin line through
+    their centres."""
+    return Line((x0, y, 0.0), (x1, y, 0.0), color=RAIL, stroke_width=RAIL_STROKE)
 
 
 def floor(y: float, x0: float, x1: float, hatch: float = 0.22) -> VGroup:
@@ -292,7 +293,7 @@ def wall(x: float, y0: float, y1: float, thickness: float = WALL_THICKNESS,
          hatch: float = 0.22) -> VGroup:
     """A fixed wall whose contact face is the vertical line ``x`` (the wall lies to its right)."""
     face = Line((x, y0, 0.0), (x, y1, 0.0), color=FLOOR, stroke_width=4)
-    # Opaque, so the track ends at the wall's face.
+    # Opaque, so the rail ends at the wall's face.
     body = Rectangle(width=thickness, height=y1 - y0, stroke_width=0,
                      fill_color=WALL_FILL, fill_opacity=1.0)
     body.move_to((x + thickness / 2, (y0 + y1) / 2, 0.0))

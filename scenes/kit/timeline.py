@@ -12,15 +12,21 @@
   captions overlap; Manim writes them as an ``.srt`` beside the MP4.
 * Narration (``Scene(narration={"model", "config", "cache"})``, as the pipeline does unless
   ``render --no-narration``): every caption is also spoken, in the words of
-  :mod:`scenes.kit.spoken` (or a scene's own ``spoken=`` text). When the scene reaches a
+  :mod:`scenes.speech.spoken` (or a scene's own ``spoken=`` text). When the scene reaches a
   caption, its spoken text is checked (a character the rule cannot say fails the lesson there,
-  naming the caption, before the caption's first frame) and synthesised (:mod:`scenes.kit.voice`,
+  naming the caption, before the caption's first frame) and synthesised (:mod:`scenes.speech.voice`,
   cached); the caption then lasts as long as its speech plus :data:`NARRATION_PAUSE_S`, with
   one cue per sentence timed to that sentence's speech, and the picture waits for the voice.
-  The scene is built once: an earlier design rehearsed it first (one more build, drawing
-  nothing) to fail before any frame, which cost every narrated render a build of its scene.
-  The scene ends with a :class:`scenes.kit.soundtrack.Soundtrack` in ``self.soundtrack`` (None
-  when silent).
+  The scene is built once, so a caption that cannot be said fails where the scene reaches it
+  (the pipeline publishes only finished renders, so nothing half-made is shown). The scene
+  ends with a :class:`scenes.speech.soundtrack.Soundtrack` in ``self.soundtrack`` (None when
+  silent).
+* Narrating: :meth:`TimelineScene.narrate` plays animations while the voice says a caption,
+  then holds the picture until the voice is done: the one call a lesson's story is told with.
+* Set-up: the constructor takes what the pipeline passes (``lesson``, ``narration``), checks
+  the lesson and its parameters and chooses the renderer; everything a render starts from is
+  made in :meth:`TimelineScene.setup`, which Manim calls before ``construct`` (subclasses
+  extend ``setup`` and call ``super().setup()``), then the scene's :meth:`prepare`.
 
 Motion and the frame track are added by :class:`scenes.kit.motion.LessonScene`.
 """
@@ -28,9 +34,7 @@ Motion and the frame track are added by :class:`scenes.kit.motion.LessonScene`.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator, Mapping, Sequence
-from contextlib import contextmanager
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar, cast
 
@@ -44,9 +48,9 @@ from scenes.kit import theme
 from scenes.kit.lessons import Lesson, lesson_for_scene, make_params
 from scenes.kit.params import LessonError
 from scenes.kit.skipping import SkippingRenderer
-from scenes.kit.soundtrack import NarratedLine, Soundtrack, SpokenCue
-from scenes.kit.spoken import Unsayable, sentences, spoken_form
-from scenes.kit.voice import Narrator, VoiceSettings, narrator
+from scenes.speech.soundtrack import NarratedLine, Soundtrack, SpokenCue
+from scenes.speech.spoken import Unsayable, sentences, spoken_form
+from scenes.speech.voice import Narrator, VoiceSettings, narrator
 
 __all__ = [
     "CAPTION_LEAD_S",
@@ -54,7 +58,6 @@ __all__ = [
     "NARRATION_PAUSE_S",
     "READING_WORDS_PER_SECOND",
     "TimelineScene",
-    "VoiceoverTracker",
 ]
 
 #: Reading pace of the captions: Class XI learners, often in their second language.
@@ -65,25 +68,6 @@ CAPTION_LEAD_S = 0.5
 CAPTION_MIN_S = 2.0
 #: Narrated: the picture holds this long after a caption's speech ends, before the next one.
 NARRATION_PAUSE_S = 0.6
-
-
-@dataclass(frozen=True)
-class VoiceoverTracker:
-    """The caption of a ``voiceover`` block: when it started and how long it lasts (its speech
-    and the pause after it, or its reading time when silent), as manim-voiceover's tracker."""
-
-    scene: TimelineScene
-    start_frame: int
-    duration: float
-
-    def __post_init__(self) -> None:
-        if not self.duration > 0:
-            raise ValueError(f"a voiceover lasts > 0 s, got {self.duration!r}")
-
-    def get_remaining_duration(self, buff: float = 0.0) -> float:
-        """Seconds of the caption still to come (plus ``buff``), at least 0."""
-        elapsed = (self.scene.frames - self.start_frame) / self.scene.frame_rate
-        return max(0.0, self.duration - elapsed + buff)
 
 
 class TimelineScene(Scene):
@@ -97,6 +81,8 @@ class TimelineScene(Scene):
     def __init__(self, *args: Any, lesson: Lesson | None = None,
                  narration: Mapping[str, Any] | None = None, **kwargs: Any) -> None:
         name = type(self).__name__
+        #: The lesson drawn: the one given (the pipeline's), else the one a plain ``manim``
+        #: render chooses. Checked here, with its parameters, before anything is drawn.
         self.lesson = lesson if lesson is not None else lesson_for_scene(name)
         # A subclass may draw its base scene's lessons (tests break a scene that way).
         if self.lesson.scene not in {k.__name__ for k in type(self).__mro__}:
@@ -104,23 +90,8 @@ class TimelineScene(Scene):
                               lesson=self.lesson.name, scene=name)
         self.params = make_params(type(self).Params, self.lesson.values,
                                   lesson=self.lesson.name, scene=name)
-        self.frames = 0
-        self.shown_texts: list[Mobject] = []
-        self._caption_end_frame = 0
-        self._fps = float(config.frame_rate)
-        #: Seconds into the video of a telling frame for the poster (read by the pipeline).
-        self.poster_time: float | None = None
-        #: The voice (None: a silent video, today's captions paced for reading).
-        self.narrator: Narrator | None = None
-        if narration is not None:
-            settings = VoiceSettings(model=Path(narration["model"]),
-                                     config=Path(narration["config"]))
-            self.narrator = narrator(settings, Path(narration["cache"]))
-        #: What the scene says and sounds, once it has rendered narrated.
-        self.soundtrack: Soundtrack | None = None
-        #: Narrated: seconds spent synthesising (cache misses) and seconds of speech made.
-        self.narration_seconds: dict[str, float] = {}
-        self._narrated: list[NarratedLine] = []
+        #: The voice's files and cache (None: a silent video, captions paced for reading).
+        self.narration = narration
         if "renderer" not in kwargs and config.renderer == RendererType.CAIRO:
             # Draws nothing while skipping (a build without video).
             kwargs["renderer"] = SkippingRenderer(
@@ -131,6 +102,25 @@ class TimelineScene(Scene):
     # -- set-up ----------------------------------------------------------------------------
 
     def setup(self) -> None:
+        self.frames = 0
+        self.shown_texts: list[Mobject] = []
+        self._caption_end_frame = 0
+        self._fps = float(config.frame_rate)
+        #: Seconds into the video of a telling frame for the poster (read by the pipeline).
+        self.poster_time: float | None = None
+        #: The voice (None: a silent video, today's captions paced for reading).
+        self.narrator: Narrator | None = None
+        if self.narration is not None:
+            settings = VoiceSettings(model=Path(self.narration["model"]),
+                                     config=Path(self.narration["config"]))
+            self.narrator = narrator(settings, Path(self.narration["cache"]))
+            self._narrator_counts = (self.narrator.synthesis_seconds,
+                                     self.narrator.synthesized_seconds)
+        #: What the scene says and sounds, once it has rendered narrated.
+        self.soundtrack: Soundtrack | None = None
+        #: Narrated: seconds spent synthesising (cache misses) and seconds of speech made.
+        self.narration_seconds: dict[str, float] = {}
+        self._narrated: list[NarratedLine] = []
         camera = cast(Camera, self.camera)  # the Cairo camera: the renderer this kit uses
         camera.background_color = ManimColor(theme.BACKGROUND)
         camera.init_background()
@@ -146,20 +136,6 @@ class TimelineScene(Scene):
     def prepare(self) -> None:
         """Compute the scene's physics from ``self.params`` (no drawing)."""
 
-    def render(self, preview: bool = False) -> bool:
-        """Render; a narrated scene keeps in ``narration_seconds`` how long its speech took to
-        synthesise (the sentences the cache did not have) and how many seconds were made."""
-        if self.narrator is None:
-            return super().render(preview)
-        synthesis, speech = self.narrator.synthesis_seconds, self.narrator.synthesized_seconds
-        try:
-            return super().render(preview)
-        finally:
-            self.narration_seconds = {
-                "synthesis": self.narrator.synthesis_seconds - synthesis,
-                "speech_synthesised": self.narrator.synthesized_seconds - speech,
-            }
-
     def tear_down(self) -> None:
         if self.narrator is not None:
             # A scene that ends on a caption still being spoken holds its last frame until the
@@ -167,6 +143,12 @@ class TimelineScene(Scene):
             self.finish_caption()
             self.soundtrack = Soundtrack(lines=list(self._narrated),
                                          clicks=self.collision_clicks())
+            # The narrator is shared by a worker's scenes: this render's part of its counts.
+            synthesis, speech = self._narrator_counts
+            self.narration_seconds = {
+                "synthesis": self.narrator.synthesis_seconds - synthesis,
+                "speech_synthesised": self.narrator.synthesized_seconds - speech,
+            }
         super().tear_down()
 
     def collision_clicks(self) -> list[Any]:
@@ -249,7 +231,7 @@ class TimelineScene(Scene):
             ) -> float:
         """Add a caption starting now (after the previous one ends): sized for reading, or,
         narrated, for its speech (see the module docstring). ``spoken`` replaces the words the
-        rule (:mod:`scenes.kit.spoken`) would say for ``content``.
+        rule (:mod:`scenes.speech.spoken`) would say for ``content``.
 
         Returns its duration in seconds. Waits first if the previous caption is still showing.
         """
@@ -302,15 +284,19 @@ class TimelineScene(Scene):
         spoken_s = cues[-1].end_s - start
         return math.ceil((spoken_s + NARRATION_PAUSE_S) * self.frame_rate - 1e-9)
 
-    @contextmanager
-    def voiceover(self, text: str, *, spoken: str | None = None) -> Iterator[VoiceoverTracker]:
-        """manim-voiceover's ``with self.voiceover(text=...) as tracker:`` on this kit: the
-        caption starts now (:meth:`say`), the block may play animations timed by
-        ``tracker.duration``, and on leaving it the picture holds until the voice is done."""
-        start = self.frames
-        duration = self.say(text, spoken=spoken)
-        yield VoiceoverTracker(self, start, duration)
-        self.finish_caption()
+    def narrate(self, *animations: Animation, caption: str, spoken: str | None = None,
+                run_time: float = 0.8, hold: float = 0.0, poster: bool = False) -> None:
+        """Play ``animations`` while the voice says ``caption`` (its words ``spoken``, if given),
+        then hold the picture until the caption is done, plus ``hold`` seconds. With no
+        animation the caption starts now, once the one before it is done. ``poster`` makes the
+        frame the animations end on the poster (:meth:`mark_poster`)."""
+        if animations:
+            self.play(*animations, run_time=run_time, subcaption=caption, spoken=spoken)
+        else:
+            self.say(caption, spoken=spoken)
+        if poster:
+            self.mark_poster()
+        self.finish_caption(extra=hold)
 
     def mark_poster(self) -> None:
         """Make the frame shown now the poster (the first call wins)."""

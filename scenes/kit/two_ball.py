@@ -23,8 +23,8 @@ from manim import LEFT, RIGHT, UP, Arrow, FadeIn, FadeOut, Mobject, VGroup, VMob
 
 from collision_core import Body, collide, kinetic_energy, momentum, simulate
 from scenes.kit import theme
-from scenes.kit.bars import Ledger, LedgerRow, ledger
-from scenes.kit.motion import LessonScene, Region, TrackBody
+from scenes.kit.bars import TotalsChart, TotalsRow, totals_chart
+from scenes.kit.motion import DrawnBody, LessonScene, Region
 from scenes.kit.numbers import fmt, quantity
 
 __all__ = [
@@ -35,11 +35,12 @@ __all__ = [
     "SLOWDOWNS",
     "Collision",
     "Shown",
+    "Stage",
     "TwoBallScene",
     "choose_slowdown",
     "grid",
     "plan_collision",
-    "readout_ledgers",
+    "readout_charts",
     "slowed_text",
     "symbol_of",
 ]
@@ -54,7 +55,7 @@ MAX_SCREEN_SPEED = 2.6
 ARROW_PER_MPS = 0.5
 ARROW_MAX = 2.0
 #: Free track kept at each end (scene units).
-TRACK_MARGIN = 0.3
+RAIL_MARGIN = 0.3
 #: Half the width of a velocity label such as "v₂ = +3.96 m/s", and of the usable frame.
 LABEL_HALF_WIDTH = 1.6
 FRAME_HALF_WIDTH = 7.0
@@ -63,8 +64,8 @@ FRAME_HALF_WIDTH = 7.0
 ARROW_GAP = 0.3
 LABEL_GAP = 0.3
 LABEL_ROW = 0.42
-#: The momentum and energy ledgers side by side under the track: their left edges.
-LEDGER_LEFT = (-6.95, 0.25)
+#: The momentum and energy charts side by side under the track: their left edges.
+CHART_LEFT = (-6.95, 0.25)
 _FIT_ATTEMPTS = 8
 _CONTACT_TIME_RTOL = 1e-9
 _SUBSCRIPTS = "₁₂"
@@ -96,7 +97,7 @@ class Collision:
     t_end: float
     slowdown: float
     origin_x: float
-    bodies: tuple[TrackBody, ...]
+    bodies: tuple[DrawnBody, ...]
     wall_x: float | None
     region: Region | None = None
 
@@ -135,13 +136,13 @@ def plan_collision(
     contact_x: float | None = None,
     slowdown: float | None = None,
     radii: tuple[float, float] | None = None,
-    track_y: float = theme.TRACK_Y,
+    rail_y: float = theme.RAIL_Y,
     region: Region | None = None,
     approach_s: float = APPROACH_VIDEO_S,
     after_s: float = AFTER_VIDEO_S,
     shapes: tuple[str, str] = ("disc", "disc"),
     across: float = 0.0,
-    track_x: tuple[float, float] = (-theme.TRACK_HALF_WIDTH, theme.TRACK_HALF_WIDTH),
+    rail_x: tuple[float, float] = (-theme.RAIL_HALF_WIDTH, theme.RAIL_HALF_WIDTH),
     arrows: bool = True,
     fit: bool = True,
 ) -> Collision:
@@ -150,8 +151,8 @@ def plan_collision(
 
     ``contact_x`` is the scene x of the contact point (default: centre the motion on the track).
     ``radii`` are the drawn radii in scene units (default :func:`scenes.kit.theme.ball_radii`
-    of the two masses; a lesson that shows the same ball twice passes them). ``track_y``,
-    ``region`` place the track (a lane) and ``track_x`` its ends; ``approach_s`` and
+    of the two masses; a lesson that shows the same ball twice passes them). ``rail_y``,
+    ``region`` place the track (a lane) and ``rail_x`` its ends; ``approach_s`` and
     ``after_s`` are the video seconds before and after the contact, shortened until the motion
     fits the track unless ``fit`` is False (lanes that must keep one another's timing: then a
     motion that does not fit is an error); ``arrows`` says whether velocity arrows and labels
@@ -168,8 +169,8 @@ def plan_collision(
         slowdown = choose_slowdown(max(abs(u1), abs(u2), abs(v1), abs(v2)))
     t_c, t_after = approach_s / slowdown, after_s / slowdown
     per_mps = arrow_scale(u1, u2, v1, v2)
-    centre = (track_x[0] + track_x[1]) / 2
-    half = (track_x[1] - track_x[0]) / 2 - TRACK_MARGIN
+    centre = (rail_x[0] + rail_x[1]) / 2
+    half = (rail_x[1] - rail_x[0]) / 2 - RAIL_MARGIN
     finite = 1 if wall else 2
     for _ in range(_FIT_ATTEMPTS if fit else 1):
         # World x = 0 is the contact point; the balls start where they reach it at t_c.
@@ -198,19 +199,19 @@ def plan_collision(
         t_c, t_after = t_c * 0.8, t_after * 0.8
     else:
         raise ValueError(f"collision {key!r} does not fit on the track from x = "
-                         f"{track_x[0]} to {track_x[1]}" + ("" if fit else
+                         f"{rail_x[0]} to {rail_x[1]}" + ("" if fit else
                                                            " in the time it was given"))
     events = run.events
     if not events or not math.isclose(events[0].time, t_c, rel_tol=_CONTACT_TIME_RTOL):
         raise RuntimeError(f"collision {key!r}: the core's contact time "
                            f"{events[0].time if events else None} is not the planned {t_c}")
-    tracked = [TrackBody(name="ball 1", mass=m1, radius=r1, colour=theme.BALL_COLOURS[0],
-                         index=0, origin=(origin_x, track_y, 0.0), axis=(1.0, 0.0, 0.0),
+    tracked = [DrawnBody(name="ball 1", mass=m1, radius=r1, colour=theme.BALL_COLOURS[0],
+                         index=0, origin=(origin_x, rail_y, 0.0), axis=(1.0, 0.0, 0.0),
                          scale=SCALE, shape=shapes[0])]
     if not wall:
-        tracked.append(TrackBody(name="ball 2", mass=m2, radius=r2,
+        tracked.append(DrawnBody(name="ball 2", mass=m2, radius=r2,
                                  colour=theme.BALL_COLOURS[1], index=1,
-                                 origin=(origin_x, track_y, 0.0), axis=(1.0, 0.0, 0.0),
+                                 origin=(origin_x, rail_y, 0.0), axis=(1.0, 0.0, 0.0),
                                  scale=SCALE, shape=shapes[1],
                                  across=across / SCALE if shapes[1] == "block" else 0.0))
     after = run.velocities(np.array([t_c + t_after]))[0]
@@ -220,6 +221,16 @@ def plan_collision(
         t_end=t_c + t_after, slowdown=slowdown, origin_x=origin_x, bodies=tuple(tracked),
         wall_x=origin_x if wall else None, region=region,
     )
+
+
+@dataclass(frozen=True)
+class Stage:
+    """What a lesson on the rail opens with: its title (None if it was shown before), the
+    rail, and the pace in the top right corner."""
+
+    title: Mobject | None
+    rail: Mobject
+    slowed: Mobject
 
 
 @dataclass
@@ -238,25 +249,35 @@ class Shown:
         return out
 
 
-def readout_ledgers(c: Collision, *, lost: float | None = None) -> VGroup:
-    """Momentum and kinetic energy before and after ``c`` as two ledgers side by side, under
+def readout_charts(c: Collision, *, lost: float | None = None) -> VGroup:
+    """Momentum and kinetic energy before and after ``c`` as two charts side by side, under
     the track (each body's share from the core's ``momentum`` and ``kinetic_energy``); ``lost``
     is the kinetic energy the collision loses, when the bars are to show it (the scene asks the
     core for it: only the scenes that show it reach that function)."""
     rows_p, rows_k = [], []
     for name, vel in (("before", c.u), ("after", c.v)):
         finite = [(m, x) for m, x in zip(c.masses, vel, strict=True) if math.isfinite(m)]
-        rows_p.append(LedgerRow(name, tuple(momentum(m, x) for m, x in finite)))
-        rows_k.append(LedgerRow(name, tuple(kinetic_energy(m, x) for m, x in finite)))
-    p = ledger("total momentum, kg·m/s", rows_p, "momentum", signed=True)
-    k = ledger("total kinetic energy, J", rows_k, "energy", signed=False, lost=lost)
-    for chart, left in zip((p, k), LEDGER_LEFT, strict=True):
+        rows_p.append(TotalsRow(name, tuple(momentum(m, x) for m, x in finite)))
+        rows_k.append(TotalsRow(name, tuple(kinetic_energy(m, x) for m, x in finite)))
+    p = totals_chart("total momentum, kg·m/s", rows_p, "momentum", signed=True)
+    k = totals_chart("total kinetic energy, J", rows_k, "energy", signed=False, lost=lost)
+    for chart, left in zip((p, k), CHART_LEFT, strict=True):
         chart.move_to((left, theme.READOUT_TOP, 0.0), aligned_edge=UP + LEFT)
     return VGroup(p, k)
 
 
 class TwoBallScene(LessonScene):
-    """Helpers for scenes that collide two balls (or a ball and a wall) on the track."""
+    """Helpers for scenes that collide two balls (or a ball and a wall) on the rail."""
+
+    def open_stage(self, c: Collision, *, title: bool = True, run_time: float = 1.0) -> Stage:
+        """Fade in the lesson's title (unless ``title`` is False: it is on screen already), the
+        rail and the pace of collision ``c``, in one play."""
+        card = self.title_card() if title else None
+        slowed = theme.slowed_label(slowed_text(c.slowdown))
+        rail = theme.rail()
+        self.play(*[FadeIn(m) for m in (card, rail, slowed) if m is not None],
+                  run_time=run_time)
+        return Stage(card, rail, slowed)
 
     def collision_part(
         self,
@@ -289,9 +310,9 @@ class TwoBallScene(LessonScene):
         self.play(*[FadeIn(m) for m in (*extra, *balls, *(m for m, _ in masses))], run_time=1.0)
         self.say(intro)
         self.play(FadeIn(arrows), run_time=0.8)
-        charts = readout_ledgers(c, lost=lost) if readouts else None
+        charts = readout_charts(c, lost=lost) if readouts else None
         if charts is not None:
-            self.play(*[FadeIn(m) for chart in charts for m in cast(Ledger, chart).first()],
+            self.play(*[FadeIn(m) for chart in charts for m in cast(TotalsChart, chart).first()],
                       run_time=0.8)
         self.finish_caption()
         self.play(FadeOut(arrows), run_time=0.5)
@@ -301,15 +322,15 @@ class TwoBallScene(LessonScene):
         self.finish_caption()
         finite_v = [v for m, v in zip(c.masses, c.v, strict=True) if math.isfinite(m)]
         arrows = self.velocity_arrows(c, balls, finite_v, "v", per_mps, names=after_names)
-        self.play(FadeIn(arrows), run_time=0.8, subcaption=after)
-        self.finish_caption()
+        self.narrate(FadeIn(arrows), caption=after)
         if charts is not None:
-            ledgers = [cast(Ledger, chart) for chart in charts]
-            after_parts = [m for chart in ledgers for m in chart.rows[1:]]
-            after_parts += [chart.lost for chart in ledgers if chart.lost is not None]
-            self.play(*[FadeIn(m) for m in after_parts], run_time=0.8, subcaption=agree)
-            self.mark_poster()
-            self.finish_caption(extra=0.5)
+            totals = [cast(TotalsChart, chart) for chart in charts]
+            after_parts = [m for chart in totals for m in chart.rows[1:]]
+            after_parts += [chart.lost for chart in totals if chart.lost is not None]
+            if agree is None:
+                raise ValueError("a collision shown with its bars needs an 'agree' caption")
+            self.narrate(*[FadeIn(m) for m in after_parts], caption=agree, hold=0.5,
+                         poster=True)
         return Shown(balls, masses, arrows, charts)
 
     def clear_part(self, shown: Shown, *extra: Mobject) -> None:

@@ -24,7 +24,7 @@ from collision_lessons.pipeline.audio import (
     normalise,
     true_peak_dbtp,
 )
-from scenes.kit.soundtrack import Click, NarratedLine, Soundtrack, SpokenCue
+from scenes.speech.soundtrack import Click, NarratedLine, Soundtrack, SpokenCue
 
 VOICE_RATE = 22_050
 

@@ -8,6 +8,7 @@ parameters must refuse.
 from __future__ import annotations
 
 import dataclasses
+import re
 import subprocess
 import sys
 import tomllib
@@ -50,31 +51,33 @@ def test_the_checked_in_file_holds_the_courses_numbers_for_every_lesson() -> Non
     assert {lesson.scene for lesson in lessons.values()} == set(SCENES)
 
 
-def test_the_scenes_are_the_classes_that_name_their_parameters_and_nothing_else() -> None:
-    assert {name: info.module for name, info in SCENES.items()} == {
-        "ElasticCollisionFormulas": "scenes.elastic_collision_formulas",
-        "EqualMassExchange": "scenes.equal_mass_exchange",
-        "LightOnHeavyRebound": "scenes.light_on_heavy_rebound",
-        "HeavyOnLightTwiceU": "scenes.heavy_on_light_twice_u",
-        "RestitutionCompared": "scenes.restitution_compared",
-        "ReboundHeightDerivation": "scenes.rebound_height_derivation",
-        "DartAndBlock": "scenes.dart_and_block",
-        "ImpulseLanding": "scenes.impulse_landing",
-        "BallStackDrop": "scenes.ball_stack_drop",
-        "EnergyTransfer": "scenes.energy_transfer",
-    }
+def test_each_scene_is_a_class_naming_its_parameters_in_the_file_named_after_it() -> None:
+    # EqualMassExchange lives in scenes/equal_mass_exchange.py: the file a reader looks in.
+    for name, info in SCENES.items():
+        snake = re.sub(r"(?<=[a-z0-9])(?=[A-Z])", "_", name).lower()
+        assert info.module == f"scenes.{snake}", name
+        assert info.path.name == f"{snake}.py", name
+    # A class whose name starts with "_" is a helper, never a scene.
+    assert not any(name.startswith("_") for name in SCENES)
 
 
-def test_the_lessons_are_listed_in_the_modules_order() -> None:
-    # Section 7 (the landing), 8-9 (the formulas, special cases 1-3, then the stacked balls),
-    # 10 (restitution, the rebound, the energy handed over), 11 (the dart): the course page
-    # shows them in this order.
-    assert list(load_lessons()) == [
-        "impulse-landing", "elastic-collision-formulas", "equal-mass-exchange",
-        "light-on-heavy-rebound", "heavy-on-light-twice-u", "ball-stack-drop",
-        "restitution-compared", "rebound-height-derivation", "energy-transfer",
-        "dart-and-block",
-    ]
+def _first_section(lesson: Lesson) -> int:
+    assert lesson.section is not None, f"lesson {lesson.name} names no section"
+    return int(lesson.section.split("-")[0])
+
+
+def test_the_lessons_are_listed_in_the_order_of_the_modules_sections() -> None:
+    # The course page and the manifest show them in this order.
+    sections = [_first_section(lesson) for lesson in load_lessons().values()]
+    assert sections == sorted(sections)
+
+
+def test_a_section_that_is_not_a_section_number_or_range_is_refused(tmp_path: Path) -> None:
+    for bad in ('"nine"', '"9-8"', "9"):
+        path = write_lessons(tmp_path, "x", "HeavyOnLightTwiceU",
+                             {"m1": 10.0, "m2": 0.1, "u1": 2.0}, extra=f"section = {bad}")
+        with pytest.raises(LessonError, match="section must be"):
+            load_lessons(path)
 
 
 def test_every_lesson_is_checked_without_importing_manim() -> None:
@@ -102,8 +105,65 @@ def test_a_parameter_class_that_needs_manim_is_refused_naming_what_it_needs(tmp_
         "class Drawn(LessonScene):\n"
         "    Params = DrawnParams\n", encoding="utf-8")
     lessons = write_lessons(tmp_path, "d", "Drawn", {"x": 1.0})
-    with pytest.raises(LessonError, match=r"needs 'RIGHT' from manim, which is not Manim-free"):
+    with pytest.raises(LessonError, match=r"drawn\.py:10: parameter class DrawnParams needs "
+                                          r"'RIGHT' from manim \(imported at drawn\.py:2\), "
+                                          r"which is not Manim-free"):
         load_lessons(lessons, scenes_dir=tmp_path)
+
+
+def test_a_constant_the_parameter_class_cannot_see_is_refused_at_the_line_that_uses_it(
+        tmp_path: Path) -> None:
+    (tmp_path / "hidden.py").write_text(
+        "from dataclasses import dataclass\n"
+        "from scenes.kit.params import LessonParams, param\n"
+        "from scenes.kit.motion import LessonScene\n"
+        "try:\n"
+        "    LIMIT = 3.0\n"
+        "except ImportError:\n"
+        "    LIMIT = 4.0\n\n"
+        "@dataclass(frozen=True)\n"
+        "class HiddenParams(LessonParams):\n"
+        "    x: float = param('m', 'where')\n"
+        "    def __post_init__(self) -> None:\n"
+        "        if self.x > LIMIT:\n"
+        "            raise self.fail('x', 'small')\n\n"
+        "class Hidden(LessonScene):\n"
+        "    Params = HiddenParams\n", encoding="utf-8")
+    lessons = write_lessons(tmp_path, "h", "Hidden", {"x": 1.0})
+    with pytest.raises(LessonError, match=r"hidden\.py:13: parameter class HiddenParams needs "
+                                          r"'LIMIT', which is not an import, definition or "
+                                          r"constant at the top level of hidden\.py"):
+        load_lessons(lessons, scenes_dir=tmp_path)
+
+
+def test_a_constant_taken_from_another_scene_file_is_refused_naming_both_files(
+        tmp_path: Path) -> None:
+    (tmp_path / "first.py").write_text("LANES = 3\n", encoding="utf-8")
+    (tmp_path / "second.py").write_text(
+        "from dataclasses import dataclass\n"
+        "from scenes.kit.params import LessonParams, param\n"
+        "from scenes.kit.motion import LessonScene\n"
+        "from scenes.first import LANES\n\n"
+        "@dataclass(frozen=True)\n"
+        "class SecondParams(LessonParams):\n"
+        "    x: float = param('m', 'where')\n"
+        "    def __post_init__(self) -> None:\n"
+        "        assert LANES\n\n"
+        "class Second(LessonScene):\n"
+        "    Params = SecondParams\n", encoding="utf-8")
+    lessons = write_lessons(tmp_path, "s", "Second", {"x": 1.0})
+    with pytest.raises(LessonError, match=r"second\.py: parameter class SecondParams needs "
+                                          r"'LANES' from the scene file scenes\.first, which is "
+                                          r"not a parameter class it can read: first\.py "
+                                          r"defines no class LANES"):
+        load_lessons(lessons, scenes_dir=tmp_path)
+
+
+def test_a_parameter_given_as_a_whole_number_arrives_as_a_float(tmp_path: Path) -> None:
+    path = write_lessons(tmp_path, "w", "HeavyOnLightTwiceU", {"m1": 10, "m2": 0.1, "u1": 2})
+    params = load_lessons(path)["w"].params
+    assert type(params.m1) is float and type(params.u1) is float
+    assert (params.m1, params.u1) == (10.0, 2.0)
 
 
 def test_every_lesson_has_a_title_and_a_description() -> None:

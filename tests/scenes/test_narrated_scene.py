@@ -4,6 +4,7 @@ stops the lesson where it comes, before a frame of it is drawn."""
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 from typing import Any
@@ -42,11 +43,11 @@ class TwoCaptions(HeavyOnLightTwiceU):
         self.finish_caption()
 
 
-class Voiceover(HeavyOnLightTwiceU):
+class Narrates(HeavyOnLightTwiceU):
     def construct(self) -> None:
-        with self.voiceover("Watch again.") as tracker:
-            self.play(FadeIn(self.title_card()), run_time=tracker.duration / 4)
-            self.seen = (tracker.duration, self.frames, tracker.get_remaining_duration())
+        self.narrate(FadeIn(self.title_card()), caption="Watch again.", run_time=0.5, hold=0.5,
+                     poster=True)
+        self.played = self.frames
 
 
 class EndsSpeaking(HeavyOnLightTwiceU):
@@ -93,15 +94,19 @@ def test_each_caption_lasts_its_speech_and_a_pause_with_a_cue_per_sentence(
     assert scene.soundtrack.transcript() == [first.spoken, second.spoken]
 
 
-def test_a_voiceover_block_as_in_manim_voiceover_holds_the_picture_for_its_voice(
+def test_narrate_plays_while_the_voice_speaks_then_holds_until_it_is_done_and_a_little_more(
         tmp_path: Path) -> None:
-    scene = build(Voiceover, tmp_path)
+    scene = build(Narrates, tmp_path)
     (line,) = scene.soundtrack.lines
-    duration, played, remaining = scene.seen
-    held = line.cues[-1].end_s + NARRATION_PAUSE_S
-    assert held - 1e-9 <= duration < held + 1 / scene.frame_rate
-    assert remaining == pytest.approx(duration - played / scene.frame_rate)
-    assert scene.video_duration == pytest.approx(duration)  # held until the voice is done
+    fps = scene.frame_rate
+    # The fade starts with the caption, and the poster is the frame the fade ends on.
+    assert line.cues[0].start_s == 0.0
+    assert scene.poster_time == pytest.approx(round(0.5 * fps) / fps)
+    # The picture holds until the voice and the pause after it are done (whole frames), then
+    # half a second more.
+    held = math.ceil((line.cues[-1].end_s + NARRATION_PAUSE_S) * fps - 1e-9)
+    assert scene.played == held + round(0.5 * fps)
+    assert scene.video_duration == pytest.approx(scene.played / fps)
 
 
 def test_a_scene_ending_on_a_caption_holds_its_last_frame_until_the_voice_is_done(

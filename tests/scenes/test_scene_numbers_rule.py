@@ -101,7 +101,7 @@ def test_ball_size_grows_with_mass_as_a_cube_root_and_is_clamped() -> None:
 def test_the_ball_colours_are_okabe_ito_and_reserved_for_balls() -> None:
     okabe_ito = {"#E69F00", "#56B4E9", "#009E73", "#F0E442", "#0072B2", "#D55E00", "#CC79A7"}
     assert set(theme.BALL_COLOURS) <= okabe_ito
-    others = {theme.ARROW, theme.HIGHLIGHT, theme.LIMIT, theme.TEXT, theme.MUTED, theme.TRACK,
+    others = {theme.ARROW, theme.HIGHLIGHT, theme.LIMIT, theme.TEXT, theme.MUTED, theme.RAIL,
               theme.FLOOR, theme.WALL_FILL, theme.BACKGROUND}
     assert not set(theme.BALL_COLOURS) & others
     assert {theme.HIGHLIGHT, theme.LIMIT} <= okabe_ito

@@ -29,7 +29,7 @@ from collision_lessons.track import write_track
 from collision_lessons.verify import format_result, verify_lesson
 from scenes.heavy_on_light_twice_u import HeavyOnLightTwiceU
 from scenes.kit.lessons import load_lessons
-from scenes.kit.motion import TrackBody, _AdvancePhysicalTime
+from scenes.kit.motion import DrawnBody, _AdvancePhysicalTime
 
 pytestmark = pytest.mark.render
 
@@ -40,17 +40,17 @@ OFFSET_PX = 5.0
 
 @contextlib.contextmanager
 def offset_drawing(px: float) -> Iterator[None]:
-    original = TrackBody.to_scene
+    original = DrawnBody.to_scene
     shift = np.array([px * 8.0 / 480, 0.0, 0.0])  # 480 px span Manim's 8 units
 
-    def shifted(self: TrackBody, x: float | np.ndarray) -> np.ndarray:
+    def shifted(self: DrawnBody, x: float | np.ndarray) -> np.ndarray:
         return original(self, x) + shift
 
-    TrackBody.to_scene = shifted  # type: ignore[method-assign]
+    DrawnBody.to_scene = shifted  # type: ignore[method-assign]
     try:
         yield
     finally:
-        TrackBody.to_scene = original  # type: ignore[method-assign]
+        DrawnBody.to_scene = original  # type: ignore[method-assign]
 
 
 @contextlib.contextmanager

@@ -25,13 +25,12 @@ from verify_synth import (
 )
 
 from collision_core import Body, energy_transfer_fraction, simulate
-from collision_lessons.track import Track, build_track, write_track
-from collision_lessons.track_markers import marker_x
+from collision_lessons.track import Track, build_track, marker_x, write_track
 from collision_lessons.verify import format_result, verify_lesson
 from collision_lessons.verify.physics import check_markers
 from scenes.kit import theme
 from scenes.kit.markers import MARKER_RADIUS, Marker, MarkerHold, MarkerMove
-from scenes.kit.motion import TrackBody
+from scenes.kit.motion import DrawnBody
 from scenes.kit.plot import PlotAxes
 
 PLOT = PlotAxes(0.01, 100.0, 0.0, 1.0, -5.0, -1.6, 5.2, 2.4, x_log=True)
@@ -126,9 +125,9 @@ def stack_lesson(e: float = 1.0):
               Body(0.6, 0.4 + R, 0.0, radius=R, name="heavy"),
               Body(0.057, 0.4 + 2 * R + r, 0.0, radius=r, name="light")]
     run = simulate(bodies, restitution=e, gravity=9.8, t_end=0.55)
-    tracked = [TrackBody("heavy", 0.6, R, theme.BALL_COLOURS[0], 1, (BALL_X, FLOOR_Y, 0.0),
+    tracked = [DrawnBody("heavy", 0.6, R, theme.BALL_COLOURS[0], 1, (BALL_X, FLOOR_Y, 0.0),
                          (0.0, 1.0, 0.0), STACK_SCALE),
-               TrackBody("light", 0.057, r, theme.BALL_COLOURS[1], 2, (BALL_X, FLOOR_Y, 0.0),
+               DrawnBody("light", 0.057, r, theme.BALL_COLOURS[1], 2, (BALL_X, FLOOR_Y, 0.0),
                          (0.0, 1.0, 0.0), STACK_SCALE)]
     face = (BALL_X - 0.8, FLOOR_Y, BALL_X + 0.8, FLOOR_Y)
     return run, tracked, face

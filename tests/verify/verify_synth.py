@@ -19,7 +19,7 @@ import numpy as np
 from collision_core import Body, simulate
 from scenes.heavy_on_light_twice_u import HeavyOnLightTwiceUParams
 from scenes.kit import theme
-from scenes.kit.motion import TrackBody
+from scenes.kit.motion import DrawnBody
 from scenes.rebound_height_derivation import ReboundHeightDerivationParams
 
 SUPERSAMPLE = 8
@@ -216,7 +216,7 @@ def _rgb(colour: str) -> tuple[int, int, int]:
 
 #: Scene units per metre on the track, and the track's height, as the two-ball scenes use.
 SCALE = 2.5
-TRACK_Y = -0.55
+RAIL_Y = -0.55
 #: The bounce: floor height, ball column and scale as the rebound scene uses.
 FLOOR_Y, BALL_X, BOUNCE_SCALE = -2.3, -5.0, 4.3
 
@@ -227,9 +227,9 @@ def two_ball_lesson(m1: float = 1.0, m2: float = 0.5, u1: float = 1.0, t_c: floa
     bodies = [Body(m1, -r1 - u1 * t_c, u1, radius=r1, name="ball 1"),
               Body(m2, r2, 0.0, radius=r2, name="ball 2")]
     run = simulate(bodies, t_end=t_end)
-    tracked = [TrackBody("ball 1", m1, r1, theme.BALL_COLOURS[0], 0, (0.0, TRACK_Y, 0.0),
+    tracked = [DrawnBody("ball 1", m1, r1, theme.BALL_COLOURS[0], 0, (0.0, RAIL_Y, 0.0),
                          (1.0, 0.0, 0.0), SCALE),
-               TrackBody("ball 2", m2, r2, theme.BALL_COLOURS[1], 1, (0.0, TRACK_Y, 0.0),
+               DrawnBody("ball 2", m2, r2, theme.BALL_COLOURS[1], 1, (0.0, RAIL_Y, 0.0),
                          (1.0, 0.0, 0.0), SCALE)]
     params = HeavyOnLightTwiceUParams(m1=m1, m2=m2, u1=u1)
     return run, tracked, params
@@ -240,9 +240,9 @@ def wall_lesson(m1: float = 0.1, u1: float = 1.5, t_c: float = 0.93, t_end: floa
     bodies = [Body(m1, -r1 - u1 * t_c, u1, radius=r1, name="ball 1"),
               Body(math.inf, 0.0, 0.0, radius=0.0, name="wall")]
     run = simulate(bodies, t_end=t_end)
-    tracked = [TrackBody("ball 1", m1, r1, theme.BALL_COLOURS[0], 0, (0.0, TRACK_Y, 0.0),
+    tracked = [DrawnBody("ball 1", m1, r1, theme.BALL_COLOURS[0], 0, (0.0, RAIL_Y, 0.0),
                          (1.0, 0.0, 0.0), SCALE)]
-    face = (0.0, TRACK_Y - 1.1, 0.0, TRACK_Y + 1.1)
+    face = (0.0, RAIL_Y - 1.1, 0.0, RAIL_Y + 1.1)
     return run, tracked, face
 
 
@@ -252,7 +252,7 @@ def bounce_lesson(h: float = 1.0, h_rebound: float = 0.6, g: float = 9.8, t_end:
     bodies = [Body(math.inf, 0.0, 0.0, radius=0.0, name="floor"),
               Body(0.057, h + r, 0.0, radius=r, name="ball")]
     run = simulate(bodies, restitution=e, gravity=g, t_end=t_end)
-    tracked = [TrackBody("ball", 0.057, r, theme.BALL_COLOURS[0], 1, (BALL_X, FLOOR_Y, 0.0),
+    tracked = [DrawnBody("ball", 0.057, r, theme.BALL_COLOURS[0], 1, (BALL_X, FLOOR_Y, 0.0),
                          (0.0, 1.0, 0.0), BOUNCE_SCALE)]
     face = (BALL_X - 0.8, FLOOR_Y, BALL_X + 0.8, FLOOR_Y)
     params = ReboundHeightDerivationParams(h=h, h_rebound=h_rebound, g=g, bounces=3)
@@ -333,8 +333,8 @@ def lane_of(key: str, y: float, m1: float, m2: float, u1: float, u2: float, e: f
               Body(m2, r2 - u2 * t_c, u2, radius=r2, name="ball 2")]
     run = simulate(bodies, restitution=e, t_end=t_end)
     shape = {"shape": "block", "across": 1.5 * r2} if block else {}
-    tracked = (TrackBody("ball 1", m1, r1, theme.BALL_COLOURS[0], 0, (0.0, y, 0.0),
+    tracked = (DrawnBody("ball 1", m1, r1, theme.BALL_COLOURS[0], 0, (0.0, y, 0.0),
                          (1.0, 0.0, 0.0), SCALE),
-               TrackBody("ball 2", m2, r2, theme.BALL_COLOURS[1], 1, (0.0, y, 0.0),
+               DrawnBody("ball 2", m2, r2, theme.BALL_COLOURS[1], 1, (0.0, y, 0.0),
                          (1.0, 0.0, 0.0), SCALE, **shape))
     return Lane(key, run, tracked, (-7.0, y - 1.15, 7.0, y + 1.15))

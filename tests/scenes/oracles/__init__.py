@@ -129,7 +129,7 @@ def equation_labels(exp: Expected, d: Any) -> None:
             exp.add(step.label.strip("()"))
 
 
-def ledgers(exp: Expected, masses: tuple[float, float], before: tuple[float, float],
+def chart_totals(exp: Expected, masses: tuple[float, float], before: tuple[float, float],
             after: tuple[float, float], *, lost: float | None = None) -> None:
     """The totals of the momentum and kinetic-energy bars before and after (and the energy
     lost, when the bars show it), each under the scale of its own bars."""

@@ -7,7 +7,7 @@ from fractions import Fraction
 from typing import Any
 
 from collision_core import collide, fractional_energy_loss, kinetic_energy, kinetic_energy_lost
-from oracles import Expected, ledgers
+from oracles import Expected, chart_totals
 from scenes.kit.numbers import fmt
 
 DEFAULTS = {"dart-and-block": {"m": 0.02, "v": 15.0, "M": 1.0}}
@@ -31,7 +31,7 @@ def expected(exp: Expected, p: Any) -> None:
             fmt(v2, signed=True, scale=scale), required=True)
     exp.add(fmt(p.v), fmt(v2, scale=scale))  # unsigned in the captions
     lost = kinetic_energy_lost(p.m, p.M, p.v, 0.0, 0.0)
-    ledgers(exp, (p.m, p.M), (p.v, 0.0), (v1, v2), lost=lost)
+    chart_totals(exp, (p.m, p.M), (p.v, 0.0), (v1, v2), lost=lost)
     k_before = kinetic_energy(p.m, p.v)
     k_after = kinetic_energy(p.m, v1) + kinetic_energy(p.M, v2)
     exp.add(fmt(k_before), fmt(k_after, scale=k_before), fmt(lost, scale=k_before),

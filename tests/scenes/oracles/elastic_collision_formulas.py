@@ -7,7 +7,7 @@ from fractions import Fraction
 from typing import Any
 
 from collision_core import collide
-from oracles import Expected, collision_readouts, equation_labels, ledgers
+from oracles import Expected, chart_totals, collision_readouts, equation_labels
 
 DEFAULTS = {"elastic-collision-formulas": {"m1": 0.01, "m2": 0.03, "u1": 5.0, "u2": -5.0}}
 CHANGED = {"m1": 0.5, "m2": 0.2, "u1": 3.0, "u2": -1.0}
@@ -23,7 +23,7 @@ def expected(exp: Expected, p: Any) -> None:
     from collision_core.derivations import symbols as sym
 
     collision_readouts(exp, p.m1, p.m2, p.u1, p.u2, table=False)
-    ledgers(exp, (p.m1, p.m2), (p.u1, p.u2), collide(p.m1, p.m2, p.u1, p.u2))
+    chart_totals(exp, (p.m1, p.m2), (p.u1, p.u2), collide(p.m1, p.m2, p.u1, p.u2))
     d = derivation("elastic_velocities")
     equation_labels(exp, d)
     # The numbers as written in lessons.toml, put into (7) and (8); the checker proves each.

@@ -1,4 +1,4 @@
-"""The voice (scenes/kit/voice.py): the same samples for the same inputs, whatever was said
+"""The voice (scenes/speech/voice.py): the same samples for the same inputs, whatever was said
 before; a cache that many workers share; clear errors for a voice that is not there; and a
 caption the rule cannot say stops the lesson before any frame is drawn."""
 
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from collision_lessons.pipeline.narration import DEFAULT_VOICE, resolve_voice
-from scenes.kit.voice import SpeechCache, Voice, VoiceError, VoiceSettings, narrator
+from scenes.speech.voice import SpeechCache, Voice, VoiceError, VoiceSettings, narrator
 
 FIRST = "Ball 1 moves at plus 2.00 metres per second."
 SECOND = "Watch again."
@@ -42,7 +42,7 @@ def test_the_same_sentence_gives_the_same_samples_whatever_was_said_before(
 def test_the_voice_graph_draws_no_noise_of_its_own(voice: Voice) -> None:
     import onnx
 
-    from scenes.kit.voice import deterministic_graph
+    from scenes.speech.voice import deterministic_graph
 
     model = onnx.load(str(voice.settings.model))
     names = deterministic_graph(model)

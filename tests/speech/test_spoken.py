@@ -1,4 +1,4 @@
-"""The rule for saying a caption (scenes/kit/spoken.py): units, signs, symbols, operators, roots,
+"""The rule for saying a caption (scenes/speech/spoken.py): units, signs, symbols, operators, roots,
 arrows and limits in words; anything else refused with where it is."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from scenes.kit.numbers import UNITS, fmt, quantity
-from scenes.kit.spoken import SPOKEN_CHARACTERS, Unsayable, sentences, spoken_form
+from scenes.speech.spoken import SPOKEN_CHARACTERS, Unsayable, sentences, spoken_form
 
 THIN = "\u2009"
 

@@ -1,16 +1,16 @@
-"""A module as top-level units: what each binds, refers to and imports, and its side effects.
+"""A module as top-level statements: what each binds, refers to and imports, and its side effects.
 
-The unit of :mod:`collision_lessons.pipeline.deps` is one top-level statement (one name, for an
-import of several): a ``def``, a ``class``, an assignment, an import. :func:`analyse` parses a
-module and returns its units, which names they bind, the references each makes (loaded names and
-attribute chains rooted at one, anywhere inside it), the imports it does (at import time, or
-when the function it is in runs), and whether it is a *root*: a statement with a side effect,
-run whenever the module is imported. Side effects: expressions other than docstrings,
+What :mod:`collision_lessons.pipeline.deps` follows is one top-level statement (one name, for
+an import of several): a ``def``, a ``class``, an assignment, an import. :func:`analyse` parses
+a module and returns its statements, which names they bind, the references each makes (loaded
+names and attribute chains rooted at one, anywhere inside it), the imports it does (at import
+time, or when the function it is in runs), and whether it is a *root*: a statement with a side
+effect, run whenever the module is imported. Side effects: expressions other than docstrings,
 assignments to attributes or items or ``_``, top-level ``if``/``for``/``while``/``with``/
 ``try``/``match`` (except ``if TYPE_CHECKING`` and ``if __name__ == "__main__"``), ``del``,
-``assert``, ``raise``, and definitions with a decorator not known to be pure. A unit's hash is
-``ast.dump`` of its statement: comments and formatting do not count. A module that does not
-parse is one root unit hashed by its text.
+``assert``, ``raise``, and definitions with a decorator not known to be pure. A statement's
+hash is ``ast.dump`` of its syntax tree: comments and formatting do not count. A module that
+does not parse is one root statement hashed by its text.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-__all__ = ["PURE_DECORATORS", "Import", "Module", "Resolver", "Unit", "analyse"]
+__all__ = ["PURE_DECORATORS", "Import", "Module", "Resolver", "Statement", "analyse"]
 
 
 class Resolver(Protocol):
@@ -54,9 +54,9 @@ class Import:
 
 
 @dataclass
-class Unit:
+class Statement:
     node: ast.AST | None
-    """The statement (None for a unit read back from the analysis cache: its digest is kept)."""
+    """Its syntax tree (None when read back from the analysis cache: its digest is kept)."""
     binds: frozenset[str]
     chains: frozenset[tuple[str, ...]]
     imports: dict[str, list[Import]]
@@ -66,10 +66,10 @@ class Unit:
     digest: str = ""
 
     def hash(self) -> str:
-        """SHA-256 of ``ast.dump`` of the statement (computed once, when first needed)."""
+        """SHA-256 of ``ast.dump`` of its syntax tree (computed once, when first needed)."""
         if not self.digest:
             if self.node is None:
-                raise ValueError("a unit without its statement must carry its digest")
+                raise ValueError("a statement without its syntax tree must carry its digest")
             self.digest = hashlib.sha256(ast.dump(self.node).encode()).hexdigest()
         return self.digest
 
@@ -81,7 +81,7 @@ class Unit:
                 "root": self.root, "digest": self.hash()}
 
     @classmethod
-    def from_json(cls, data: dict[str, Any]) -> Unit:
+    def from_json(cls, data: dict[str, Any]) -> Statement:
         return cls(None, frozenset(data["binds"]), frozenset(tuple(c) for c in data["chains"]),
                    {name: [Import(t, a) for t, a in found]
                     for name, found in data["imports"].items()},
@@ -92,20 +92,20 @@ class Unit:
 @dataclass
 class Module:
     name: str
-    units: list[Unit]
+    statements: list[Statement]
     bindings: dict[str, list[int]]
     stars: list[str]
     roots: list[int]
     checks: dict[str, bool] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
-        return {"name": self.name, "units": [u.to_json() for u in self.units],
+        return {"name": self.name, "statements": [u.to_json() for u in self.statements],
                 "bindings": self.bindings, "stars": self.stars, "roots": self.roots,
                 "checks": self.checks}
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> Module:
-        return cls(str(data["name"]), [Unit.from_json(u) for u in data["units"]],
+        return cls(str(data["name"]), [Statement.from_json(u) for u in data["statements"]],
                    {k: [int(i) for i in v] for k, v in data["bindings"].items()},
                    [str(x) for x in data["stars"]], [int(i) for i in data["roots"]],
                    {k: bool(v) for k, v in data["checks"].items()})
@@ -232,34 +232,34 @@ class _Scan(ast.NodeVisitor):
 
 
 def analyse(graph: Resolver, name: str, path: Path, source: bytes) -> Module:
-    """The units of module ``name`` (its file ``path`` holds ``source``)."""
+    """The statements of module ``name`` (its file ``path`` holds ``source``)."""
     try:
         tree = ast.parse(source, filename=str(path))
     except (SyntaxError, ValueError):
         # Counts as a whole, by its text: the render will fail and report the error.
-        whole = Unit(None, frozenset(), frozenset(), {}, (), (), True,
+        whole = Statement(None, frozenset(), frozenset(), {}, (), (), True,
                      digest=hashlib.sha256(b"unparsable " + source).hexdigest())
         return Module(name, [whole], {}, [], [0])
-    units: list[Unit] = []
+    statements: list[Statement] = []
     for stmt in tree.body:
-        units.extend(_units(graph, name, stmt))
+        statements.extend(_statements(graph, name, stmt))
     bindings: dict[str, list[int]] = {}
     stars: list[str] = []
-    for index, unit in enumerate(units):
-        for bound in unit.binds:
+    for index, statement in enumerate(statements):
+        for bound in statement.binds:
             bindings.setdefault(bound, []).append(index)
-        stars.extend(imp.target for imp in unit.imports.get("*", []))
-    roots = [i for i, unit in enumerate(units) if unit.root]
-    return Module(name, units, bindings, stars, roots)
+        stars.extend(imp.target for imp in statement.imports.get("*", []))
+    roots = [i for i, statement in enumerate(statements) if statement.root]
+    return Module(name, statements, bindings, stars, roots)
 
 
-def _units(graph: Resolver, module: str, stmt: ast.stmt) -> Iterator[Unit]:
+def _statements(graph: Resolver, module: str, stmt: ast.stmt) -> Iterator[Statement]:
     if isinstance(stmt, ast.Import | ast.ImportFrom) and len(stmt.names) > 1:
-        # One unit per imported name, so that using one name does not depend on the others.
+        # One statement per imported name, so that using one name does not depend on the others.
         for alias in stmt.names:
             single = (ast.Import(names=[alias]) if isinstance(stmt, ast.Import) else
                       ast.ImportFrom(module=stmt.module, names=[alias], level=stmt.level))
-            yield from _units(graph, module, single)
+            yield from _statements(graph, module, single)
         return
     scan = _Scan(graph, module)
     scan.visit(stmt)
@@ -276,7 +276,7 @@ def _units(graph: Resolver, module: str, stmt: ast.stmt) -> Iterator[Unit]:
         root = root or "_" in scan.binds
     elif not isinstance(stmt, ast.Import | ast.ImportFrom | ast.Pass):
         root = True  # del, assert, raise, ...: run on import, so count them
-    yield Unit(
+    yield Statement(
         node=stmt,
         binds=frozenset(scan.binds),
         chains=frozenset(scan.chains),

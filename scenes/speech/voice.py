@@ -1,6 +1,6 @@
 """The lessons' voice: Piper speech, the same samples for the same inputs, cached on disk.
 
-Manim-free. :class:`Narrator` turns a sentence of spoken text (:mod:`scenes.kit.spoken`) into
+Manim-free. :class:`Narrator` turns a sentence of spoken text (:mod:`scenes.speech.spoken`) into
 mono float samples at the voice's own rate, through :class:`SpeechCache`.
 
 Piper (``piper-tts``) runs a VITS voice on onnxruntime, with espeak-ng's phonemes built in. Two
