@@ -8,6 +8,9 @@ units (kg, m, s). Every number and every motion a lesson video shows comes from 
   energy and its loss, the energy handed over, impulse and average force.
 - :mod:`collision_core.bounce`: a ball bouncing on a floor (rebound heights, the schedule of
   bounces, the time and path until it comes to rest).
+- :mod:`collision_core.spring_dashpot`: inside one contact, a linear spring and dashpot between
+  the surfaces in closed form (:func:`contact`): overlap, force, velocities and energies during
+  the squeeze, ending when the force (not the overlap) falls to zero.
 - :mod:`collision_core.simulate`: many bodies on a line, event by event, with exact collision
   times (:func:`simulate`).
 - :mod:`collision_core.derivations`: the symbolic derivations behind the formulas. It needs
@@ -28,6 +31,7 @@ from .bounce import (
     restitution_from_heights,
 )
 from .simulate import Body, ContactBeyondFloatRange, Event, MaxEventsExceeded, Run, simulate
+from .spring_dashpot import Contact, contact
 from .two_body import (
     average_force,
     collide,
@@ -44,6 +48,7 @@ from .two_body import (
 __all__ = [
     "Body",
     "BounceSchedule",
+    "Contact",
     "ContactBeyondFloatRange",
     "Event",
     "MaxEventsExceeded",
@@ -52,6 +57,7 @@ __all__ = [
     "bounce_schedule",
     "bounce_totals",
     "collide",
+    "contact",
     "energy_transfer_fraction",
     "fractional_energy_loss",
     "impulse",
