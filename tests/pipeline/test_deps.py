@@ -54,7 +54,8 @@ def closure(tmp_path: Path, files: dict[str, str], *roots: tuple[str, str | None
             if parent != Path(".") and not (tmp_path / parent / "__init__.py").exists():
                 (tmp_path / parent / "__init__.py").write_text("", encoding="utf-8")
     (tmp_path / "pyproject.toml").write_text(
-        '[tool.collision-lessons]\npackages = ["core", "app"]\n'
+        '[tool.collision-lessons]\nlessons = "lessons.toml"\nloader = "app:load"\n'
+        'scenes = "app:SCENES"\npackages = ["core", "app"]\n'
         f"exclude = {list(exclude)!r}\n".replace("'", '"'), encoding="utf-8")
     return ModuleGraph(load_project(tmp_path)).closure(list(roots))
 

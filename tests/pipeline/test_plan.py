@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis_examples import examples
-from pipeline_helpers import FIXTURE, copy_tree
+from pipeline_helpers import FIXTURE, REPO, copy_tree
 
 from collision_lessons.pipeline import plan as plan_module
 from collision_lessons.pipeline.manifest import empty_manifest
@@ -65,6 +65,35 @@ def test_a_lessons_file_that_is_not_toml_is_one_clear_error(tmp_path: Path) -> N
     (root / "lessons.toml").write_text("[lessons.x\n", encoding="utf-8")
     with pytest.raises(ProjectError, match="not valid TOML"):
         read_lessons(load_project(root))
+
+
+def test_a_project_names_its_own_parts_or_is_refused_naming_what_is_missing(
+        tmp_path: Path) -> None:
+    root = copy_tree(FIXTURE, tmp_path / "p")
+    settings = root / "pyproject.toml"
+    full = settings.read_text(encoding="utf-8")
+    settings.write_text(full.replace('loader = "fixture_scenes.params:load_lessons"\n', ""),
+                        encoding="utf-8")
+    with pytest.raises(ProjectError, match=r"\[tool.collision-lessons\] must name loader"):
+        load_project(root)
+    settings.write_text('[project]\nname = "p"\n', encoding="utf-8")
+    with pytest.raises(ProjectError, match=r"has no \[tool.collision-lessons\] table"):
+        load_project(root)
+    settings.write_text(full.replace("[tool.collision-lessons]\n",
+                                     '[tool.collision-lessons]\nlesons = "x"\n'), encoding="utf-8")
+    with pytest.raises(ProjectError, match=r"unknown key\(s\) lesons"):
+        load_project(root)
+    settings.unlink()
+    with pytest.raises(ProjectError, match="has no readable pyproject.toml"):
+        load_project(root)
+
+
+def test_this_repository_names_its_parts_in_its_own_pyproject() -> None:
+    project = load_project(REPO)
+    assert project.lessons_file == REPO / "scenes" / "lessons.toml"
+    assert project.loader == "scenes.kit.lessons:load_lessons"
+    assert project.packages == ("collision_core", "scenes")
+    assert project.artefacts == ("collision_lessons.track:write_artefact",)
 
 
 _keys = st.text(alphabet=st.characters(blacklist_categories=("Cs",)), min_size=1, max_size=12)

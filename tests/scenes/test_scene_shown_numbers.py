@@ -17,7 +17,6 @@ from scenes.kit.motion import LessonScene
 from scenes.kit.numbers import fmt, numbers_in
 
 LESSONS = list(load_lessons())
-TWO_BALL = ["equal-mass-exchange", "light-on-heavy-rebound", "heavy-on-light-twice-u"]
 
 
 def _lesson(name: str, changed: bool, tmp_path: Path) -> Lesson:
@@ -44,18 +43,18 @@ def test_every_number_shown_is_the_cores_value_under_the_rule(
     assert caption_numbers <= exp.allowed, sorted(caption_numbers - exp.allowed)
 
 
-def test_a_changed_lessons_file_changes_what_every_scene_shows(
-    built: Callable[[Lesson], LessonScene], tmp_path: Path
+@pytest.mark.parametrize("name", LESSONS)
+def test_a_changed_lessons_file_changes_what_the_scene_shows(
+    built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str
 ) -> None:
-    changed = load_lessons(changed_lessons_file(tmp_path))
-    for name, lesson in load_lessons().items():
-        before = set(shown(built(lesson)).numbers)
-        after = set(shown(built(changed[name])).numbers)
-        assert before != after, name
-        # The changed parameters themselves are on screen.
-        for value in changed[name].values.values():
-            if isinstance(value, float) and name != "rebound-height-derivation":
-                assert fmt(abs(value)) in {n.lstrip("+−") for n in after}, (name, value)
+    before = set(shown(built(load_lessons()[name])).numbers)
+    changed = _lesson(name, True, tmp_path)
+    after = set(shown(built(changed)).numbers)
+    assert before != after
+    # The changed parameters themselves are on screen.
+    for value in changed.values.values():
+        if isinstance(value, float) and name != "rebound-height-derivation":
+            assert fmt(abs(value)) in {n.lstrip("+−") for n in after}, value
 
 
 @pytest.mark.parametrize("changed", [False, True], ids=["defaults", "changed"])
@@ -100,13 +99,15 @@ def test_every_formula_shown_is_a_step_the_checker_proves(
     assert set(shown(scene).tex) == exp.tex
 
 
-@pytest.mark.parametrize("name", TWO_BALL)
-def test_a_scene_without_a_formula_asks_latex_for_nothing(
+@pytest.mark.parametrize("name", LESSONS)
+def test_a_scene_asks_latex_only_for_the_formulas_it_shows(
     built: Callable[[Lesson], LessonScene], name: str
 ) -> None:
+    # A formula is typeset at most once per process (the theme keeps it), so a build asks for
+    # at most the formulas it shows; a lesson that shows none asks for nothing.
     scene = built(load_lessons()[name])
-    assert scene.test_tex_calls == 0  # type: ignore[attr-defined]
-    assert not [t for t in scene.shown_texts if isinstance(t, MathTex)]
+    formulas = {t.tex_string for t in scene.shown_texts if isinstance(t, MathTex)}
+    assert scene.test_tex_calls <= len(formulas)  # type: ignore[attr-defined]
 
 
 def test_the_formula_scene_does_use_latex(built: Callable[[Lesson], LessonScene]) -> None:

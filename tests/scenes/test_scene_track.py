@@ -19,15 +19,23 @@ from scenes.kit.motion import LessonScene
 LESSONS = list(load_lessons())
 
 
-def _scenes(built: Callable[[Lesson], LessonScene], tmp_path: Path) -> list[LessonScene]:
-    changed = load_lessons(changed_lessons_file(tmp_path))
-    return [built(lesson) for lesson in (*load_lessons().values(), *changed.values())]
+#: Every lesson with the course's parameters and with its oracle's changed ones.
+BOTH = pytest.mark.parametrize("changed", [False, True], ids=["defaults", "changed"])
+EACH = pytest.mark.parametrize("name", LESSONS)
 
 
+def _scenes(built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
+            ) -> list[LessonScene]:
+    lessons = load_lessons(changed_lessons_file(tmp_path)) if changed else load_lessons()
+    return [built(lessons[name])]
+
+
+@BOTH
+@EACH
 def test_each_drawn_ball_ends_each_motion_where_the_run_puts_it(
-    built: Callable[[Lesson], LessonScene], tmp_path: Path
+    built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
 ) -> None:
-    for scene in _scenes(built, tmp_path):
+    for scene in _scenes(built, tmp_path, name, changed):
         assert scene.test_advances, type(scene).__name__  # type: ignore[attr-defined]
         for adv in scene.test_advances:  # type: ignore[attr-defined]
             run = scene.track_runs[adv.key]
@@ -41,10 +49,12 @@ def test_each_drawn_ball_ends_each_motion_where_the_run_puts_it(
                 assert math.isclose(radius, body.radius_scene, rel_tol=1e-9)
 
 
+@BOTH
+@EACH
 def test_the_physics_radius_is_the_drawn_radius_so_contact_shows_no_gap_or_overlap(
-    built: Callable[[Lesson], LessonScene], tmp_path: Path
+    built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
 ) -> None:
-    for scene in _scenes(built, tmp_path):
+    for scene in _scenes(built, tmp_path, name, changed):
         for key, run in scene.track_runs.items():
             tracked = {b.index: b for b in scene.track_bodies[key]}
             for index, body in tracked.items():
@@ -63,10 +73,12 @@ def test_the_physics_radius_is_the_drawn_radius_so_contact_shows_no_gap_or_overl
                         assert tracked[index].scale * abs(gap) <= 1e-9
 
 
+@BOTH
+@EACH
 def test_the_track_is_on_the_frame_lattice_at_one_pace_per_run(
-    built: Callable[[Lesson], LessonScene], tmp_path: Path
+    built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
 ) -> None:
-    for scene in _scenes(built, tmp_path):
+    for scene in _scenes(built, tmp_path, name, changed):
         fps = scene.frame_rate
         assert scene.track_segments
         paces: dict[str, set[float]] = {}
