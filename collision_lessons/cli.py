@@ -10,6 +10,8 @@ plain functions there. Commands::
                              [--scheduler tls://HOST:PORT --tls-ca-file F --tls-cert F
                               --tls-key F] [--insecure]     (collision_lessons/cluster/)
     collision-lessons verify [LESSON ...] [--quality Q] [--json FILE]   (verify/cli.py)
+    collision-lessons package [--lesson NAME ...] [--quality Q] [--dry-run] [--no-wait]
+                                                             (scorm/cli.py)
 
 Global options (before the command): ``--root`` (the project, default
 ``$COLLISION_LESSONS_ROOT`` or this repository) and ``--media`` (default ``<root>/media``).
@@ -44,6 +46,7 @@ from collision_lessons.pipeline.project import (
     load_project,
 )
 from collision_lessons.pipeline.system import SystemPiecesMissing
+from collision_lessons.scorm.cli import add_package
 from collision_lessons.verify.cli import add_verify
 
 __all__ = ["COMMANDS", "build_parser", "main"]
@@ -234,7 +237,7 @@ def add_render(commands: Any) -> None:
 
 
 #: Every subcommand: a function that adds its parser (see "Adding a command").
-COMMANDS: tuple[Callable[[Any], None], ...] = (add_list, add_render, add_verify)
+COMMANDS: tuple[Callable[[Any], None], ...] = (add_list, add_render, add_verify, add_package)
 
 
 def build_parser() -> argparse.ArgumentParser:

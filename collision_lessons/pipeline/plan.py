@@ -15,7 +15,8 @@ times):
 ``tools``     the versions of Manim, PyAV, ManimPango, pycairo and Python
 ``narration`` off, or the voice setting and the versions of the speech and sound packages
               (:mod:`collision_lessons.pipeline.narration`)
-``pipeline``  the code of the worker, captions, poster, web-ready and audio steps
+``pipeline``  the code of the worker, captions, poster, web-ready and audio steps, and the
+              question file's checks
 
 A lesson never rendered at the quality is ``new``. The reasons printed are the inputs that
 changed, named for the course team: "parameters changed", "core changed", "theme changed",
@@ -68,7 +69,7 @@ TOOLS = ("manim", "av", "manimpango", "pycairo")
 #: Modules of collision_lessons whose code shapes what a render writes.
 RENDER_MODULES = ("pipeline.worker", "pipeline.encoder", "pipeline.captions", "pipeline.poster",
                   "pipeline.webready", "pipeline.audio", "pipeline.transcript", "track",
-                  "track_markers")
+                  "track_markers", "question")
 #: The system files a render recorded, by kind, and the reason a change of them gives.
 SYSTEM_KINDS = {"fonts": "fonts changed", "tex": "TeX changed", "voice": "voice changed"}
 

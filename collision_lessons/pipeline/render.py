@@ -24,6 +24,9 @@
    ignore SIGINT; they get SIGTERM, then SIGKILL after
    :data:`collision_lessons.pipeline.pool.STOP_GRACE_S`), unfinished work is deleted, lessons
    already committed stay, and the exit code is 130.
+5. Write the page; if anything was published or removed, rebuild the SCORM packages that
+   ``collision-lessons package`` built before and whose inputs changed
+   (:func:`collision_lessons.scorm.packages.refresh_packages`).
 """
 
 from __future__ import annotations
@@ -310,7 +313,8 @@ def render(project: Project, options: RenderOptions, reporter: Reporter) -> Rend
             manifest, warning = read_manifest(project.manifest_path)
             if warning:
                 reporter.line(f"warning: {warning}")
-            remove_orphans(project, orphans(project, lessons, manifest), manifest, reporter)
+            gone = orphans(project, lessons, manifest)
+            remove_orphans(project, gone, manifest, reporter)
             graph = ModuleGraph(project)
             graph.freeze()
             plan = make_plan(project, lessons, names, options.quality, manifest,
@@ -344,6 +348,11 @@ def render(project: Project, options: RenderOptions, reporter: Reporter) -> Rend
                     shutil.rmtree(publisher.run_dir, ignore_errors=True)
             # Kept in step with the manifest, also after an interrupt.
             write_page(project, lessons, manifest)
+            if result.rendered or gone:
+                # The SCORM packages built before (collision-lessons package), kept in step too.
+                from collision_lessons.scorm.packages import refresh_packages
+
+                refresh_packages(project, lessons, manifest, reporter.line)
             graph.save()  # the analyses of the inputs recorded after each render, for next time
     result.seconds = time.perf_counter() - started
     return result

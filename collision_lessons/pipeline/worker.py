@@ -30,7 +30,9 @@ Other outputs: the project's ``artefacts`` setting (:mod:`collision_lessons.pipe
 functions ``f(scene, out_dir, stem)`` called after a render with the finished scene; the files
 they write into ``out_dir`` are published with the video (the frame track,
 ``<lesson>.track.json``, is written this way). They are roots of the depfile too, so a change to
-a writer re-renders what it wrote.
+a writer re-renders what it wrote. A scene that asks a predict-then-watch question (its
+``question`` attribute after the render) gets ``<lesson>.question.json``, checked against the
+video's length (:mod:`collision_lessons.question`).
 """
 
 from __future__ import annotations
@@ -69,6 +71,7 @@ from collision_lessons.pipeline.project import (
 )
 from collision_lessons.pipeline.record import Recorder, font_file, tex_files
 from collision_lessons.pipeline.webready import faststart, probe, problems
+from collision_lessons.question import QUESTION_SUFFIX, write_question
 
 __all__ = ["ENCODER_PRESET", "describe_error", "main"]
 
@@ -272,6 +275,10 @@ class Worker:
         save_png(frame, files["poster"])
         for write in self.artefacts:
             write(scene, out, name)
+        # The predict-then-watch question, checked against the finished video's length.
+        asked = getattr(scene, "question", None)
+        if asked is not None:
+            write_question(out / f"{name}{QUESTION_SUFFIX}", asked, info.duration)
         recorder = self.recorder
         # What the render starts from: the scene class, the classes of the lesson and of its
         # parameters (their methods may be called), the loader that built them, and the

@@ -70,7 +70,7 @@ def test_texts_from_the_lessons_file_are_escaped() -> None:
     manifest = empty_manifest()
     manifest["lessons"] = {"a": rendered("a", "preview")}
     html = page_html({"a": lesson("a", title=EVIL, description=EVIL)}, manifest)
-    assert "<script>" not in html
+    assert '<script>alert' not in html  # the page's own <script> runs the player
     assert html.count("&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt; &amp; &quot;quotes"
                       "&quot;") == 2
 

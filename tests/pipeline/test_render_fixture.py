@@ -70,8 +70,9 @@ def changed_lessons(before: dict[str, tuple[str, int]], after: dict[str, tuple[s
 def test_a_render_writes_a_web_ready_video_captions_a_poster_and_its_manifest_entry(
         rendered_fixture: Path, lesson: str) -> None:
     folder = output(rendered_fixture, lesson, ".mp4").parent
+    asks = (".question.json",) if lesson == "dot-b" else ()  # the fixture's one question
     assert sorted(p.name for p in folder.iterdir()) == sorted(
-        f"{lesson}{s}" for s in (".mp4", ".png", ".srt", ".vtt"))
+        f"{lesson}{s}" for s in (".mp4", ".png", ".srt", ".vtt", *asks))
     video = output(rendered_fixture, lesson, ".mp4")
     with av.open(str(video)) as container:
         stream = container.streams.video[0]
@@ -354,7 +355,7 @@ def test_a_lesson_name_that_could_leave_media_is_refused_and_its_texts_are_escap
     assert ("invalid     ../../escape: lesson name '../../escape' is not allowed" in result.out)
     assert {p for p in fixture_copy.parent.rglob("*") if "media" not in p.parts} == outside
     page = (fixture_copy / "media" / "index.html").read_text(encoding="utf-8")
-    assert "<script>" not in page and "&lt;script&gt;alert(1)&lt;/script&gt;" in page
+    assert "<script>alert" not in page and "&lt;script&gt;alert(1)&lt;/script&gt;" in page
 
 
 def test_missing_latex_and_fonts_are_named_with_what_to_install_before_anything_renders(
