@@ -17,7 +17,8 @@ PYTHON=${PYTHON:-python3}
 MIN_PY=3.11
 
 # What Manim needs to build its wheels (pycairo, manimpango), what MathTex needs (latex with
-# standalone.cls, dvisvgm) and the browser the page test drives.
+# standalone.cls, dvisvgm) and the browser the page test drives. Node and npm (for the SCORM
+# tests' LMS runtime, tests/scorm/) come from Debian's nodejs and npm when `node` is missing.
 # BOOTSTRAP_PACKAGES replaces the list; the tests use it to check the messages.
 if [[ -n "${BOOTSTRAP_PACKAGES:-}" ]]; then
     read -r -a DEBIAN_PACKAGES <<<"$BOOTSTRAP_PACKAGES"
@@ -49,6 +50,10 @@ standalone.cls, dvisvgm, Chromium), then run this again with SKIP_SYSTEM_PACKAGE
     # Debian splits venv out of its python3; a Python of our own (pyenv, conda) has it.
     if command -v "$PYTHON" >/dev/null 2>&1 && ! "$PYTHON" -c 'import ensurepip' >/dev/null 2>&1; then
         wanted+=(python3-venv)
+    fi
+    # A Node of our own (nvm, a distribution's) will do; without one, Debian's.
+    if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+        wanted+=(nodejs npm)
     fi
     mapfile -t missing < <(missing_packages "${wanted[@]}")
     if ((${#missing[@]} == 0)); then
@@ -101,6 +106,10 @@ main() {
     "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -e '.[test,bench,cluster]'
     kpsewhich standalone.cls >/dev/null 2>&1 || die "LaTeX is installed but standalone.cls is \
 missing; install texlive-latex-extra"
+    command -v npm >/dev/null 2>&1 || die "npm is missing (the SCORM tests need it); install \
+Debian's nodejs and npm, or a Node of your own"
+    say "installing the SCORM tests' LMS runtime (npm ci in tests/scorm)"
+    (cd tests/scorm && npm ci --ignore-scripts --no-audit --no-fund --loglevel=error)
     touch "$STAMP"
     say "done in $((SECONDS - t0)) s"
 }

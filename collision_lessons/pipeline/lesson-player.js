@@ -146,6 +146,7 @@
     this.asking = false;
     this.ranges = [];
     this.last = null;
+    this.stoppedAt = null;
     this.lastWall = 0;
     this.savedAt = -Infinity;
     this.committedAt = Date.now();
@@ -157,7 +158,7 @@
     ["play", "playing", "seeked"].forEach(function (kind) {
       self.video.addEventListener(kind, function () { self.restart(); self.check(); });
     });
-    this.video.addEventListener("seeking", function () { self.last = null; });
+    this.video.addEventListener("seeking", function () { self.last = self.stoppedAt = null; });
     this.video.addEventListener("timeupdate", function () { self.sample(false); self.check(); });
     this.video.addEventListener("pause", function () { self.sample(true); self.save(true); });
     this.video.addEventListener("ended", function () { self.sample(true); self.save(true); });
@@ -169,15 +170,23 @@
     return isFinite(d) && d > 0 ? d : Number(this.data.duration) || 0;
   };
 
+  /* Playback starts (or goes on after a seek): count from here. The event comes a little
+     after the video started to move: from where it stood, if it stood just before. */
   Player.prototype.restart = function () {
-    this.last = this.video.paused || this.video.seeking ? null : this.video.currentTime;
-    this.lastWall = Date.now();
+    var video = this.video;
+    if (this.last === null && !video.paused && !video.seeking) {
+      var t = video.currentTime, stood = this.stoppedAt;
+      this.last = stood !== null && t >= stood && t - stood < 0.5 ? stood : t;
+      this.lastWall = Date.now();
+    }
   };
 
-  /* The range played since the last sample, if it was played and not jumped to. */
+  /* The range played since the last sample, if it was played and not jumped to. A browser
+     fires timeupdate as playback stops (paused already true): that sample ends the range. */
   Player.prototype.sample = function (stopping) {
     var video = this.video, t = video.currentTime, now = Date.now();
-    if (video.seeking || (!stopping && video.paused)) { this.last = null; return; }
+    if (video.seeking) { this.last = null; this.stoppedAt = null; return; }
+    stopping = stopping || video.paused;
     if (this.last !== null) {
       var step = t - this.last;
       var allowed = (now - this.lastWall) / 1000 * (video.playbackRate || 1) * 1.5 + 0.5;
@@ -187,6 +196,7 @@
       }
     }
     this.last = stopping ? null : t;
+    this.stoppedAt = stopping ? t : null;
     this.lastWall = now;
     if (!stopping && Math.abs(t - this.savedAt) >= LOCATION_EVERY_S) { this.save(false); }
   };
@@ -292,12 +302,9 @@
     this.status.textContent = "You predicted: " + this.keyText(key) + ". Watch what happens.";
     this.record(key);
     this.video.focus();
-    if (this.video.currentTime >= this.question.reveal_s) {
-      this.reveal();
-    } else {
-      var playing = this.video.play();
-      if (playing && playing.catch) { playing.catch(function () { /* the learner plays */ }); }
-    }
+    if (this.video.currentTime >= this.question.reveal_s) { this.reveal(); }
+    var playing = this.video.play();
+    if (playing && playing.catch) { playing.catch(function () { /* the learner plays */ }); }
   };
 
   Player.prototype.reveal = function () {

@@ -3,13 +3,15 @@ relative (so media/ can be copied anywhere)."""
 
 from __future__ import annotations
 
+import json
 import re
 from html.parser import HTMLParser
 from typing import Any
 
 from collision_lessons.pipeline.manifest import empty_manifest
-from collision_lessons.pipeline.page import page_html
+from collision_lessons.pipeline.page import lesson_page_html, page_html, player_script
 from collision_lessons.pipeline.project import RawLesson
+from collision_lessons.question import question_from
 
 EVIL = '<script>alert("x")</script> & "quotes"'
 
@@ -101,3 +103,48 @@ def test_the_page_says_which_videos_have_sound_and_links_their_transcripts() -> 
     a, b = (html.split(f'<article id="{n}">')[1].split("</article>")[0] for n in "ab")
     assert "narrated, with sound" in a and 'href="lessons/a/preview/a.transcript.txt"' in a
     assert "no sound" in b and "transcript" not in b
+
+
+ASKED = {"prompt": 'Which way? </script><b>"&"</b>',
+         "choices": [{"key": "left", "text": "Left <"}, {"key": "right", "text": "Right"}],
+         "answer": "left", "ask_s": 1.0, "reveal_s": 2.0, "answer_text": "Left, </script>."}
+
+
+def lesson_data(html: str) -> list[dict[str, Any]]:
+    found = re.findall(r'<script type="application/json" class="lesson-data">(.*?)</script>',
+                       html, re.S)
+    return [json.loads(text) for text in found]
+
+
+def test_a_question_is_data_beside_its_video_that_cannot_end_its_script() -> None:
+    manifest = empty_manifest()
+    manifest["lessons"] = {"a": rendered("a", "preview"), "b": rendered("b", "preview")}
+    question = question_from(ASKED, 61.2)
+    html = page_html({"a": lesson("a"), "b": lesson("b")}, manifest, {"a": question})
+    assert lesson_data(html) == [
+        {"lesson": "a", "duration": 61.2, "question": ASKED},
+        {"lesson": "b", "duration": 61.2, "question": None}]
+    assert ASKED["prompt"] not in html and "Left, </script>" not in html
+    assert player_script() in html  # the player, inline: the page works from file:// too
+
+
+def test_without_javascript_nothing_is_hidden_and_the_video_plays_as_it_is() -> None:
+    manifest = empty_manifest()
+    manifest["lessons"] = {"a": rendered("a", "preview")}
+    html = page_html({"a": lesson("a")}, manifest, {"a": question_from(ASKED, 61.2)})
+    page = parse(html)
+    assert not [tag for tag, attrs in page.found if "hidden" in attrs or "style" in attrs]
+    assert [tag for tag, _ in page.found].count("video") == 1
+    assert ASKED["choices"][0]["text"] not in "".join(page.text).replace(player_script(), "")
+
+
+def test_a_lesson_page_of_a_package_links_its_files_beside_it_and_turns_scorm_on() -> None:
+    item = rendered("a", "preview")["preview"]
+    item["quality"] = "preview"
+    html = lesson_page_html(lesson("a"), item, question_from(ASKED, 61.2),
+                            script_href="../lesson-player.js")
+    found = parse(html).found
+    assert ("body", {"data-scorm": "1.2"}) in found
+    assert [a["src"] for t, a in found if t in ("source", "track")] == ["a.mp4", "a.vtt"]
+    assert ("script", {"src": "../lesson-player.js"}) in found
+    assert lesson_data(html)[0]["question"] == ASKED
