@@ -21,7 +21,7 @@ CLI = Path(sys.executable).with_name("collision-lessons")
 #: What a copy of the repository leaves out.
 _NOT_COPIED = shutil.ignore_patterns(
     ".git", ".venv", "media", "__pycache__", ".pytest_cache", ".hypothesis", ".mypy_cache",
-    ".ruff_cache", "*.egg-info", "build", "dist",
+    ".ruff_cache", "*.egg-info", "build", "dist", "node_modules",
 )
 
 
