@@ -55,7 +55,7 @@ def test_the_page_pauses_at_the_question_and_tells_after_the_reveal(
     article.locator(".predict-choices").wait_for(state="visible", timeout=20_000)
     page.wait_for_function(f"document.querySelector('{VIDEO}').paused")
     at = page.evaluate(f"document.querySelector('{VIDEO}').currentTime")
-    assert question.ask_s <= at < question.ask_s + 0.3
+    assert question.ask_s <= at < question.ask_s + 0.5  # the picture holds for 1.5 s there
     assert article.locator(".predict-prompt").inner_text() == question.prompt
     assert [b.inner_text() for b in article.locator("button").all()] == [
         c.text for c in question.choices]

@@ -94,6 +94,16 @@ class Lms:
     def answer(self, key: str) -> None:
         self.frame.click(f".predict-choices button[data-key={key}]")
 
+    def pause_at(self, seconds: float) -> float:
+        """Pause as soon as playback reaches ``seconds`` (in the page: no round trip); where
+        it stopped."""
+        stopped: float = self.frame.evaluate("""at => new Promise(done => {
+            const v = document.querySelector('video');
+            const on = () => { if (v.currentTime >= at) {
+                v.removeEventListener('timeupdate', on); v.pause(); done(v.currentTime); } };
+            v.addEventListener('timeupdate', on); on(); })""", seconds)
+        return stopped
+
     def wait_ended(self) -> None:
         self.frame.wait_for_function("document.querySelector('video').ended", timeout=30_000)
 
@@ -135,7 +145,8 @@ def test_playing_to_the_end_with_a_right_answer_completes_and_scores_100(
     lms.launch(site)
     lms.play(4.0)
     lms.wait_asked()
-    assert site.question.ask_s <= lms.video("currentTime") < site.question.ask_s + 0.3
+    # Paused at the question, before the event (test_predict_page.py times it at rate 1).
+    assert site.question.ask_s <= lms.video("currentTime") < site.question.reveal_s
     lms.answer("left")
     lms.wait_ended()
     cmi = lms.leave()
@@ -166,10 +177,7 @@ def test_half_of_it_is_incomplete_and_a_wrong_answer_scores_0(site: Site, lms: L
     lms.play(1.5)
     lms.wait_asked()
     lms.answer("right")
-    lms.frame.wait_for_function(f"document.querySelector('video').currentTime >= "
-                                f"{site.duration / 2}")
-    lms.frame.evaluate("document.querySelector('video').pause()")
-    stopped = lms.video("currentTime")
+    stopped = lms.pause_at(site.duration / 2)
     cmi = lms.leave()
     core = cmi["core"]
     assert core["lesson_status"] == "incomplete"
@@ -204,8 +212,7 @@ def test_reopening_with_the_saved_data_resumes_where_the_learner_stopped(
     lms.play(2.0)
     lms.wait_asked()
     lms.answer("right")
-    lms.frame.wait_for_function("document.querySelector('video').currentTime >= 2.0")
-    lms.frame.evaluate("document.querySelector('video').pause()")
+    lms.pause_at(2.0)
     first = lms.leave()
     assert first["core"]["exit"] == "suspend"
     # What an LMS keeps of a suspended attempt, and entry "resume" for the next launch.
