@@ -84,7 +84,7 @@ def test_a_project_names_its_own_parts_or_is_refused_naming_what_is_missing(
     with pytest.raises(ProjectError, match=r"unknown key\(s\) lesons"):
         load_project(root)
     settings.unlink()
-    with pytest.raises(ProjectError, match="has no readable pyproject.toml"):
+    with pytest.raises(ProjectError, match=r"has no readable pyproject\.toml"):
         load_project(root)
 
 
