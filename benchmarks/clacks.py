@@ -16,12 +16,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["ClacksRun", "clacks_count", "clacks_loop"]
+from collision_core import Body
+
+__all__ = ["ClacksRun", "clacks_bodies", "clacks_count", "clacks_loop", "energy_drift"]
 
 #: Upper bound on events, so that a wrong input cannot loop for ever.
 MAX_EVENTS = 10_000_000
-
-
 #: Body indices as `simulate` numbers them: the wall, the light block, the heavy block.
 WALL, LIGHT, HEAVY = 0, 1, 2
 
@@ -38,6 +38,20 @@ class ClacksRun:
     @property
     def count(self) -> int:
         return len(self.events)
+
+
+def clacks_bodies(mass_ratio: float) -> list[Body]:
+    """The problem as `simulate` takes it: the wall at 0, the light block (1 kg) at rest at
+    1 m, the heavy one (``mass_ratio`` kg) at 2 m moving towards them at 1 m/s."""
+    return [Body(math.inf, 0.0, 0.0, name="wall"), Body(1.0, 1.0, 0.0, name="light"),
+            Body(mass_ratio, 2.0, -1.0, name="heavy")]
+
+
+def energy_drift(v_light: float, v_heavy: float, mass_ratio: float) -> float:
+    """|K - K0| / K0 for the bodies of :func:`clacks_bodies` moving at ``v_light`` and
+    ``v_heavy`` (every collision is elastic, so K should stay K0)."""
+    k0 = 0.5 * mass_ratio
+    return abs(0.5 * v_light**2 + 0.5 * mass_ratio * v_heavy**2 - k0) / k0
 
 
 def clacks_count(mass_ratio: float) -> int:

@@ -36,8 +36,8 @@ from typing import Any
 
 from benchmarks.cluster_model import TaskCost, estimate
 from benchmarks.config import BenchConfig
-from benchmarks.render_runs import ROOT, CliRun, ProjectCopy
-from benchmarks.report_model import Section, Table, fmt_ratio, fmt_time
+from benchmarks.render_runs import ProjectCopy, missing_tex
+from benchmarks.report import Section, Table, fmt_ratio, fmt_time
 
 __all__ = ["BANDWIDTH_BYTES_S", "ESTIMATE_LESSONS", "ESTIMATE_WORKERS", "run_cluster_section"]
 
@@ -54,12 +54,6 @@ PREVIEW_REPEATS = 2
 #: Seconds for a cluster to start before the benchmark gives up.
 START_S = 120.0
 QUALITY_ORDER = ("preview", "720p", "1080p", "4k")
-#: How much slower a render is when two share a two-core machine, if no run measured it.
-SHARED_SLOWDOWN = 1.3
-
-
-def _fail(run: CliRun) -> str:
-    return f"exit code {run.returncode}: {run.tail()}"
 
 
 @contextmanager
@@ -80,12 +74,10 @@ def _environment(**values: str) -> Iterator[None]:
 class DaskTools:
     """``dask scheduler`` and ``dask worker`` processes on 127.0.0.1, stopped by :meth:`stop`."""
 
-    def __init__(self, folder: Path, root: Path, workers: int) -> None:
+    def __init__(self, folder: Path, checkout: ProjectCopy, workers: int) -> None:
         dask = Path(sys.executable).with_name("dask")
         info = folder / "scheduler.json"
-        env = {**os.environ, "COLLISION_LESSONS_ROOT": str(root),
-               "PYTHONPATH": os.pathsep.join(p for p in (str(root),
-                                                         os.environ.get("PYTHONPATH")) if p)}
+        env = checkout.env()
         self.processes: list[subprocess.Popen[bytes]] = []
         self.log = folder / "dask.log"
         self._stream = self.log.open("wb")
@@ -190,38 +182,21 @@ def _costs_of(entries: dict[str, dict[str, Any]]) -> dict[str, tuple[float, int]
 
 
 def _section_costs(render: dict[str, Any]
-                   ) -> tuple[dict[str, dict[str, tuple[float, int]]], float | None]:
+                   ) -> tuple[dict[str, dict[str, tuple[float, int]]], float]:
     """From section 2's data: per quality and lesson, (render seconds with ``--jobs 1``,
     bytes); and how much slower each render was when two shared the machine (``--jobs 2`` wall
-    over ``--jobs 1`` wall, times 2), or None."""
-    found = {}
-    for quality in QUALITY_ORDER:
-        lessons = render.get(quality, {}).get("lessons", {})
-        if lessons:
-            found[quality] = _costs_of({n: v["entry"] for n, v in lessons.items()})
-    try:
-        full = render["full"]
-        shared = 2 * full["--jobs 2"]["seconds"] / full["--jobs 1"]["seconds"]
-    except (KeyError, TypeError, ZeroDivisionError):
-        shared = None
-    return found, shared
-
-
-def _published_render_data() -> dict[str, Any]:
-    """Section 2's data from the last run that measured it (docs/benchmarks/results.json)."""
-    path = ROOT / "docs" / "benchmarks" / "results.json"
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-        render: dict[str, Any] = next(s for s in data["sections"] if s["key"] == "render")["data"]
-    except (OSError, ValueError, KeyError, StopIteration):
-        return {}
-    return render or {}
+    over ``--jobs 1`` wall, times 2)."""
+    found = {quality: _costs_of({n: v["entry"] for n, v in render[quality]["lessons"].items()})
+             for quality in QUALITY_ORDER if render.get(quality, {}).get("lessons")}
+    full = render["full"]
+    return found, 2 * full["--jobs 2"]["seconds"] / full["--jobs 1"]["seconds"]
 
 
 def run_cluster_section(cfg: BenchConfig, figures: Path, earlier: Sequence[Section] = ()
                         ) -> Section:
     """Section 4; its paper estimate takes the per-lesson costs of section 2 from ``earlier``
-    (the sections of this run) if it ran, else from the last published run."""
+    (the sections of this run) if it ran, else this section's own local-pool runs: every
+    figure of the page is from one run."""
     section = Section("cluster", "4. Rendering on a Dask cluster")
     render = next((s.data for s in earlier if s.key == "render" and s.data), None)
     try:
@@ -231,8 +206,8 @@ def run_cluster_section(cfg: BenchConfig, figures: Path, earlier: Sequence[Secti
         section.not_measured = f"Dask distributed is not installed ({error}): pip install -e " \
                                "'.[cluster]'"
         return section
-    if shutil.which("latex") is None or shutil.which("dvisvgm") is None:
-        section.not_measured = "LaTeX or dvisvgm is not installed"
+    section.not_measured = missing_tex()
+    if section.not_measured:
         return section
     qualities = [q for q in ("preview", "1080p") if q == "preview" or q in cfg.qualities]
     folder = Path(tempfile.mkdtemp(prefix="bench-cluster-"))
@@ -247,17 +222,14 @@ def run_cluster_section(cfg: BenchConfig, figures: Path, earlier: Sequence[Secti
             "both on 127.0.0.1, their workers rendering from a checkout of their own. Each "
             "cluster is started once for all qualities.")
         t0 = time.perf_counter()
-        with _environment(COLLISION_LESSONS_ROOT=str(checkout.root),
-                          PYTHONPATH=os.pathsep.join(
-                              p for p in (str(checkout.root), os.environ.get("PYTHONPATH"))
-                              if p)):
+        with _environment(**checkout.settings()):
             local_cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                          dashboard_address=None, host="127.0.0.1")
         data["local_cluster_startup_s"] = time.perf_counter() - t0
         tools = None
         try:
             (folder / "tools").mkdir()
-            tools = DaskTools(folder / "tools", checkout.root, 2)
+            tools = DaskTools(folder / "tools", checkout, 2)
             data["dask_tools_startup_s"] = tools.startup_s
             groups = {os.getpgid(0), *(os.getpgid(p.pid) for p in tools.processes)}
             engines = {"local pool (--jobs 2)": ("--jobs", "2"),
@@ -275,7 +247,7 @@ def run_cluster_section(cfg: BenchConfig, figures: Path, earlier: Sequence[Secti
                         cpu = group_cpu_seconds(groups) - cpu
                         best = runs[quality].get(label)
                         if not run.ok:
-                            section.notes.append(f"{label} at {quality} failed: {_fail(run)}")
+                            section.notes.append(f"{label} at {quality} failed: {run.failure()}")
                         if best is None or (run.ok and run.seconds < best["wall"]):
                             runs[quality][label] = {
                                 "wall": run.seconds, "ok": run.ok, "tail": run.tail(3),
@@ -351,22 +323,17 @@ def _tables(section: Section, data: dict[str, Any], render: dict[str, Any] | Non
 def _estimate_table(section: Section, data: dict[str, Any], overheads: dict[str, float],
                     render: dict[str, Any] | None = None) -> None:
     runs: dict[str, dict[str, Any]] = data["runs"]
-    this_run = render is not None
-    costs_by_quality, shared = _section_costs(render if render is not None
-                                              else _published_render_data())
-    factor = shared if shared is not None else SHARED_SLOWDOWN
-    where = ("section 2 of this run" if this_run
-             else "the last full run of section 2 (docs/benchmarks/results.json)")
+    costs_by_quality, factor = _section_costs(render) if render is not None else ({}, None)
     per_quality: dict[str, dict[str, tuple[float, int]]] = {}
     sources = []
     # Section 2 measured every quality one render at a time; section 4's wall times carry two
     # renders at once and the clusters' own load, so they are the fallback.
     for quality in QUALITY_ORDER:
         measured = runs.get(quality, {}).get(LOCAL)
-        if quality in costs_by_quality:
+        if quality in costs_by_quality and factor is not None:
             per_quality[quality] = {n: (s * factor, b) for n, (s, b) in
                                     costs_by_quality[quality].items()}
-            sources.append(f"{quality}: {where} (`--jobs 1`) x {factor:.2f}")
+            sources.append(f"{quality}: section 2 of this run (`--jobs 1`) x {factor:.2f}")
         elif measured and measured["costs"]:
             per_quality[quality] = dict(measured["costs"])
             sources.append(f"{quality}: this run (`--jobs 2`, wall time under this run's load)")

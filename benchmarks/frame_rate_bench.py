@@ -7,9 +7,8 @@ All in the same copy and the same run, every render ``--force --jobs 1`` over al
 * the same quality with ``--constant-frame-rate`` (every frame encoded): the speed of encoding
   stills once, and the pictures compared at every frame instant
   (:func:`collision_lessons.verify.pictures.compare_pictures`);
-* at 1080p, ``1080p60`` both ways: what the lessons were rendered as before (constant rate at
-  60 fps), the reference of the speed and size targets, and what 60 fps buys in timed
-  collisions.
+* at 1080p, ``1080p60`` both ways: constant rate at 60 fps is the reference of the speed and
+  size targets, and the pair shows what 60 fps buys in timed collisions.
 
 Each render is verified; the tables say which collisions each frame rate times to its frame.
 """
@@ -22,8 +21,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from benchmarks.render_runs import CliRun, ProjectCopy
-from benchmarks.report_model import Section, Table, Target, fmt_bytes, fmt_ratio, fmt_time
+from benchmarks.render_runs import CliRun, ProjectCopy, video_bytes
+from benchmarks.report import Section, Table, Target, fmt_bytes, fmt_ratio, fmt_time
 
 __all__ = ["REFERENCE_60", "SPEEDUP", "frame_rate_tables"]
 
@@ -31,11 +30,6 @@ __all__ = ["REFERENCE_60", "SPEEDUP", "frame_rate_tables"]
 SPEEDUP = 3.0
 #: The 60 fps quality a target quality is compared with (only 1080p has one).
 REFERENCE_60 = {"1080p": "1080p60"}
-
-
-def _video_bytes(entry: dict[str, Any]) -> int:
-    files = entry.get("bytes", {})
-    return int(next((v for k, v in files.items() if k.endswith(".mp4")), 0))
 
 
 def _render(copy: ProjectCopy, quality: str, constant: bool, data: dict[str, Any]
@@ -105,7 +99,7 @@ def frame_rate_tables(copy: ProjectCopy, quality: str, section: Section,
                 fmt_time(r["run"].seconds) + ("" if r["run"].ok else " (FAILED)"),
                 fmt_ratio(same["run"].seconds / r["run"].seconds) if same else "–",
                 fmt_ratio(cfr60["run"].seconds / r["run"].seconds) if cfr60 else "–",
-                fmt_bytes(sum(_video_bytes(e) for e in r["entries"].values())),
+                fmt_bytes(sum(video_bytes(e) for e in r["entries"].values())),
                 f"{passed} of {len(r['entries'])} pass",
                 f"{sum(t for t, _ in timed)} of {sum(n for _, n in timed)}")
         overall.notes.append(
@@ -128,8 +122,8 @@ def frame_rate_tables(copy: ProjectCopy, quality: str, section: Section,
                     continue
                 got = compare_pictures(constant["videos"][name], default["videos"][name], fps)
                 comparisons[f"{name}@{default['quality']}"] = got.to_dict()
-                size = _video_bytes(default["entries"][name])
-                ref_size = (_video_bytes(cfr60["entries"][name])
+                size = video_bytes(default["entries"][name])
+                ref_size = (video_bytes(cfr60["entries"][name])
                             if cfr60 and name in cfr60["entries"] else 0)
                 here = _timed(default["verdicts"].get(name, {}))
                 at60 = _timed(renders[2]["verdicts"].get(name, {})) if reference else None
@@ -195,9 +189,9 @@ def _targets(section: Section, quality: str, renders: list[dict[str, Any]],
             SPEEDUP / speedup, 1.0,
             f"{fmt_ratio(speedup)} faster; at the same frame rate, encoding stills once alone: "
             f"{fmt_ratio(renders[1]['run'].seconds / default['run'].seconds)}."))
-        worst = max((_video_bytes(default["entries"][n]) / _video_bytes(e)
+        worst = max((video_bytes(default["entries"][n]) / video_bytes(e)
                      for n, e in cfr60["entries"].items()
-                     if n in default["entries"] and _video_bytes(e)), default=math.nan)
+                     if n in default["entries"] and video_bytes(e)), default=math.nan)
         section.targets.append(Target(
             f"video files no larger than constant rate at 60 fps (what {quality} was)",
             f"largest ratio {worst:.2f}", "1 per lesson", worst, 1.0))

@@ -1,8 +1,9 @@
 """Timing with repeats: medians, minima and maxima, never a single number.
 
-Each measurement calls a function ``number`` times per repeat, ``repeats`` times, after
-``warmup`` untimed calls, with the garbage collector off during the timed calls (as ``timeit``
-does, so a collection triggered by earlier work is not charged to the function under test).
+Each measurement calls a function as many times per repeat as make the repeat long enough to
+time, ``repeats`` times, after a warm-up call, with the garbage collector off during the timed
+calls (as ``timeit`` does, so a collection triggered by earlier work is not charged to the
+function under test).
 """
 
 from __future__ import annotations
@@ -15,14 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Generic, TypeVar
 
-__all__ = [
-    "Measured",
-    "NotMeasured",
-    "Timing",
-    "measure",
-    "measure_interleaved",
-    "time_once",
-]
+__all__ = ["Measured", "Timing", "measure", "measure_interleaved"]
 
 T = TypeVar("T")
 
@@ -92,93 +86,48 @@ class Measured(Generic[T]):
     value: T = field(repr=False)
 
 
-@dataclass(frozen=True)
-class NotMeasured:
-    """Why something was not measured in this run; the report prints the reason verbatim."""
-
-    reason: str
-
-    def __str__(self) -> str:
-        return f"not measured in this run: {self.reason}"
-
-
-#: With automatic warm-up, a first call shorter than this is discarded as a warm-up; a longer
-#: one is kept as the first repeat (warming up a 2 s run would only cost time).
+#: A first call shorter than this is discarded as a warm-up; a longer one is kept as the first
+#: repeat (warming up a long run would only cost time).
 WARMUP_BELOW = 0.2
-#: With automatic ``number``, each repeat makes enough calls to last about this long (s), so
-#: microsecond functions are not timed one call at a time.
+#: Each repeat makes enough calls to last about this long (s), so microsecond functions are
+#: not timed one call at a time.
 REPEAT_AT_LEAST = 0.05
 #: What :func:`_timed` collects before it times: generations 0 and 1.
 YOUNG_GENERATIONS = 1
 
 
-def measure(
-    fn: Callable[[], T],
-    *,
-    label: str,
-    repeats: int = 5,
-    number: int | None = None,
-    warmup: int | None = None,
-    cases: int = 1,
-) -> Measured[T]:
-    """Time ``fn`` over ``repeats`` repeats of ``number`` calls each.
+def measure(fn: Callable[[], T], *, label: str, repeats: int = 5, cases: int = 1
+            ) -> Measured[T]:
+    """Time ``fn`` (called with no arguments) over ``repeats`` repeats (>= 1).
 
-    Parameters
-    ----------
-    fn : callable
-        Called with no arguments.
-    label : str
-        Name of the measurement in the report.
-    repeats : int
-        Timed repeats (>= 1).
-    number : int or None
-        Calls per repeat (>= 1). None: enough calls for a repeat to last REPEAT_AT_LEAST
-        seconds, judged from the first call.
-    warmup : int or None
-        Untimed calls before the repeats (>= 0). None: one call is timed first; it is a
-        warm-up if shorter than WARMUP_BELOW seconds and the first repeat otherwise.
-    cases : int
-        Cases solved by one call, for the time per case.
-
-    Returns
-    -------
-    Measured
-        The timing (seconds per call in each repeat) and the value of the last call.
+    A first call is timed on its own: it is a warm-up if shorter than WARMUP_BELOW seconds and
+    the first repeat otherwise, and it sets the calls per repeat, enough for a repeat to last
+    REPEAT_AT_LEAST seconds. ``label`` names the measurement in the report, ``cases`` the
+    cases one call solves (for the time per case). Returns the timing (seconds per call in each
+    repeat) and the value of the last call.
     """
     if repeats < 1:
         raise ValueError(f"repeats must be >= 1, got {repeats}")
-    if number is not None and number < 1:
-        raise ValueError(f"number must be >= 1, got {number}")
-    if warmup is not None and warmup < 0:
-        raise ValueError(f"warmup must be >= 0 or None, got {warmup}")
-    value: Any = None
-    seconds: list[float] = []
-    first = math.nan
-    if warmup is None:
-        value, first = _timed(fn, 1)
-        if first >= WARMUP_BELOW:
-            seconds.append(first)
-    else:
-        for _ in range(warmup):
-            value = fn()
-    if number is None:
-        if math.isnan(first):
-            value, first = _timed(fn, 1)
-        number = 1 if first >= REPEAT_AT_LEAST else math.ceil(REPEAT_AT_LEAST / max(first, 1e-9))
-        if number > 1 and seconds:
-            seconds.clear()
+    value, first = _timed(fn, 1)
+    number = _calls_per_repeat(first)
+    seconds = [first] if first >= WARMUP_BELOW else []
     while len(seconds) < repeats:
         value, elapsed = _timed(fn, number)
         seconds.append(elapsed)
     return Measured(Timing(label, tuple(seconds), cases), value)
 
 
+def _calls_per_repeat(first: float) -> int:
+    """Calls for a repeat to last about REPEAT_AT_LEAST, from one call lasting ``first`` s."""
+    return 1 if first >= REPEAT_AT_LEAST else math.ceil(REPEAT_AT_LEAST / max(first, 1e-9))
+
+
 def _timed(fn: Callable[[], T], number: int) -> tuple[T, float]:
     """Seconds per call over ``number`` calls, with the garbage collector off meanwhile."""
     # The garbage of earlier calls is young (nothing is promoted while the collector is off):
     # collecting the young generations frees it at a cost that does not grow with the rest of
-    # the heap (a full collection is 0.2 s in a process that has built the ten lessons, and
-    # the core section times 101 calls).
+    # the heap, whereas a full collection would walk everything the process holds (the lessons
+    # a section built before, say) before every timed repeat.
     gc.collect(YOUNG_GENERATIONS)
     was_enabled = gc.isenabled()
     gc.disable()
@@ -193,11 +142,6 @@ def _timed(fn: Callable[[], T], number: int) -> tuple[T, float]:
     return value, elapsed
 
 
-def time_once(fn: Callable[[], T], *, label: str, cases: int = 1) -> Measured[T]:
-    """One timed call and no warm-up: for runs too long to repeat (renders, long stress runs)."""
-    return measure(fn, label=label, repeats=1, number=1, warmup=0, cases=cases)
-
-
 def measure_interleaved(
     fns: dict[str, Callable[[], object]], *, repeats: int = 5, cases: int = 1
 ) -> dict[str, Timing]:
@@ -205,16 +149,12 @@ def measure_interleaved(
 
     On a shared machine the load changes from second to second; interleaving exposes every
     function to the same changes, so ratios between them (a function against its bound) stay
-    meaningful even when the absolute times drift. Each function is called once untimed first
-    and ``number`` is chosen per function as in :func:`measure`.
+    meaningful even when the absolute times drift. Each function is called once untimed first,
+    which sets its calls per repeat as in :func:`measure`.
     """
     if repeats < 1:
         raise ValueError(f"repeats must be >= 1, got {repeats}")
-    numbers = {}
-    for name, fn in fns.items():
-        _, first = _timed(fn, 1)
-        numbers[name] = 1 if first >= REPEAT_AT_LEAST else math.ceil(
-            REPEAT_AT_LEAST / max(first, 1e-9))
+    numbers = {name: _calls_per_repeat(_timed(fn, 1)[1]) for name, fn in fns.items()}
     seconds: dict[str, list[float]] = {name: [] for name in fns}
     for _ in range(repeats):
         for name, fn in fns.items():

@@ -5,7 +5,7 @@ Part of section 2 (:mod:`benchmarks.render_bench`), in the same copy of the proj
 * synthesis: every sentence the lessons say (their transcripts), synthesised by a freshly
   loaded voice with no cache (:class:`scenes.speech.voice.Voice`), one thread as in the render
   workers; the real-time factor is synthesis seconds per second of speech;
-* renders: all lessons with ``--no-narration`` (today's silent videos), narrated with an empty
+* renders: all lessons with ``--no-narration`` (silent videos), narrated with an empty
   speech cache (every sentence synthesised), and narrated again with the cache warm (what a
   re-render of a changed lesson costs), each ``--force --jobs 1``; the ratios are to the
   silent render.
@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from benchmarks.render_runs import CliRun, ProjectCopy
-from benchmarks.report_model import Section, Table, fmt_ratio, fmt_time
+from benchmarks.report import Section, Table, fmt_ratio, fmt_time
 
 __all__ = ["SAMPLE_SENTENCES", "narration_renders", "run_narration", "synthesis_rtf"]
 
@@ -110,37 +110,31 @@ def _sentences(copy: ProjectCopy, quality: str) -> list[str]:
     return found
 
 
-def run_narration(copy: ProjectCopy, quality: str, section: Section, *, renders: bool = True
-                  ) -> dict[str, Any]:
+def run_narration(copy: ProjectCopy, quality: str, section: Section) -> dict[str, Any]:
     """The narration tables of section 2 (see the module docstring)."""
-    data: dict[str, Any] = {}
-    if renders:
-        runs, lessons = narration_renders(copy, quality)
-        table = Table(f"All lessons at {quality}, with and without narration "
-                      "(`render --force --jobs 1`)", ["render", "wall time", "exit",
-                                                      "ratio to silent"])
-        silent = runs["silent"].seconds
-        for label, run in runs.items():
-            table.add(label, fmt_time(run.seconds), run.returncode,
-                      fmt_ratio(run.seconds / silent) if silent > 0 else "n/a")
-        table.notes.append("Narrated renders also synthesise every caption the speech cache "
-                           "does not have, mix and normalise the sound and encode it as AAC; "
-                           "their videos are longer (the picture waits for the voice).")
-        section.tables.append(table)
-        data["renders"] = {k: {"seconds": r.seconds, "returncode": r.returncode}
-                           for k, r in runs.items()}
-        data["lessons"] = lessons
-        section.tables.append(_breakdown(quality, lessons))
+    runs, lessons = narration_renders(copy, quality)
+    table = Table(f"All lessons at {quality}, with and without narration "
+                  "(`render --force --jobs 1`)", ["render", "wall time", "exit",
+                                                  "ratio to silent"])
+    silent = runs["silent"].seconds
+    for label, run in runs.items():
+        table.add(label, fmt_time(run.seconds), run.returncode,
+                  fmt_ratio(run.seconds / silent) if silent > 0 else "n/a")
+    table.notes.append("Narrated renders also synthesise every caption the speech cache "
+                       "does not have, mix and normalise the sound and encode it as AAC; "
+                       "their videos are longer (the picture waits for the voice).")
+    section.tables += [table, _breakdown(quality, lessons)]
     said = _sentences(copy, quality) or list(SAMPLE_SENTENCES)
     figures = synthesis_rtf(said)
-    table = Table("Piper synthesis (default voice, one thread, no cache)",
-                  ["sentences", "speech", "synthesis", "real-time factor", "voice load"])
-    table.add(figures["sentences"], fmt_time(figures["speech_seconds"]),
-              fmt_time(figures["synthesis_seconds"]), f"{figures['rtf']:.3f}",
-              fmt_time(figures["load_seconds"]))
-    table.notes.append("Real-time factor: synthesis seconds per second of speech. Voice load: "
-                       "reading the model, making its noise deterministic and starting "
-                       "onnxruntime (once per worker).")
-    section.tables.append(table)
-    data["synthesis"] = figures
-    return data
+    synthesis = Table("Piper synthesis (default voice, one thread, no cache)",
+                      ["sentences", "speech", "synthesis", "real-time factor", "voice load"])
+    synthesis.add(figures["sentences"], fmt_time(figures["speech_seconds"]),
+                  fmt_time(figures["synthesis_seconds"]), f"{figures['rtf']:.3f}",
+                  fmt_time(figures["load_seconds"]))
+    synthesis.notes.append("Real-time factor: synthesis seconds per second of speech. Voice "
+                           "load: reading the model, making its noise deterministic and "
+                           "starting onnxruntime (once per worker).")
+    section.tables.append(synthesis)
+    return {"renders": {k: {"seconds": r.seconds, "returncode": r.returncode}
+                        for k, r in runs.items()},
+            "lessons": lessons, "synthesis": figures}

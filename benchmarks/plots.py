@@ -12,7 +12,7 @@ __all__ = ["ERROR_CEILING", "ERROR_FLOOR", "Point", "bar_chart", "pareto_plot"]
 ERROR_FLOOR = 1e-18
 ERROR_CEILING = 1e4
 
-_MARKERS = {"closed form": "o", "core": "*", "proposal": "P", "exact": "D", "spring": "s",
+_MARKERS = {"closed form": "o", "core": "*", "exact": "D", "spring": "s",
             "per-frame": "^", "pymunk": "v"}
 
 

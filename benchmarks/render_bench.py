@@ -11,16 +11,16 @@ from __future__ import annotations
 import math
 import shutil
 import tempfile
-import time
 from pathlib import Path
 from typing import Any
 
 from benchmarks.config import BenchConfig
+from benchmarks.encode_bound import encode_only, sample_frames
 from benchmarks.frame_rate_bench import frame_rate_tables
 from benchmarks.narration_bench import run_narration
 from benchmarks.render_experiments import experiments, profile_tables
-from benchmarks.render_runs import CliRun, ProjectCopy
-from benchmarks.report_model import Section, Table, Target, fmt_bytes, fmt_ratio, fmt_time
+from benchmarks.render_runs import CliRun, ProjectCopy, missing_tex, video_bytes
+from benchmarks.report import Section, Table, Target, fmt_bytes, fmt_ratio, fmt_time
 
 __all__ = ["FULL_RENDER_LIMIT", "NOOP_LIMIT", "run_render_section"]
 
@@ -29,22 +29,14 @@ NOOP_LIMIT = 1.0
 #: At 4k the bound is measured on this many frames and scaled to the lesson's count (x264's
 #: cost per frame of a constant picture is constant once its look-ahead is full).
 BOUND_SAMPLE_4K = 600
-#: Where the one-formula change is made: a rewrite with the same bits (a product commuted), so
-#: the pipeline must re-render the lessons that use it and the videos must not change.
-FORMULA_EDITS = (
-    ("collision_core/bounce.py", "(h * power) * power", "(power * h) * power"),
-    ("collision_core/two_body.py", "rebound = (1 + e) * vcm", "rebound = vcm * (1 + e)"),
-)
-
-
-def _fail(run: CliRun) -> str:
-    return f"exit code {run.returncode}: {run.tail()}"
+#: The one-formula change: a rewrite with the same bits (a product commuted), so the pipeline
+#: must re-render the lessons that use it and the videos must not change.
+FORMULA_EDIT = ("collision_core/bounce.py", "(h * power) * power", "(power * h) * power")
 
 
 def _bound(copy: ProjectCopy, lesson: str, quality: str, frames: int) -> dict[str, Any]:
     """Encoding ``frames`` pictures of the lesson's background, one process, as the worker
     encodes them (the render's pictures: a still counts once in a variable-rate video)."""
-    from benchmarks.encode_bound import encode_only, sample_frames
     from collision_lessons.pipeline.project import QUALITIES
 
     q = QUALITIES[quality]
@@ -69,11 +61,11 @@ def _quality_rows(cfg: BenchConfig, copy: ProjectCopy, section: Section) -> dict
         run = copy.cli("render", "--quality", quality, "--force", "--jobs", "1")
         data[quality] = {"wall": run.seconds, "ok": run.ok, "stdout": run.stdout[-4000:]}
         if not run.ok:
-            section.notes.append(f"`render --quality {quality}` failed: {_fail(run)}")
+            section.notes.append(f"`render --quality {quality}` failed: {run.failure()}")
         entries = copy.entries(quality)
         verdicts, vrun = copy.verify(quality)
         if not vrun.ok:
-            section.notes.append(f"`verify` at {quality} did not run: {_fail(vrun)}")
+            section.notes.append(f"`verify` at {quality} did not run: {vrun.failure()}")
         by_lesson = {v.get("lesson"): v for v in verdicts}
         lessons: dict[str, Any] = {}
         for name, e in sorted(entries.items()):
@@ -86,11 +78,9 @@ def _quality_rows(cfg: BenchConfig, copy: ProjectCopy, section: Section) -> dict
                                  "frames", "encoded_frames", "duration", "bytes", "width",
                                  "height", "fps", "render_seconds")},
                              "bound": bound, "verify": v}
-            video_bytes = int(e["bytes"].get(f"{name}.mp4", 0)) if isinstance(
-                e["bytes"], dict) else int(e["bytes"])
             table.add(name, quality, f"{e['frames']} ({pictures})", fmt_time(float(e["duration"])),
                       fmt_time(render_s), f"{render_s / float(e['duration']):.2f}",
-                      fmt_bytes(video_bytes), fmt_time(bound["seconds"]),
+                      fmt_bytes(video_bytes(e)), fmt_time(bound["seconds"]),
                       fmt_ratio(render_s / bound["seconds"]),
                       f"{pos.get('max_px', math.nan):.3f} / {pos.get('rms_px', math.nan):.3f}"
                       if pos else "n/a",
@@ -128,19 +118,18 @@ def _full_renders(copy: ProjectCopy, quality: str, data: dict[str, Any], section
         table.add(f"`collision-lessons {' '.join(args)}`", fmt_time(run.seconds),
                   run.returncode, run.tail(2))
     before = {n: e.get("rendered_at") for n, e in copy.entries(quality).items()}
-    edited = next((f"{path}: `{old}` -> `{new}`" for path, old, new in FORMULA_EDITS
-                   if copy.edit(path, old, new)), None)
-    if edited:
+    path, old, new = FORMULA_EDIT
+    if copy.edit(path, old, new):
         run = copy.cli("render", "--quality", quality)
         runs["formula"] = run
         after = copy.entries(quality)
         again = sorted(n for n, e in after.items() if e.get("rendered_at") != before.get(n))
-        table.add(f"one-formula change ({edited}), then `render --quality {quality}`",
-                  fmt_time(run.seconds), run.returncode,
+        table.add(f"one-formula change ({path}: `{old}` -> `{new}`), then "
+                  f"`render --quality {quality}`", fmt_time(run.seconds), run.returncode,
                   f"re-rendered: {', '.join(again) or 'nothing'}; {run.tail(1)}")
     else:
-        table.notes.append("One-formula change: not measured in this run: none of the formulas "
-                           "it edits was found in the copy.")
+        table.notes.append(f"One-formula change: not measured in this run: `{old}` is not in "
+                           f"{path} any more.")
     lessons = data.get(quality, {}).get("lessons", {})
     frames = sum(int(i["entry"]["frames"]) for i in lessons.values())
     video = sum(float(i["entry"]["duration"]) for i in lessons.values())
@@ -203,15 +192,8 @@ def _noop_breakdown(copy: ProjectCopy, quality: str) -> Table:
 
 def run_render_section(cfg: BenchConfig, figures: Path) -> Section:
     section = Section("render", "2. The render budget")
-    start = time.perf_counter()
-    missing = [m for m in ("collision_lessons.cli", "collision_lessons.pipeline.render",
-               "collision_lessons.verify")
-               if not _importable(m)]
-    if missing:
-        section.not_measured = f"{', '.join(missing)} not available yet"
-        return section
-    if shutil.which("latex") is None or shutil.which("dvisvgm") is None:
-        section.not_measured = "LaTeX or dvisvgm is not installed (apt-get install texlive dvisvgm)"
+    section.not_measured = missing_tex()
+    if section.not_measured:
         return section
     folder = Path(tempfile.mkdtemp(prefix="bench-render-"))
     try:
@@ -236,14 +218,4 @@ def run_render_section(cfg: BenchConfig, figures: Path) -> Section:
         section.data = data
     finally:
         shutil.rmtree(folder, ignore_errors=True)
-    section.seconds = time.perf_counter() - start
     return section
-
-
-def _importable(module: str) -> bool:
-    import importlib.util
-
-    try:
-        return importlib.util.find_spec(module) is not None
-    except ModuleNotFoundError:
-        return False

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks.render_runs import ProjectCopy
-from benchmarks.report_model import Section, Table, fmt_bytes, fmt_ratio, fmt_time
+from benchmarks.report import Section, Table, fmt_bytes, fmt_ratio, fmt_time
 
 __all__ = ["PRESETS", "PROFILE_LESSON", "experiments", "profile_tables"]
 

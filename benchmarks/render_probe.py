@@ -21,8 +21,7 @@ imports, is what a worker pays. Stages are timed by wrapping Manim's own functio
   parsing, the scene's own code);
 - faststart: the pipeline's remux that moves the ``moov`` atom to the front.
 
-``--constant-frame-rate`` encodes every frame (``render --constant-frame-rate``); by default each
-still is encoded once, as the pipeline renders (:mod:`collision_lessons.pipeline.encoder`).
+Each still is encoded once, as the pipeline renders (:mod:`collision_lessons.pipeline.encoder`).
 ``--preset`` sets x264's speed preset (default: the pipeline's ``ENCODER_PRESET``; Manim itself
 passes only crf 23, which leaves x264 at medium);
 ``--static-out`` makes Manim treat only animated mobjects and mobjects with updaters as moving,
@@ -36,7 +35,6 @@ import time
 _STARTED = time.perf_counter()
 
 import argparse  # noqa: E402  (the start time must come first)
-import contextlib  # noqa: E402
 import functools  # noqa: E402
 import importlib  # noqa: E402
 import json  # noqa: E402
@@ -77,9 +75,8 @@ class Stages:
         setattr(owner, name, timed)
 
 
-def _static_out(scene_cls: Any) -> dict[str, int]:
-    """Make only animated mobjects and those with updaters 'moving' (and count per frame)."""
-    counts = {"frames": 0, "drawn": 0}
+def _static_out(scene_cls: Any) -> None:
+    """Make only animated mobjects and those with updaters 'moving'."""
     original = scene_cls.get_moving_mobjects
 
     def get_moving_mobjects(self: Any, *animations: Any) -> list[Any]:
@@ -92,7 +89,6 @@ def _static_out(scene_cls: Any) -> dict[str, int]:
         return moving if len(moving) < len(default) else default
 
     scene_cls.get_moving_mobjects = get_moving_mobjects
-    return counts
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -101,7 +97,6 @@ def main(argv: list[str] | None = None) -> int:
     from collision_lessons.pipeline.project import DEFAULT_QUALITY, QUALITIES
 
     parser.add_argument("--quality", default=DEFAULT_QUALITY, choices=sorted(QUALITIES))
-    parser.add_argument("--constant-frame-rate", action="store_true")
     parser.add_argument("--preset", default=None, help="x264 preset (default: the pipeline's)")
     parser.add_argument("--static-out", action="store_true")
     parser.add_argument("--keep", type=Path, default=None, help="copy the MP4 here")
@@ -111,7 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     import manim
     from manim import tempconfig
     from manim.renderer.cairo_renderer import CairoRenderer
-    from manim.scene import scene_file_writer, video_segment_encoder
+    from manim.scene import scene_file_writer
     from manim.utils import tex_file_writing
 
     stages.seconds["imports: manim"] = time.perf_counter() - t0 + (t0 - _STARTED)
@@ -133,10 +128,8 @@ def main(argv: list[str] | None = None) -> int:
     stages.wrap(text_mobject.MarkupText, "_text2svg", "text: Pango")
     stages.wrap(CairoRenderer, "update_frame", "rasterisation: cairo")
     stages.wrap(scene_file_writer.SceneFileWriter, "write_frame", "hand-off to the encoder")
-    encoder = (video_segment_encoder.VideoSegmentEncoder if args.constant_frame_rate
-               else HoldingSegmentEncoder)
-    stages.wrap(encoder, "write_frame", "encoding: x264 (encoder thread)")
-    stages.wrap(encoder, "finish", "encoding: x264 (encoder thread)")
+    stages.wrap(HoldingSegmentEncoder, "write_frame", "encoding: x264 (encoder thread)")
+    stages.wrap(HoldingSegmentEncoder, "finish", "encoding: x264 (encoder thread)")
     stages.wrap(scene_file_writer.SceneFileWriter, "combine_files", "concatenation")
     stages.wrap(scene_file_writer.SceneFileWriter, "_join_job", "waiting for the encoder")
     from manim.scene.scene import Scene
@@ -169,8 +162,7 @@ def main(argv: list[str] | None = None) -> int:
     settings["video_encoder_options"] = {"preset": args.preset or ENCODER_PRESET}
     t0 = time.perf_counter()
     cpu0 = time.process_time()
-    frame_writer = contextlib.nullcontext() if args.constant_frame_rate else holding_frames()
-    with tempconfig(settings), frame_writer:
+    with tempconfig(settings), holding_frames():
         scene = scene_cls(lesson=lesson)
         scene.render()
     render_seconds = time.perf_counter() - t0
@@ -178,13 +170,10 @@ def main(argv: list[str] | None = None) -> int:
     movie = Path(scene.renderer.file_writer.movie_file_path)
     out = work / f"{args.lesson}.mp4"
     t0 = time.perf_counter()
-    try:
-        from collision_lessons.pipeline.webready import faststart
+    from collision_lessons.pipeline.webready import faststart
 
-        faststart(movie, out, getattr(scene, "frames", None))
-        stages.seconds["faststart remux"] = time.perf_counter() - t0
-    except ImportError:
-        shutil.copy(movie, out)
+    faststart(movie, out, getattr(scene, "frames", None))
+    stages.seconds["faststart remux"] = time.perf_counter() - t0
     import av
 
     with av.open(str(out)) as container:
@@ -198,7 +187,7 @@ def main(argv: list[str] | None = None) -> int:
     result = {
         "lesson": args.lesson, "quality": args.quality, "width": width, "height": height,
         "fps": fps, "frames": round(duration * fps), "encoded_frames": encoded,
-        "constant_frame_rate": args.constant_frame_rate, "duration": duration,
+        "duration": duration,
         "bytes": out.stat().st_size,
         "preset": args.preset or ENCODER_PRESET,
         "static_out": args.static_out, "render_seconds": render_seconds,

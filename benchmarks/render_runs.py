@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-__all__ = ["ROOT", "CliRun", "ProjectCopy"]
+__all__ = ["ROOT", "CliRun", "ProjectCopy", "missing_tex", "video_bytes"]
 
 ROOT = Path(__file__).resolve().parents[1]
 _IGNORE = shutil.ignore_patterns(".git", ".venv", "media", "__pycache__", ".pytest_cache",
@@ -43,6 +43,23 @@ class CliRun:
         text = (self.stdout + "\n" + self.stderr).strip().splitlines()
         return " / ".join(text[-lines:])
 
+    def failure(self) -> str:
+        """The exit code and the last lines of output, for a note saying a command failed."""
+        return f"exit code {self.returncode}: {self.tail()}"
+
+
+def missing_tex() -> str | None:
+    """Why the lessons cannot render here (LaTeX or dvisvgm missing), or None."""
+    if shutil.which("latex") is None or shutil.which("dvisvgm") is None:
+        return "LaTeX or dvisvgm is not installed (apt-get install texlive dvisvgm)"
+    return None
+
+
+def video_bytes(entry: dict[str, Any]) -> int:
+    """The size of the video among a manifest entry's files."""
+    files = entry.get("bytes", {})
+    return int(next((v for k, v in files.items() if k.endswith(".mp4")), 0))
+
 
 class ProjectCopy:
     """A copy of the project under ``folder``, with its own ``media/``."""
@@ -56,12 +73,14 @@ class ProjectCopy:
         #: More environment for the commands run in the copy (a speech cache, say).
         self.extra_env: dict[str, str] = {}
 
+    def settings(self) -> dict[str, str]:
+        """The variables that make a process import and render this copy."""
+        path = os.pathsep.join(p for p in (str(self.root), os.environ.get("PYTHONPATH")) if p)
+        return {"PYTHONPATH": path, "COLLISION_LESSONS_ROOT": str(self.root)}
+
     def env(self) -> dict[str, str]:
-        env = dict(os.environ)
-        env["PYTHONPATH"] = str(self.root) + os.pathsep + env.get("PYTHONPATH", "")
-        env["COLLISION_LESSONS_ROOT"] = str(self.root)
+        env = {**os.environ, **self.settings(), **self.extra_env}
         env.pop("CI", None)  # plain progress lines either way; CI mode must not change timings
-        env.update(self.extra_env)
         return env
 
     def python(self, *args: str, timeout: float = COMMAND_TIMEOUT) -> CliRun:

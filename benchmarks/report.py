@@ -1,4 +1,11 @@
-"""Write ``docs/BENCHMARKS.md`` and ``docs/benchmarks/results.json`` from one benchmark run."""
+"""The benchmark page: what a section hands to it, and ``docs/BENCHMARKS.md`` and
+``docs/benchmarks/results.json`` written from one run.
+
+Tables hold formatted text (what the page shows); a section's ``data`` holds the raw numbers,
+which go to ``results.json`` so every figure on the page can be traced to the run. Findings
+measured once, outside this harness, are static text here (:data:`FINDINGS`): the page is
+generated, so text written into it by hand would be lost at the next run.
+"""
 
 from __future__ import annotations
 
@@ -6,14 +13,163 @@ import json
 import math
 import os
 from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 from benchmarks.config import BenchConfig
 from benchmarks.machine import Machine
-from benchmarks.report_model import Section, Table, fmt_ratio, fmt_time
 
-__all__ = ["render_markdown", "write_report"]
+__all__ = [
+    "FINDINGS",
+    "Section",
+    "Table",
+    "Target",
+    "fmt_bytes",
+    "fmt_err",
+    "fmt_ratio",
+    "fmt_time",
+    "render_markdown",
+    "write_report",
+]
+
+
+@dataclass
+class Table:
+    title: str
+    columns: list[str]
+    rows: list[list[str]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    def add(self, *cells: object) -> None:
+        if len(cells) != len(self.columns):
+            raise ValueError(
+                f"a row of {self.title!r} must have {len(self.columns)} cells, got {len(cells)}"
+            )
+        self.rows.append([str(c) for c in cells])
+
+
+@dataclass
+class Target:
+    """A target from the issue: measured against a bound, met when ratio <= limit."""
+
+    name: str
+    measured: str
+    bound: str
+    ratio: float
+    limit: float
+    explanation: str = ""
+
+    @property
+    def met(self) -> bool:
+        return math.isfinite(self.ratio) and self.ratio <= self.limit
+
+
+@dataclass
+class Section:
+    key: str
+    title: str
+    not_measured: str | None = None
+    intro: list[str] = field(default_factory=list)
+    tables: list[Table] = field(default_factory=list)
+    targets: list[Target] = field(default_factory=list)
+    figures: list[tuple[str, str]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    data: dict[str, Any] = field(default_factory=dict)
+    seconds: float = math.nan
+
+    def as_dict(self) -> dict[str, Any]:
+        out = asdict(self)
+        out["targets"] = [dict(asdict(t), met=t.met) for t in self.targets]
+        return out
+
+
+#: Where the findings below were measured.
+_BUILD_MACHINE = "the 2-core build machine (AMD EPYC)"
+
+#: Per section key: findings measured once, with their date and machine, that no run of this
+#: harness measures again (a rejected alternative the harness does not carry, or a change to
+#: the lessons' code, measured when it was made). The code they explain points here.
+FINDINGS: dict[str, tuple[str, ...]] = {
+    "core": (
+        "The impulse form, blocked, an alternative for collide on large arrays, was not "
+        "adopted. With d = u1 − u2, s = m1 + m2 and q = (1 + e) d / s it gives v1 = u1 − m2 q "
+        "and v2 = u2 + m1 q, computed in slices of 8,192 elements with scratch buffers reused "
+        "so that its temporaries stay in the L2 cache. Why not: at e = 0 it gives the two "
+        "bodies velocities that differ by a rounding (in about half of 10^5 random cases, found "
+        "2026-12-13), so bodies that must move on together drift apart; collide's "
+        "centre-of-mass form gives both the same bits. What it would still buy, from the full "
+        f"run of commit cd696e7 on 2026-12-16 on {_BUILD_MACHINE}: nothing where collide's "
+        "compiled pass applies (1,000,000 cases: 7.95 ms, 3.92x the memory-bandwidth bound, "
+        "minima 3.89x, against collide's 1.6 ms, 0.79x; 20,000,000 cases: 3.05x against "
+        "1.00x); where collide takes its general array path (arrays too small for the compiled "
+        "pass, or outside its common case), 3.5 times the speed (1,000,000 cases: 7.95 ms "
+        "against 28.2 ms, 3.92x the bound against 14x; 20,000,000 cases: 3.05x against 22x, "
+        "minima 2.99x against 12x) "
+        "with a quarter of the temporaries (15.4 MiB against 61 MiB). On problem (a) it took "
+        "8.92 ns per case [7.52 ns – 11 ns], with a max velocity error of 7.6e-16 (median "
+        "6.4e-17): as accurate as the other closed forms.",
+    ),
+    "render": (
+        "Stills encoded once need x264's force-cfr "
+        "(collision_lessons.pipeline.encoder.VARIABLE_RATE_OPTIONS): without it x264's rate "
+        "control weighs each picture by how long it is shown, so a long still gets the bits of "
+        f"its whole duration. Measured 2026-12-16 on {_BUILD_MACHINE}, on the rebound lesson "
+        "at 1080p (30 fps) and equal-mass-exchange at preview: 1.12 MB and 582 KB with "
+        "force-cfr, 1.31 MB and 634 KB without it, 1.17 MB and 599 KB at constant frame rate.",
+        "Text and formulas drop the SVG paths Manim keeps after making their points "
+        "(scenes.kit.theme): every copy of a mobject (each Transform, FadeIn and FadeOut makes "
+        f"some) deep-copied them. Measured 2026-12-16 on {_BUILD_MACHINE}: for a line of text "
+        "the paths were 88 % of the time of copying it, and copies were over half of a "
+        "lesson's build; the ten lessons' builds (dry run, low quality, in one process, one "
+        "run each) took 21.4 s of CPU without the paths against 37.3 s with them.",
+        "A build that skips its animations draws nothing (scenes.kit.skipping."
+        "SkippingRenderer): Manim's renderer draws every play while skipping too, and throws "
+        f"the pictures away. Measured 2026-12-16 on {_BUILD_MACHINE}: that drawing was a third "
+        "of a skipped build's CPU; building the ten lessons a second time in one process took "
+        "11.5 s with Manim's renderer and 7.5 s with this one.",
+    ),
+    "cluster": (
+        "A render process on a Dask worker runs without the environment the nanny sets for the "
+        "worker process (collision_lessons.cluster.task.render_environment): its "
+        "MALLOC_TRIM_THRESHOLD_=65536 makes glibc give the frames' buffers back to the kernel, "
+        f"and they fault in again. Measured 2026-12-16 on {_BUILD_MACHINE}: with it a preview "
+        "render took 27 % more CPU time, its system time three times as much.",
+    ),
+}
+
+
+def fmt_time(seconds: float) -> str:
+    """A duration with a unit that keeps 3 significant digits: 412 ns, 3.05 ms, 12.4 s."""
+    if not math.isfinite(seconds):
+        return "n/a"
+    for scale, unit in ((1.0, "s"), (1e-3, "ms"), (1e-6, "µs"), (1e-9, "ns")):
+        if abs(seconds) >= scale or unit == "ns":
+            value = seconds / scale
+            return f"{value:.3g} {unit}" if value < 1000 else f"{value:.0f} {unit}"
+    return f"{seconds:.3g} s"  # pragma: no cover - the loop always returns
+
+
+def fmt_err(x: float) -> str:
+    """An error: 0 when exactly zero, inf when an answer is missing, else 2 significant digits."""
+    if x == 0:
+        return "0"
+    if math.isnan(x):
+        return "n/a"
+    if math.isinf(x):
+        return "inf"
+    return f"{x:.2g}" if 1e-3 <= abs(x) < 1e3 else f"{x:.1e}"
+
+
+def fmt_ratio(x: float) -> str:
+    return "n/a" if not math.isfinite(x) else f"{x:.2f}x" if x < 10 else f"{x:.0f}x"
+
+
+def fmt_bytes(n: float) -> str:
+    for scale, unit in ((2**30, "GiB"), (2**20, "MiB"), (2**10, "KiB")):
+        if n >= scale:
+            return f"{n / scale:.3g} {unit}"
+    return f"{n:.0f} B"
 
 
 def _escape(cell: str) -> str:
@@ -26,7 +182,7 @@ def _table(t: Table) -> list[str]:
     lines.append("|" + "|".join("---" for _ in t.columns) + "|")
     lines += ["| " + " | ".join(_escape(c) for c in row) + " |" for row in t.rows]
     lines.append("")
-    lines += [f"{note}" for note in t.notes]
+    lines += t.notes
     if t.notes:
         lines.append("")
     return lines
@@ -79,10 +235,20 @@ def _targets(sections: Sequence[Section]) -> list[str]:
     return lines
 
 
+def _findings(key: str) -> list[str]:
+    found = FINDINGS.get(key, ())
+    if not found:
+        return []
+    lines = ["**Measured once, not re-measured by this run**", ""]
+    for finding in found:
+        lines += [finding, ""]
+    return lines
+
+
 def _section(s: Section, docs: Path) -> list[str]:
     lines = [f"## {s.title}", ""]
     if s.not_measured:
-        return [*lines, f"Not measured in this run: {s.not_measured}", ""]
+        return [*lines, f"Not measured in this run: {s.not_measured}", "", *_findings(s.key)]
     if math.isfinite(s.seconds):
         lines += [f"This section took {fmt_time(s.seconds)}.", ""]
     for paragraph in s.intro:
@@ -94,7 +260,7 @@ def _section(s: Section, docs: Path) -> list[str]:
         lines += [f"![{caption}]({rel})", "", f"*{caption}.*", ""]
     for note in s.notes:
         lines += [note, ""]
-    return lines
+    return lines + _findings(s.key)
 
 
 def render_markdown(machine: Machine, cfg: BenchConfig, sections: Sequence[Section], *,

@@ -25,7 +25,7 @@ def test_a_group_with_no_process_spent_nothing() -> None:
 
 def test_the_paper_estimate_takes_every_quality_from_section_2_of_the_same_run() -> None:
     from benchmarks.cluster_bench import LOCAL, _estimate_table
-    from benchmarks.report_model import Section
+    from benchmarks.report import Section
 
     lessons = {f"lesson-{k}": {"entry": {"render_seconds": 10.0 + k, "bytes": {"v.mp4": 1000}}}
                for k in range(3)}
@@ -41,3 +41,18 @@ def test_the_paper_estimate_takes_every_quality_from_section_2_of_the_same_run()
     sources = data["estimate_inputs"]["sources"]
     assert len(sources) == 4 and all("section 2 of this run" in s and "x 1.20" in s
                                      for s in sources)
+
+
+def test_without_section_2_in_the_run_the_estimate_takes_this_sections_own_runs() -> None:
+    from benchmarks.cluster_bench import LOCAL, _estimate_table
+    from benchmarks.report import Section, fmt_time
+
+    data = {"runs": {"preview": {LOCAL: {"costs": {"lesson-0": (12.0, 1000)}}}}}
+    section = Section("cluster", "4")
+    _estimate_table(section, data, {}, None)
+    (table,) = section.tables
+    assert "10 renders (10 lessons x 1 qualities)" in table.title
+    assert data["estimate_inputs"]["sources"] == [
+        "preview: this run (`--jobs 2`, wall time under this run's load)"]
+    # One worker: ten renders of 12 s (and 1000 bytes at 1 Gbit/s) on its two slots.
+    assert table.rows[0][:3] == ["1", "2", fmt_time(5 * (12.0 + 1000 / 125e6))]

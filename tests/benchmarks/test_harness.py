@@ -8,65 +8,67 @@ that the benchmark page reports.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from fractions import Fraction
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from benchmarks import bounce_methods as B
 from benchmarks import harness
-from benchmarks import methods as M
+from benchmarks import problem_a as M
+from benchmarks import problem_b as B
 from benchmarks.clacks import clacks_count, clacks_loop
 from benchmarks.config import PRESETS, preset
 from benchmarks.harness import Timing, measure
 from benchmarks.machine import describe_machine
-from benchmarks.problems import (
-    bounce_exact,
-    exact_velocities,
-    two_body_cases,
-    velocity_errors,
-)
-from benchmarks.proposals import collide_blocked
+from benchmarks.problem_a import exact_velocities, two_body_cases, velocity_errors
+from benchmarks.problem_b import bounce_exact
 
 U = 2.0**-53
 
 
-def test_measure_runs_the_requested_repeats_and_keeps_the_last_value() -> None:
-    calls = []
-    got = measure(lambda: calls.append(1) or len(calls), label="count", repeats=4, number=3,
-                  warmup=2, cases=10)
-    assert got.timing.repeats == 4
-    assert len(calls) == 2 + 4 * 3
-    assert got.value == len(calls)
-    t = got.timing
-    assert t.minimum <= t.median <= t.maximum
-    assert t.per_case == t.median / 10
-
-
-def test_automatic_warmup_discards_a_short_first_call() -> None:
-    calls = []
-    got = measure(lambda: calls.append(1), label="short", repeats=3, number=1)
-    assert got.timing.repeats == 3
-    assert len(calls) == 4
-
-
-def test_automatic_number_makes_short_calls_add_up_to_a_measurable_repeat(monkeypatch) -> None:
-    # A clock that advances 2 ms per call, so the count does not depend on the machine's load
-    # (with a real sleep a loaded machine stretched the first call and the count fell short).
+def _fake_clock(monkeypatch: pytest.MonkeyPatch, seconds_per_call: float
+                ) -> tuple[list[int], Callable[[], int]]:
+    """A function that takes ``seconds_per_call`` on a clock of the test's own, so the calls
+    counted do not depend on the machine's load; returns the calls made and the function."""
     now = [0.0]
-    calls = []
+    calls: list[int] = []
 
-    def short() -> None:
+    def fn() -> int:
         calls.append(1)
-        now[0] += 0.002
+        now[0] += seconds_per_call
+        return len(calls)
 
     monkeypatch.setattr(harness, "time", SimpleNamespace(perf_counter=lambda: now[0]))
-    got = measure(short, label="short", repeats=2)
+    return calls, fn
+
+
+def test_short_calls_add_up_to_a_measurable_repeat_after_a_warm_up(monkeypatch) -> None:
+    calls, fn = _fake_clock(monkeypatch, 0.002)
+    got = measure(fn, label="short", repeats=2, cases=10)
     per_repeat = math.ceil(harness.REPEAT_AT_LEAST / 0.002)
     assert got.timing.repeats == 2
-    assert len(calls) == 1 + 2 * per_repeat  # one call to judge, then two timed repeats
+    assert len(calls) == 1 + 2 * per_repeat  # one warm-up call to judge, then two repeats
     assert got.timing.seconds == pytest.approx((0.002, 0.002))
+    assert got.value == len(calls)  # the value of the last call
+    assert got.timing.per_case == pytest.approx(0.002 / 10)
+
+
+def test_a_long_first_call_is_kept_as_the_first_repeat(monkeypatch) -> None:
+    calls, fn = _fake_clock(monkeypatch, 2 * harness.WARMUP_BELOW)
+    got = measure(fn, label="long", repeats=3)
+    assert len(calls) == 3 and got.timing.repeats == 3
+    t = got.timing
+    assert t.minimum <= t.median <= t.maximum
+
+
+def test_interleaved_timings_time_every_function_in_each_repeat(monkeypatch) -> None:
+    calls, fn = _fake_clock(monkeypatch, 0.1)
+    timings = harness.measure_interleaved({"a": fn, "b": fn}, repeats=3, cases=4)
+    assert set(timings) == {"a", "b"} and len(calls) == 2 + 2 * 3
+    assert all(t.seconds == pytest.approx((0.1,) * 3) and t.cases == 4
+               for t in timings.values())
 
 
 def test_a_timing_needs_at_least_one_repeat() -> None:
@@ -117,21 +119,6 @@ def test_sympy_substitution_gives_the_closed_form() -> None:
     cases = two_body_cases(3)
     v1, v2 = M.sympy_substitution(cases)
     assert velocity_errors(cases, v1, v2, exact_velocities(cases)).max() < 8 * U
-
-
-def test_the_proposed_collide_is_accurate_and_keeps_the_core_contract() -> None:
-    from collision_core import collide
-
-    cases = two_body_cases(3000)
-    v1, v2 = collide_blocked(cases.m1, cases.m2, cases.u1, cases.u2, cases.e, block=256)
-    assert velocity_errors(cases, v1, v2, exact_velocities(cases)).max() < 8 * U
-    walls = np.array([math.inf, 2.0]), np.array([1.0, math.inf])
-    got = collide_blocked(*walls, np.array([0.0, 3.0]), np.array([-1.0, 0.0]),
-                          np.array([0.5, 1.0]))
-    want = collide(*walls, np.array([0.0, 3.0]), np.array([-1.0, 0.0]), np.array([0.5, 1.0]))
-    assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
-    with pytest.raises(ValueError, match="e must be in"):
-        collide_blocked(np.ones(3), np.ones(3), np.ones(3), np.zeros(3), np.array([0.1, 1.2, 0]))
 
 
 def test_the_per_frame_method_sees_every_collision_up_to_a_frame_late() -> None:

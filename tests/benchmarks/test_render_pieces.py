@@ -59,7 +59,7 @@ def test_the_narration_benchmark_times_synthesis_against_the_speech_it_makes() -
 
 def test_the_narration_breakdown_shows_each_lessons_parts_from_the_manifests() -> None:
     from benchmarks.narration_bench import _breakdown
-    from benchmarks.report_model import fmt_time
+    from benchmarks.report import fmt_time
 
     parts = {"synthesis": 6.5, "sound": 1.2}
     runs = {"silent": {"duration": 60.0, "render_seconds": 20.0, "seconds": {}},

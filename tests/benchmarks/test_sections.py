@@ -12,12 +12,11 @@ from pathlib import Path
 
 import pytest
 
-from benchmarks.cli import PRESET_NAMES, SECTIONS, run_bench
-from benchmarks.config import PRESETS, preset
+from benchmarks.__main__ import SECTIONS, build_parser, run_bench
+from benchmarks.config import preset
 from benchmarks.core_bench import run_core_section
 from benchmarks.machine import describe_machine
-from benchmarks.report import render_markdown
-from benchmarks.report_model import Section, Table, Target, fmt_err, fmt_time
+from benchmarks.report import FINDINGS, Section, Table, Target, fmt_err, fmt_time, render_markdown
 from benchmarks.stress_bench import run_stress_section
 
 
@@ -86,7 +85,7 @@ def test_the_stress_section_tabulates_worst_errors(tmp_path: Path) -> None:
 def test_a_run_writes_the_page_and_the_results_with_unselected_sections_marked(
         tmp_path: Path) -> None:
     out = tmp_path / "docs" / "BENCHMARKS.md"
-    _, ok = run_bench(preset("tiny"), [3], out, command="collision-lessons bench test",
+    _, ok = run_bench(preset("tiny"), [3], out, command="python -m benchmarks test",
                              log=lambda _: None)
     assert ok
     text = out.read_text()
@@ -95,7 +94,7 @@ def test_a_run_writes_the_page_and_the_results_with_unselected_sections_marked(
     assert "Not measured in this run: section 2 was not selected" in text
     assert "load average at start" in text and "run time of the whole benchmark" in text
     raw = json.loads((tmp_path / "docs" / "benchmarks" / "results.json").read_text())
-    assert raw["command"] == "collision-lessons bench test"
+    assert raw["command"] == "python -m benchmarks test"
     assert [s["key"] for s in raw["sections"]] == ["core", "render", "stress", "cluster"]
 
 
@@ -127,23 +126,37 @@ def test_the_page_shows_targets_met_and_missed() -> None:
                                       total_seconds=1.0, load_end=(0, 0, 0), docs=Path("docs"))
 
 
+def test_findings_measured_once_are_on_the_page_whether_or_not_their_section_ran() -> None:
+    # The page is generated: what the harness no longer measures (the rejected impulse form,
+    # the kit's measured changes) must come from the generator, dated, in every run.
+    ran = Section("core", "1. Core")
+    skipped = Section("render", "2. Render", not_measured="section 2 was not selected")
+    text = render_markdown(describe_machine(), preset("tiny"), [ran, skipped], command="c",
+                           total_seconds=1.0, load_end=(0, 0, 0), docs=Path("docs"))
+    for key in ("core", "render"):
+        assert FINDINGS[key]
+        for finding in FINDINGS[key]:
+            # Each with the date and the machine it was measured on.
+            assert finding in text
+            assert "2026-12-16" in finding and "2-core build machine" in finding
+    assert text.index(FINDINGS["render"][0]) > text.index("Not measured in this run: section 2")
+    assert "impulse form" in FINDINGS["core"][0] and "at e = 0" in FINDINGS["core"][0]
+
+
 def test_numbers_are_formatted_with_units_and_edge_cases() -> None:
     assert fmt_time(3.05e-3) == "3.05 ms" and fmt_time(412e-9) == "412 ns"
     assert fmt_err(0.0) == "0" and fmt_err(math.inf) == "inf" and fmt_err(3.1e-16) == "3.1e-16"
 
 
 def test_the_bench_command_takes_its_presets_and_sections() -> None:
-    import argparse
-
-    from benchmarks.cli import add_arguments
-
-    parser = argparse.ArgumentParser()
-    add_arguments(parser)
+    parser = build_parser()
     args = parser.parse_args(["--quick", "--sections", "1,3"])
     assert args.sections == [1, 3] and args.quick
-    assert set(PRESET_NAMES) == set(PRESETS) and sorted(SECTIONS) == [1, 2, 3, 4]
-    with pytest.raises(SystemExit):
-        parser.parse_args(["--sections", "5"])
+    assert parser.parse_args(["--preset", "tiny"]).preset == "tiny"
+    assert sorted(SECTIONS) == [1, 2, 3, 4]
+    for wrong in (["--sections", "5"], ["--preset", "huge"]):
+        with pytest.raises(SystemExit):
+            parser.parse_args(wrong)
 
 
 def test_the_benchmarks_are_not_shipped_and_not_a_command_of_the_tool() -> None:

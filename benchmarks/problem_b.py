@@ -1,4 +1,9 @@
-"""Comparison methods for problem (b): a ball dropped on a floor, its first 20 bounces.
+"""Section 1, problem (b): a ball dropped on a floor, its first 20 bounces, every method
+against the exact answer.
+
+The ball falls from h = 1 m on a floor with e = 0.77 and g = 9.8 m/s^2 (the module's value).
+The exact answer uses :class:`fractions.Fraction` and the square root ``t0 = sqrt(2 h / g)``
+to 40 digits by integer square root.
 
 The closed forms give impact times and apex heights directly; the stepping methods (a stiff
 spring floor, per-frame semi-implicit Euler, pymunk) produce a sampled trajectory from which
@@ -10,34 +15,40 @@ the highest sampled height between two impacts.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import partial
 from typing import Any
 
 import numpy as np
 
-from benchmarks.methods import PYMUNK_SLOP, spring_constants
-from benchmarks.problems import (
-    BOUNCE_E,
-    BOUNCE_G,
-    BOUNCE_H,
-    BOUNCE_N,
-    FloatArray,
-)
+from benchmarks.config import BenchConfig
+from benchmarks.harness import measure
+from benchmarks.problem_a import PYMUNK_SLOP, FloatArray, MethodResult, spring_constants
 
 __all__ = [
+    "BOUNCE_N",
     "FLOOR_KINDS",
-    "PYMUNK_BALL_RADIUS",
+    "BounceExact",
     "BounceRun",
+    "bounce_exact",
     "bounce_fraction",
     "bounce_loop",
     "bounce_numpy",
     "bounce_sympy",
     "euler_bounce",
     "pymunk_bounce",
+    "run_problem_b",
     "spring_bounce",
+    "verdict",
 ]
 
+#: The problem, as exact decimals: the float inputs are the nearest doubles to these.
+BOUNCE_H = Fraction(1)
+BOUNCE_E = Fraction(77, 100)
+BOUNCE_G = Fraction(98, 10)
+BOUNCE_N = 20
 H, E, G = float(BOUNCE_H), float(BOUNCE_E), float(BOUNCE_G)
 #: Ball radius (m) for pymunk, which needs a shape; heights are of the ball's bottom.
 PYMUNK_BALL_RADIUS = 0.05
@@ -46,6 +57,52 @@ FLOOR_KINDS = ("segment", "box")
 #: How long the stepping methods run (s): past the exact time to rest (3.48 s), to show
 #: where the ball ends up.
 STEP_T_END = 4.5
+#: A ball that ends the run more than this far below the floor (m) has gone through it (the
+#: pymunk ball's radius: its centre is below the floor's surface).
+THROUGH_FLOOR = 0.05
+#: Below this (m) at the end, it rests inside the floor.
+INSIDE_FLOOR = 1e-3
+#: Bounce times within this (s) of the exact ones count as exact for the closed forms.
+EXACT_TIME = 1e-9
+
+
+def _sqrt_fraction(x: Fraction, digits: int = 40) -> Fraction:
+    """sqrt(x) to ``digits`` decimal digits (rounded down), as an exact rational."""
+    scale = 10 ** (2 * digits)
+    return Fraction(math.isqrt(x.numerator * scale // x.denominator), 10**digits)
+
+
+@dataclass(frozen=True)
+class BounceExact:
+    """The exact answer: impact times T_1..T_n (s) and apex heights after them (m).
+
+    T_1 = t0 = sqrt(2 h / g) and T_(k+1) = T_k + 2 e^k t0 (each flight after bounce k lasts
+    2 e^k t0); the apex after bounce k is e^(2k) h (docs/PHYSICS.md).
+    """
+
+    impact_times: tuple[Fraction, ...]
+    apex_heights: tuple[Fraction, ...]
+    t0: Fraction
+
+    @property
+    def n(self) -> int:
+        return len(self.impact_times)
+
+    def next_impact(self) -> Fraction:
+        """T_(n+1): the first impact after the ones listed."""
+        return self.impact_times[-1] + 2 * BOUNCE_E**self.n * self.t0
+
+
+def bounce_exact(n: int = BOUNCE_N) -> BounceExact:
+    """The exact answer for the first ``n`` bounces."""
+    if n < 1:
+        raise ValueError(f"n must be >= 1, got {n}")
+    t0 = _sqrt_fraction(2 * BOUNCE_H / BOUNCE_G)
+    times = [t0]
+    for k in range(1, n):
+        times.append(times[-1] + 2 * BOUNCE_E**k * t0)
+    heights = tuple(BOUNCE_E ** (2 * k) * BOUNCE_H for k in range(1, n + 1))
+    return BounceExact(tuple(times), heights, t0)
 
 
 @dataclass(frozen=True)
@@ -101,9 +158,7 @@ def bounce_numpy(n: int = BOUNCE_N) -> BounceRun:
 def bounce_fraction(n: int = BOUNCE_N, digits: int = 40) -> BounceRun:
     """Exact rationals on the float inputs h, e, g; sqrt(2h/g) to ``digits`` digits."""
     h, e, g = Fraction(H), Fraction(E), Fraction(G)
-    x = 2 * h / g
-    scale = 10 ** (2 * digits)
-    t0 = Fraction(math.isqrt(x.numerator * scale // x.denominator), 10**digits)
+    t0 = _sqrt_fraction(2 * h / g, digits)
     times, heights = [], []
     t, ek = t0, Fraction(1)
     for _ in range(n):
@@ -167,7 +222,7 @@ def spring_bounce(dt: float, *, n: int = BOUNCE_N, t_end: float = STEP_T_END) ->
     """The floor as a stiff spring-damper, semi-implicit Euler at a fixed step ``dt`` (s).
 
     Below the floor (y < 0) the ball feels -k y - c v per unit mass, with the constants of
-    :func:`~benchmarks.methods.spring_constants` (contact time SPRING_CONTACT_TIME,
+    :func:`~benchmarks.problem_a.spring_constants` (contact time SPRING_CONTACT_TIME,
     rebound e for a contact without gravity). An impact is the step at which y becomes < 0.
     A step larger than 2 / omega0 makes the scheme unstable: the ball gains energy.
     """
@@ -259,3 +314,104 @@ def pymunk_bounce(
         v_before = v
         reader.sample(y)
     return reader.run(ball.position.y - r)
+
+
+def _core_schedule() -> BounceRun:
+    from collision_core import bounce_schedule
+
+    s = bounce_schedule(H, E, G, BOUNCE_N)
+    heights = np.asarray(s.apex_heights, dtype=float)
+    return BounceRun(np.asarray(s.impact_times, dtype=float), heights, BOUNCE_N, 0.0, 0.0,
+                     float(heights[0]))
+
+
+def _core_simulate(t_end: float) -> BounceRun:
+    """`simulate` with a floor and the ball, to midway between impacts 20 and 21; apexes from
+    `Run.positions` at ``T_k + v_k / g`` (the top of each flight)."""
+    from collision_core import Body, simulate
+
+    run = simulate(
+        [Body(math.inf, 0.0, 0.0, name="floor"), Body(1.0, H, 0.0, name="ball")],
+        restitution=E,
+        gravity=G,
+        t_end=t_end,
+    )
+    events = run.events[:BOUNCE_N]
+    times = np.array([ev.time for ev in events])
+    rebound = np.array([ev.v_j for ev in events])
+    heights = run.positions(times + rebound / G)[:, 1] if len(times) else np.array([])
+    lowest = float(run.positions(np.linspace(0.0, t_end, 2001))[:, 1].min())
+    return BounceRun(times, heights, run.n_events, lowest, float(run.positions([t_end])[0, 1]),
+                     float(heights.max()) if len(heights) else math.nan)
+
+
+def _score(run: BounceRun, exact: BounceExact, step: float) -> tuple[dict[str, float],
+                                                                     dict[str, int]]:
+    """Errors of the first 20 impacts and apexes, matched in order, and what went wrong."""
+    m = min(len(run.impact_times), exact.n)
+    t_err = [abs(Fraction(float(run.impact_times[k])) - exact.impact_times[k]) for k in range(m)]
+    h_err = [abs(Fraction(float(run.apex_heights[k])) - exact.apex_heights[k]) for k in range(m)]
+    rel = [float(err / exact.apex_heights[k]) for k, err in enumerate(h_err)]
+    in_step = 0
+    for err in t_err:
+        if float(err) > max(step, EXACT_TIME):
+            break
+        in_step += 1
+    errors = {
+        "time_max": float(max(t_err)) if t_err else math.inf,
+        "apex_abs_max": float(max(h_err)) if h_err else math.inf,
+        "apex_rel_max": max(rel) if rel else math.inf,
+        "apex_rel_first10": max(rel[:10]) if rel else math.inf,
+        "lowest": run.lowest,
+        "final_height": run.final_height,
+        "highest_after_first": run.highest_after_first,
+    }
+    if m < exact.n:
+        errors["apex_rel_max"] = errors["time_max"] = math.inf
+    counts = {"impacts_seen": run.impacts_seen, "bounces_in_step": in_step,
+              "matched": m, "missed": max(0, exact.n - run.impacts_seen)}
+    return errors, counts
+
+
+def verdict(errors: dict[str, float], counts: dict[str, int]) -> str:
+    """What went wrong, in words: unstable, through the floor, missed bounces."""
+    words = []
+    if errors.get("highest_after_first", 0.0) > H * (1 + 1e-9):
+        words.append("gains energy (unstable)")
+    final = errors.get("final_height", 0.0)
+    if final < -THROUGH_FLOOR:
+        words.append(f"ball through the floor (ends {-final:.3g} m below it)")
+    elif final < -INSIDE_FLOOR:
+        words.append(f"rests {-100 * final:.2g} cm inside the floor")
+    if counts.get("missed", 0):
+        words.append(f"misses bounces ({counts['impacts_seen']} of {BOUNCE_N} seen)")
+    return "; ".join(words) or "ok"
+
+
+def run_problem_b(cfg: BenchConfig) -> list[MethodResult]:
+    exact = bounce_exact(BOUNCE_N)
+    t_mid = float((exact.impact_times[-1] + exact.next_impact()) / 2)
+    results: list[MethodResult] = []
+
+    def add(method: str, family: str, fn: Callable[[], BounceRun], step: float) -> None:
+        got = measure(fn, label=method, repeats=cfg.repeats)
+        errors, counts = _score(got.value, exact, step)
+        results.append(MethodResult(method, family, got.timing, errors, counts,
+                                    verdict(errors, counts)))
+
+    add("closed form, Python loop", "closed form", bounce_loop, 0.0)
+    add("closed form, numpy", "closed form", bounce_numpy, 0.0)
+    add("collision_core.bounce_schedule", "core", _core_schedule, 0.0)
+    add("exact Fraction (sqrt to 40 digits)", "exact", bounce_fraction, 0.0)
+    add("sympy substitution", "exact", bounce_sympy, 0.0)
+    add("collision_core.simulate (gravity, floor)", "core", lambda: _core_simulate(t_mid), 0.0)
+    for dt in cfg.spring_dts_bounce:
+        add(f"stiff spring floor, dt = {dt:g} s", "spring", partial(spring_bounce, dt), dt)
+    for rate in cfg.frame_rates:
+        add(f"per-frame Euler, {rate:g} steps/s", "per-frame", partial(euler_bounce, rate),
+            1.0 / rate)
+    for floor in FLOOR_KINDS:
+        for rate in cfg.frame_rates:
+            add(f"pymunk, {floor} floor, {rate:g} steps/s", "pymunk",
+                partial(pymunk_bounce, rate, floor), 1.0 / rate)
+    return results
