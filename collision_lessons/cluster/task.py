@@ -138,8 +138,8 @@ def _cancelled(worker: Any, key: Any) -> bool:
 def render_environment() -> dict[str, str]:
     """This worker's environment without what Dask's nanny set for the worker process itself
     (``distributed.nanny.pre-spawn-environ``): a render process runs as a local render's does.
-    Its ``MALLOC_TRIM_THRESHOLD_=65536`` alone cost a preview render 27 % more CPU time (the
-    frames' buffers go back to the kernel and fault in again: system time x 3)."""
+    Its ``MALLOC_TRIM_THRESHOLD_=65536`` makes the frames' buffers go back to the kernel and
+    fault in again, which costs a render CPU time (docs/BENCHMARKS.md, section 4)."""
     import dask
     import distributed  # noqa: F401  (its defaults are Dask's configuration once imported)
 

@@ -49,8 +49,7 @@ KEYFRAME_INTERVAL_S = 2.0
 #: order (players, module docstring). x264's ``force-cfr``: its rate control counts each
 #: picture as one frame period instead of weighing it by how long it lasts (a 10 s still
 #: would get the bits of 10 s of video); the timestamps written are still the pictures' own.
-#: Measured on the rebound lesson at 1080p30 and equal-mass-exchange at preview: 1.12 MB and
-#: 582 KB with both, 1.31 MB and 634 KB without force-cfr, 1.17 MB and 599 KB at constant rate.
+#: The sizes with and without force-cfr: docs/BENCHMARKS.md, section 2, "Measured once".
 VARIABLE_RATE_OPTIONS = (("bf", "0"), ("x264-params", "force-cfr=1"))
 
 

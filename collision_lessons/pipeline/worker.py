@@ -78,9 +78,9 @@ PROGRESS_INTERVAL_S = 0.5
 PUBLISHED_MODE = 0o644
 #: Longest one-line cause reported for a failure.
 MAX_CAUSE = 400
-#: x264's speed preset. Manim sets only crf 23, which leaves x264 at its "medium" preset: that
-#: encoding was 92 % of a 1080p lesson's render. "veryfast" at the same crf measured 102 s ->
-#: 80 s for a lesson and a 16 % smaller file (docs/BENCHMARKS.md, "Encoder speed presets").
+#: x264's speed preset. Manim sets only crf 23, which leaves x264 at its "medium" preset, and
+#: encoding is the largest stage of a render: "veryfast" at the same crf renders faster and
+#: writes a smaller file (docs/BENCHMARKS.md, section 2, "Encoder speed presets").
 ENCODER_PRESET = "veryfast"
 
 

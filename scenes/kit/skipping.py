@@ -3,9 +3,9 @@
 A scene built with ``skip_animations`` (a build without video: the tests' builds, ``dry_run``)
 still has Manim draw every play: the still mobjects into a background image, then the moving
 ones over it, and a copy of the canvas for each frozen wait, all thrown away, because
-``CairoRenderer.update_frame`` ignores skipping unless told not to. That drawing was a third of
-a skipped build's CPU: building the ten lessons a second time in one process took 11.5 s with
-Manim's renderer and 7.5 s with this one (measured 2026-12-16, one process, same machine).
+``CairoRenderer.update_frame`` ignores skipping unless told not to. That drawing is a large
+share of a skipped build's CPU, spent on pictures nobody sees (docs/BENCHMARKS.md, section 2,
+"Measured once").
 
 While skipping, this renderer draws nothing; the mobjects, the animations' end states, the
 timeline and the captions are what they were. While not skipping (every frame of a video) it

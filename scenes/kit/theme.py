@@ -217,7 +217,8 @@ def _without_svg_paths(glyphs: _Glyphs) -> _Glyphs:
 
     Manim keeps each glyph's svgelements path after turning it into points, and every copy of
     the mobject deep-copies them (each Transform, FadeIn and FadeOut copies what it animates):
-    for a line of text that is 88 % of the copy, and copies are over half of a lesson's build.
+    for text they are most of a copy's work, and copying is much of a lesson's build
+    (docs/BENCHMARKS.md, section 2, "Measured once").
     Nothing reads a path once the points exist (Manim generates points once, at creation); an
     attribute deleted, not emptied, makes any later reader fail loudly.
     """
