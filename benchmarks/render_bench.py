@@ -178,6 +178,13 @@ def _noop_breakdown(copy: ProjectCopy, quality: str) -> Table:
                 continue
     total_imports = sum(imports.values())
     best = min(r.seconds for r in runs)
+    # What reading the lessons from source saves: the same check by importing the scenes.
+    loaded = min(copy.python("-c", "from scenes.kit.lessons import load_lessons; "
+                                   "load_lessons()").seconds for _ in range(3))
+    imported = min(copy.python("-c", "import importlib; from scenes.kit.lessons import "
+                                     "scene_modules; [importlib.import_module(m) for m in "
+                                     "set(scene_modules().values())]").seconds
+                   for _ in range(3))
     table = Table(f"A no-op `render --quality {quality}`: where its time goes (best of 3)",
                   ["part", "seconds"])
     table.add("the whole command", f"{best:.3f}")
@@ -185,6 +192,10 @@ def _noop_breakdown(copy: ProjectCopy, quality: str) -> Table:
     table.add("imports (python -X importtime, all top-level modules)", f"{total_imports:.3f}")
     table.add("the rest: lock, reading the manifest, hashing the inputs, the plan, the page",
               f"{best - bare - total_imports:.3f}")
+    table.add("checking every lesson from source, alone (`load_lessons()`, its own process)",
+              f"{loaded:.3f}")
+    table.add("importing every scene module instead, alone (its own process, Manim with it)",
+              f"{imported:.3f}")
     top = sorted(imports.items(), key=lambda kv: kv[1], reverse=True)[:5]
     table.notes.append("Largest imports: " + ", ".join(f"{n} {s:.3f} s" for n, s in top) + ".")
     return table

@@ -128,6 +128,13 @@ FINDINGS: dict[str, tuple[str, ...]] = {
         f"the pictures away. Measured 2026-12-16 on {_BUILD_MACHINE}: that drawing was a third "
         "of a skipped build's CPU; building the ten lessons a second time in one process took "
         "11.5 s with Manim's renderer and 7.5 s with this one.",
+        "Lessons are checked by reading their parameter classes from the scene files' source "
+        "(scenes.kit.lessons), not by importing the scene files, which import Manim and sympy: "
+        "`list`, `render --dry-run` and a no-op render each check every lesson. Measured "
+        f"2026-12-22 on {_BUILD_MACHINE}, each in its own process, five runs alternating, "
+        "medians: load_lessons() of the ten lessons 0.123 s of wall time (0.122 s of CPU) "
+        "against 1.66 s (1.90 s of CPU) for importing the ten scene modules; the no-op render's "
+        "breakdown below times both again.",
     ),
     "cluster": (
         "A render process on a Dask worker runs without the environment the nanny sets for the "

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import pytest
@@ -138,7 +139,7 @@ def test_findings_measured_once_are_on_the_page_whether_or_not_their_section_ran
         for finding in FINDINGS[key]:
             # Each with the date and the machine it was measured on.
             assert finding in text
-            assert "2026-12-16" in finding and "2-core build machine" in finding
+            assert re.search(r"\b2026-\d\d-\d\d\b", finding) and "2-core build machine" in finding
     assert text.index(FINDINGS["render"][0]) > text.index("Not measured in this run: section 2")
     assert "impulse form" in FINDINGS["core"][0] and "at e = 0" in FINDINGS["core"][0]
 
