@@ -27,7 +27,7 @@ from collision_core.derivations import symbols as sym
 from scenes.kit import theme
 from scenes.kit.derive import as_given, step_row
 from scenes.kit.motion import DrawnBody, LessonScene
-from scenes.kit.numbers import SIG_FIGS, fmt, quantity
+from scenes.kit.numbers import SIG_FIGS, fmt, marked, quantity
 from scenes.kit.params import ExpectedRun, LessonParams, param
 from scenes.kit.two_ball import choose_slowdown, slowed_text
 
@@ -170,7 +170,7 @@ class BallStackDrop(LessonScene):
                           stroke_width=2, dash_length=0.08)
         span = Line((x + 0.45, y0, 0.0), (x + 0.45, y1, 0.0), color=theme.HIGHLIGHT,
                     stroke_width=3)
-        label = theme.text(quantity(rise, "m"), theme.SMALL, theme.HIGHLIGHT)
+        label = theme.text(marked(rise, "m"), theme.SMALL, theme.HIGHLIGHT)
         label.next_to(span, RIGHT, buff=0.08)
         return VGroup(top, base, span, label)
 
@@ -178,7 +178,7 @@ class BallStackDrop(LessonScene):
         y0, y1 = FLOOR_Y, FLOOR_Y + self.scale * self.params.h
         x = AXIS_X + 0.35
         span = Line((x, y0, 0.0), (x, y1, 0.0), color=theme.TEXT, stroke_width=3)
-        label = theme.text(f"h = {quantity(self.params.h, 'm')}", theme.SMALL)
+        label = theme.text(f"h = {quantity(self.params.h, 'm', as_given=True)}", theme.SMALL)
         label.next_to(span, RIGHT, buff=0.08)
         return VGroup(span, label)
 
@@ -190,8 +190,9 @@ class BallStackDrop(LessonScene):
         self.play(FadeIn(title), run_time=0.8)
         # The balls are drawn (and simulated) larger than life so that they can be seen; the
         # rise does not depend on their size, and the screen says so.
-        given = theme.slowed_label(f"g = {quantity(p.g, 'acceleration')}    balls drawn "
-                                   f"larger than life    {slowed_text(self.slowdown)}")
+        g = quantity(p.g, "acceleration", as_given=True)
+        given = theme.slowed_label(f"g = {g}    balls drawn larger than life    "
+                                   f"{slowed_text(self.slowdown)}")
         floor = theme.floor(FLOOR_Y, AXIS_X, COLUMN_X[1] + COLUMN_HALF)
         drawn = []
         for n, run in enumerate(self.runs):
@@ -205,21 +206,22 @@ class BallStackDrop(LessonScene):
                    ("ideal: e = 1", f"real: e = {fmt(self.es[1])}")]
         for header, x in zip(headers, COLUMN_X, strict=True):
             header.move_to((x, HEADER_Y, 0.0))
-        masses = theme.lines([f"basketball: M = {quantity(p.M, 'kg')}",
-                              f"tennis ball: m = {quantity(p.m, 'kg')}"], theme.BODY,
-                             width=PANEL_WIDTH)
+        masses = theme.lines([f"basketball: M = {quantity(p.M, 'kg', as_given=True)}",
+                              f"tennis ball: m = {quantity(p.m, 'kg', as_given=True)}"],
+                             theme.BODY, width=PANEL_WIDTH)
         for line in masses:
             line.align_to(masses, LEFT)
         masses.move_to((PANEL_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
         self.play(*[FadeIn(m) for m in (self._axis(), floor, *drawn, *headers, given, masses)],
                   run_time=1.0)
-        self.narrate(caption=f"A tennis ball of {quantity(p.m, 'kg')} rests on a basketball of "
-                             f"{quantity(p.M, 'kg')}. They are dropped together.")
+        self.narrate(caption=f"A tennis ball of {quantity(p.m, 'kg', as_given=True)} rests on a "
+                             f"basketball of {quantity(p.M, 'kg', as_given=True)}. They are "
+                             "dropped together.")
         drop = self._drop_mark()
         self.narrate(FadeIn(drop), run_time=0.6,
                      caption=f"On the left the balls are perfectly elastic; on the right, "
-                             f"real balls with e = {fmt(self.es[1])}. Both fall "
-                             f"{quantity(p.h, 'm')}.")
+                             f"real balls with e = {fmt(self.es[1])}. Both stacks fall "
+                             f"{quantity(p.h, 'm', as_given=True)}.")
         keys = list(self.track_runs)
         self.play(FadeOut(drop), run_time=0.5)
         self.advance_together(keys, PAUSES[0],
@@ -229,12 +231,12 @@ class BallStackDrop(LessonScene):
         ideal, real = float(self.ideal_step.value), float(self.real_steps[0].value)
         real_mark = self._rise_mark(1, real)
         self.narrate(FadeIn(real_mark), run_time=0.6,
-                     caption=f"The real tennis ball rises {quantity(real, 'm')} above where it "
+                     caption=f"The real tennis ball rises {marked(real, 'm')} above where it "
                              "was at the bounce.")
         self.advance_together(keys, PAUSES[1])
         ideal_mark = self._rise_mark(0, ideal)
         self.narrate(FadeIn(ideal_mark), run_time=0.6,
-                     caption=f"The perfectly elastic one rises {quantity(ideal, 'm')}.",
+                     caption=f"The perfectly elastic one rises {marked(ideal, 'm')}.",
                      poster=True)
 
         d = self.derivation
@@ -252,8 +254,8 @@ class BallStackDrop(LessonScene):
                      caption="The heavier the ball below, the closer it gets to 9h, never more.")
         high = float(self.real_steps[1].value)
         real_rows = VGroup(step_row([d.step("H")], width=PANEL_WIDTH, size=MATH_SIZE),
-                           theme.lines([f"e = {fmt(self.es[1])}: {quantity(real, 'm')}",
-                                        f"e = {fmt(p.e_high)}: {quantity(high, 'm')}"],
+                           theme.lines([f"e = {fmt(self.es[1])}: {marked(real, 'm')}",
+                                        f"e = {fmt(p.e_high)}: {marked(high, 'm')}"],
                                        theme.BODY, width=PANEL_WIDTH))
         for line in real_rows[1]:
             line.align_to(real_rows[1], LEFT)
@@ -261,8 +263,8 @@ class BallStackDrop(LessonScene):
         real_rows.move_to((PANEL_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
         self.narrate(FadeOut(ideal_rows), FadeIn(real_rows),
                      caption=f"Real balls have e from about {fmt(self.es[1])} to "
-                             f"{fmt(p.e_high)}: a rise of {quantity(real, 'm')} to "
-                             f"{quantity(high, 'm')}: the module's figure of about 3 m.", hold=0.5)
+                             f"{fmt(p.e_high)}: a rise of {marked(real, 'm')} to "
+                             f"{marked(high, 'm')} above the bounce, about 3 m.", hold=0.5)
         takeaway = theme.lines(["Stacked balls: the light ball",
                                 "leaves far faster than it fell.",
                                 "Ideal balls: up to 9h;",

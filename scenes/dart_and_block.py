@@ -23,7 +23,7 @@ from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
 from scenes.kit.derive import WHOLE_PAGE, Beat, as_given, play_pages, step_row
-from scenes.kit.numbers import SIG_FIGS, fmt, quantity
+from scenes.kit.numbers import SIG_FIGS, percent, quantity, stated
 from scenes.kit.params import ExpectedRun, LessonParams, param
 from scenes.kit.two_ball import TwoBallScene, plan_collision
 
@@ -59,8 +59,7 @@ PAGES = (
      Beat(((SPEED,),), "With the numbers: the speed the collision showed.")),
     (Beat((("K_i", "K_f"),), "Kinetic energy before, and after."),
      Beat((("K_f of K_i",),), "Put in V: only m / (m + M) of it is left."),
-     Beat((("Delta K", "fraction"), ("answer",)),
-          "So the fraction lost is M / (m + M). The module stops before this answer.")),
+     Beat((("Delta K", "fraction"), ("answer",)), "So the fraction lost is M / (m + M).")),
 )
 
 
@@ -97,10 +96,9 @@ class DartAndBlock(TwoBallScene):
         """The fraction lost read off the collision's own numbers."""
         s = self.k_before
         return theme.lines([
-            f"K before = {quantity(self.k_before, 'J')},   K after = "
-            f"{quantity(self.k_after, 'J', scale=s)}",
-            f"lost: {quantity(self.k_lost, 'J', scale=s)}, which is "
-            f"{fmt(self.lost)} of it",
+            f"{stated('K before', self.k_before, 'J')},   "
+            f"{stated('K after', self.k_after, 'J', scale=s)}",
+            f"{stated('lost', self.k_lost, 'J', scale=s)}: {percent(self.lost)} of it",
         ], theme.BODY)
 
     def construct(self) -> None:
@@ -110,12 +108,11 @@ class DartAndBlock(TwoBallScene):
         stage = self.open_stage(hit)
         shown = self.collision_part(
             hit,
-            intro=f"A {quantity(p.m, 'kg')} dart flies at "
-                  f"{quantity(p.v, 'm/s', signed=True)} into a {quantity(p.M, 'kg')} "
-                  "block at rest.",
+            intro=f"A {quantity(p.m, 'kg', as_given=True)} dart flies at "
+                  f"{quantity(p.v, 'm/s', signed=True, as_given=True)} into a "
+                  f"{quantity(p.M, 'kg', as_given=True)} block at rest.",
             motion="The dart sticks in the block.",
-            after=f"Together they move on slowly, at V = "
-                  f"{quantity(V, 'm/s', signed=True, scale=s)}.",
+            after=f"Together they move on slowly: {stated('V', V, 'm/s', signed=True, scale=s)}.",
             agree="Momentum is the same as before, but almost all the kinetic energy is lost: "
                   "the grey bar.",
             lost=self.k_lost,
@@ -130,14 +127,15 @@ class DartAndBlock(TwoBallScene):
         answer = step_row([self.derivation.step("answer")], width=WHOLE_PAGE.width)
         numbers = step_row([self.numbers[1]], width=WHOLE_PAGE.width)
         check = self._check()
-        takeaway = theme.lines(["A heavy block (M ≫ m) stops the dart: almost all",
-                                "its kinetic energy is lost, M/(m + M) of it."])
+        takeaway = theme.lines(["A heavy block (M ≫ m) slows the dart almost to rest:",
+                                "almost all its kinetic energy, M/(m + M) of it, is lost."])
         page = VGroup(VGroup(answer, numbers).arrange(RIGHT, buff=0.9), check, takeaway)
         page.arrange(DOWN, buff=TAKEAWAY_GAP)
         page.move_to(WHOLE_PAGE.centre)
         self.play(FadeIn(answer), run_time=0.6)
-        self.narrate(FadeIn(numbers), caption=f"With the numbers, about {fmt(self.lost)} of the "
+        self.narrate(FadeIn(numbers), caption=f"With the numbers, {percent(self.lost)} of the "
                                               "kinetic energy is lost.")
-        self.narrate(FadeIn(check), caption="The collision's own readouts agree.", poster=True)
+        self.narrate(FadeIn(check), caption="The energies before and after the collision give "
+                                            "the same share.", poster=True)
         self.narrate(FadeIn(takeaway), caption="A much heavier block turns almost all the dart's "
                                                "kinetic energy into heat and sound.", hold=1.0)

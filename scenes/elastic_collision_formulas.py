@@ -22,9 +22,9 @@ from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
 from scenes.kit.derive import WHOLE_PAGE, Beat, as_given, play_pages, step_row
-from scenes.kit.numbers import SIG_FIGS, quantity
+from scenes.kit.numbers import SIG_FIGS, quantity, stated
 from scenes.kit.params import HeadOnParams
-from scenes.kit.two_ball import TwoBallScene, plan_collision
+from scenes.kit.two_ball import TwoBallScene, outcome, plan_collision
 
 __all__ = ["ElasticCollisionFormulas", "ElasticCollisionFormulasParams", "numeric_steps"]
 
@@ -40,17 +40,21 @@ class ElasticCollisionFormulasParams(HeadOnParams):
 #: the steps of the page before that it builds on.
 PAGES = (
     (Beat((("(1)",), ("(2)",)),
-          "Momentum is conserved (1). The collision is elastic, so kinetic energy is "
-          "conserved too (2)."),
-     Beat((("(3)",), ("(4)",)), "Collect each ball's terms: (3) and (4).")),
+          "Momentum is conserved: equation (1). The collision is elastic, so kinetic energy "
+          "is conserved too: equation (2)."),
+     Beat((("(3)",), ("(4)",)),
+          "Put each ball's terms on its own side: equations (3) and (4).")),
     (Beat((("(3)",), ("(4)",))),
-     Beat((("(4)/(3)",),), "Divide (4) by (3): only the sums are left."),
-     Beat((("(5)", "(6)"),), "So the collision reverses the relative velocity (6).")),
+     Beat((("(4)/(3)",),),
+          "Divide equation (4) by equation (3): only the sums are left. We may divide, "
+          "because u₁ ≠ v₁: the balls do collide."),
+     Beat((("(5)", "(6)"),),
+          "So the collision reverses the relative velocity: equation (6).")),
     (Beat((("(3)", "(6)"),)),
-     Beat((("before (7)",),),
-          "Put v₂ = v₁ + u₁ − u₂ into (3). The last term is 2m₂u₂; the module misprints it "
-          "as 2m₁m₂."),
-     Beat((("(7)",), ("(8)",)), "Divide by m₁ + m₂ for v₁ (7), and then v₂ (8).")),
+     Beat((("before (7)",),), "Put v₂ = v₁ + u₁ − u₂ into equation (3)."),
+     Beat((("(7)",), ("(8)",)),
+          "Divide by m₁ + m₂ to get v₁: equation (7). In the same way, equation (8) gives "
+          "v₂.")),
 )
 #: The given values above the substituted (7) and (8), and the gaps between them.
 GIVEN_GAP = 0.6
@@ -78,11 +82,11 @@ class ElasticCollisionFormulas(TwoBallScene):
         self.hit = plan_collision("example", p.m1, p.m2, p.u1, p.u2)
 
     def _given(self) -> VGroup:
-        p, s = self.params, self.hit.closing_scale
-        u1 = quantity(p.u1, "m/s", signed=True, scale=s)
-        u2 = quantity(p.u2, "m/s", signed=True, scale=s)
-        return theme.lines([f"m₁ = {quantity(p.m1, 'kg')} at u₁ = {u1}",
-                            f"m₂ = {quantity(p.m2, 'kg')} at u₂ = {u2}"])
+        p = self.params
+        u1 = quantity(p.u1, "m/s", signed=True, as_given=True)
+        u2 = quantity(p.u2, "m/s", signed=True, as_given=True)
+        return theme.lines([f"m₁ = {quantity(p.m1, 'kg', as_given=True)} at u₁ = {u1}",
+                            f"m₂ = {quantity(p.m2, 'kg', as_given=True)} at u₂ = {u2}"])
 
     def _example(self) -> None:
         p = self.params
@@ -91,39 +95,47 @@ class ElasticCollisionFormulas(TwoBallScene):
         rows.arrange(DOWN, buff=NUMBERS_GAP)
         page = VGroup(given, rows).arrange(DOWN, buff=GIVEN_GAP)
         page.move_to(WHOLE_PAGE.centre)
-        self.narrate(FadeIn(given), caption=f"The module's example: {quantity(p.m1, 'kg')} at "
-                                            f"{quantity(p.u1, 'm/s', signed=True)} meets "
-                                            f"{quantity(p.m2, 'kg')} at "
-                                            f"{quantity(p.u2, 'm/s', signed=True)}.")
-        v1, v2 = self.hit.v
-        s = self.hit.closing_scale
+        self.narrate(FadeIn(given),
+                     caption=f"An example: a {quantity(p.m1, 'kg', as_given=True)} ball at "
+                             f"{quantity(p.u1, 'm/s', signed=True, as_given=True)} meets a "
+                             f"{quantity(p.m2, 'kg', as_given=True)} ball at "
+                             f"{quantity(p.u2, 'm/s', signed=True, as_given=True)}.")
         self.narrate(FadeIn(rows[0]), run_time=1.0,
-                     caption=f"Into (7): v₁ = {quantity(v1, 'm/s', signed=True, scale=s)}.")
+                     caption=f"Put the numbers into equation (7): {self._velocity(0)}.")
         self.narrate(FadeIn(rows[1]), run_time=1.0,
-                     caption=f"Into (8): v₂ = {quantity(v2, 'm/s', signed=True, scale=s)}. "
-                             "The heavy ball stops.", hold=0.5)
+                     caption=f"And into equation (8): {self._velocity(1)}. {self._does(1)}.",
+                     hold=0.5)
         self.play(FadeOut(page), run_time=0.6)
+
+    def _velocity(self, i: int) -> str:
+        """v₁ or v₂ after the collision, "=" or "≈" as the value is."""
+        hit = self.hit
+        return stated(("v₁", "v₂")[i], hit.v[i], "m/s", signed=True, scale=hit.closing_scale)
+
+    def _does(self, i: int) -> str:
+        """What ball ``i`` does, in words: "Ball 2 stops", "Ball 1 bounces back"."""
+        hit = self.hit
+        return f"Ball {i + 1} {outcome(hit.u[i], hit.v[i], scale=hit.closing_scale)}"
 
     def construct(self) -> None:
         hit = self.hit
-        s = hit.closing_scale
         title = self.title_card()
         self.play(FadeIn(title), run_time=0.8)
         play_pages(self, self.derivation, PAGES, keep_last=False)
         self._example()
 
         self.open_stage(hit, title=False, run_time=0.6)
-        v1, v2 = hit.v
         shown = self.collision_part(
             hit,
             intro="Now watch them collide.",
-            motion="The light ball bounces back; the heavy one stops.",
-            after=f"v₁ = {quantity(v1, 'm/s', signed=True, scale=s)} and "
-                  f"v₂ = {quantity(v2, 'm/s', signed=True, scale=s)}, as the formulas said.",
-            agree="Total momentum and kinetic energy: the same before and after.",
+            motion=f"{self._does(0)}, and {self._does(1).replace('Ball', 'ball')}.",
+            after=f"{self._velocity(0)} and {self._velocity(1)}, as equations (7) and (8) "
+                  "said.",
+            agree="The total momentum and the total kinetic energy are the same before and "
+                  "after.",
         )
-        takeaway = theme.lines(["Elastic collision: momentum and kinetic energy,",
-                                "both conserved, give v₁ (7) and v₂ (8)."])
+        takeaway = theme.lines(["Elastic collision: momentum and kinetic energy, both",
+                                "conserved, give v₁ (equation 7) and v₂ (equation 8)."])
         takeaway.move_to((0.0, theme.TAKEAWAY_Y, 0.0))
         assert shown.readouts is not None
         self.narrate(FadeOut(shown.readouts), FadeIn(takeaway),

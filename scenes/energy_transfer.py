@@ -39,7 +39,7 @@ from collision_core.derivations import derivation
 from scenes.kit import theme
 from scenes.kit.derive import step_row
 from scenes.kit.markers import MARKER_RADIUS, MarkerScene
-from scenes.kit.numbers import fmt, quantity
+from scenes.kit.numbers import fmt, percent, quantity, stated
 from scenes.kit.params import ExpectedRun, LessonParams, param
 from scenes.kit.plot import PlotAxes, curve
 from scenes.kit.two_ball import Collision, TwoBallScene, plan_collision, slowed_text
@@ -179,10 +179,11 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
 
     def _readout(self, c: Collision, ratio: float) -> VGroup:
         f = fraction_of_ratio(ratio)
-        lines = theme.lines([f"m₁ = {quantity(c.masses[0], 'kg')},  m₂ = "
-                             f"{quantity(c.masses[1], 'kg')}",
-                             f"u₁ = {quantity(self.params.u1, 'm/s', signed=True)},  u₂ = 0",
-                             f"m₁/m₂ = {fmt(ratio)}", f"K₂′/K₁ = {fmt(f)}"], theme.SMALL,
+        lines = theme.lines([f"{stated('m₁', c.masses[0], 'kg')},  "
+                             f"{stated('m₂', c.masses[1], 'kg')}",
+                             f"u₁ = {quantity(self.params.u1, 'm/s', signed=True, as_given=True)}"
+                             ",  u₂ = 0",
+                             stated("m₁/m₂", ratio), stated("K₂′/K₁", f)], theme.SMALL,
                             width=FORMULA_WIDTH)
         for line in lines:
             line.align_to(lines, LEFT)
@@ -223,9 +224,9 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         formula = self.formula = self._formula()
         self.formula_top = formula[0]
         self.play(FadeIn(title), FadeIn(axes), run_time=0.8)
-        self.narrate(FadeIn(formula), caption="Ball 1 hits ball 2 at rest, elastically. Ball 2 "
-                                              "gets this fraction of the kinetic energy of "
-                                              "ball 1.")
+        self.narrate(FadeIn(formula), caption="Ball 1 hits ball 2, which is at rest, "
+                                              "elastically. Ball 2 gets this fraction of ball "
+                                              "1's kinetic energy.")
         line = curve(self.plot, self.curve_x, self.curve_y)
         dot = self.add_marker(KEY, self.plot, fraction_of_ratio, "energy_transfer_fraction",
                               self.lo, PLOT_REGION)
@@ -237,8 +238,10 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         marks = [self._mark(light, ("light on", "heavy")),
                  self._mark(heavy, ("heavy on", "light"))]
         self.narrate(*[FadeIn(m) for m in marks],
-                     caption=f"The light-on-heavy and heavy-on-light lessons are at "
-                             f"m₁/m₂ = {fmt(light)} and {fmt(heavy)}.")
+                     caption=f"The light-on-heavy and heavy-on-light lessons had the mass "
+                             f"ratios m₁/m₂ = {fmt(light)} and {fmt(heavy)}. Only the ratio "
+                             f"matters, so here ball 2 is always "
+                             f"{quantity(p.m2, 'kg', as_given=True)}.")
 
         # The replays need the room under the formula: the fraction of m1/m2 alone stays.
         formula[1].generate_target()
@@ -248,16 +251,17 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         f_light, f_equal, f_heavy = (fraction_of_ratio(r) for r in p.ratios)
         slowed = self._replay(
             0, self.replays[0], light, None,
-            f"A light ball on a heavy one: ball 2 gets only {fmt(f_light)} of the energy.",
+            f"A light ball on a heavy one: ball 2 gets only {percent(f_light)} of the energy.",
             "The light ball bounces back and keeps almost all of it.")
         slowed = self._replay(
             1, self.replays[1], equal, slowed,
-            f"Equal masses: ball 2 gets all of it, {fmt(f_equal)}, the highest point.",
-            "Ball 1 stops dead; ball 2 leaves with its velocity.")
+            f"Equal masses: ball 2 gets all of it, {percent(f_equal)}, the highest point of the "
+            "curve.",
+            "Ball 1 stops; ball 2 leaves with its velocity.")
         slowed = self._replay(
             2, self.replays[2], heavy, slowed,
-            f"A heavy ball on a light one: again only {fmt(f_heavy)}.",
-            "The light ball shoots off fast, but it is light: little energy.")
+            f"A heavy ball on a light one: again only {percent(f_heavy)}.",
+            "The light ball shoots off fast, but it is light, so it carries little energy.")
         takeaway = theme.lines(["Energy handed over: all of it only for equal masses;",
                                 "very unequal masses hand over little, either way round."])
         takeaway.move_to((0.0, RAIL_Y, 0.0))

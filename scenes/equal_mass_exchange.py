@@ -16,7 +16,7 @@ from manim import DOWN, FadeIn, FadeOut
 from scenes.kit import theme
 from scenes.kit.numbers import quantity
 from scenes.kit.params import ExpectedRun, LessonParams, param
-from scenes.kit.two_ball import TwoBallScene, plan_collision, slowed_text
+from scenes.kit.two_ball import TwoBallScene, moving, plan_collision, slowed_text
 
 __all__ = ["EqualMassExchange", "EqualMassExchangeParams"]
 
@@ -64,18 +64,18 @@ class EqualMassExchange(TwoBallScene):
         first, second = self.first, self.second
         s1, s2 = first.closing_scale, second.closing_scale
         slowed = self.open_stage(first).slowed
-        self.say(f"Two identical balls, each of mass {quantity(self.params.m, 'kg')}, collide "
-                 "elastically.")
+        self.say(f"Two identical balls, each of mass {quantity(self.params.m, 'kg', as_given=True)}"
+                 ", collide elastically.")
 
         shown = self.collision_part(
             first,
-            intro=f"Ball 1 moves at {quantity(first.u[0], 'm/s', signed=True, scale=s1)}. "
-                  f"Ball 2 has velocity {quantity(first.u[1], 'm/s', signed=True, scale=s1)}.",
+            intro=f"Ball 1 {moving(first.u[0], scale=s1, as_given=True)}. "
+                  f"Ball 2 {moving(first.u[1], scale=s1, as_given=True)}.",
             motion="Watch what each ball does when they touch.",
-            after=f"Ball 1 now has velocity {quantity(first.v[0], 'm/s', signed=True, scale=s1)}"
-                  f", and ball 2 moves at {quantity(first.v[1], 'm/s', signed=True, scale=s1)}. "
-                  "They have swapped velocities.",
-            agree="Momentum and kinetic energy are the same before and after.",
+            after=f"Now ball 1 {moving(first.v[0], scale=s1)}, and ball 2 "
+                  f"{moving(first.v[1], scale=s1)}. They have swapped velocities.",
+            agree="The total momentum and the total kinetic energy are the same before and "
+                  "after.",
         )
         # The swap, said in symbols, where the bars were: the balls stay in view above.
         swap1 = theme.text(self._swap("first"), theme.BODY, theme.HIGHLIGHT)
@@ -92,14 +92,14 @@ class EqualMassExchange(TwoBallScene):
             self.clear_part(shown, swap1)
         shown = self.collision_part(
             second,
-            intro=f"Is it only because ball 2 was at rest? Now ball 1 moves at "
-                  f"{quantity(second.u[0], 'm/s', signed=True, scale=s2)} and ball 2 at "
-                  f"{quantity(second.u[1], 'm/s', signed=True, scale=s2)}.",
+            intro=f"Is it only because ball 2 was at rest? Now ball 1 "
+                  f"{moving(second.u[0], scale=s2, as_given=True)}, and ball 2 "
+                  f"{moving(second.u[1], scale=s2, as_given=True)}.",
             motion="Watch again.",
-            after=f"Now ball 1 moves at {quantity(second.v[0], 'm/s', signed=True, scale=s2)} "
-                  f"and ball 2 at {quantity(second.v[1], 'm/s', signed=True, scale=s2)}: "
-                  "swapped again.",
-            agree="Momentum and kinetic energy are again the same before and after.",
+            after=f"Now ball 1 {moving(second.v[0], scale=s2)}, and ball 2 "
+                  f"{moving(second.v[1], scale=s2)}: swapped again.",
+            agree="Again the total momentum and the total kinetic energy are the same before "
+                  "and after.",
         )
         swap2 = theme.text(self._swap("second"), theme.BODY, theme.HIGHLIGHT)
         swap2.move_to((0, theme.TAKEAWAY_Y + 0.65, 0.0))

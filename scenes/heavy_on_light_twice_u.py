@@ -15,7 +15,7 @@ from manim import UP, FadeIn, FadeOut, VGroup
 
 from collision_core import collide
 from scenes.kit import theme
-from scenes.kit.numbers import fmt, quantity
+from scenes.kit.numbers import marked, multiple, quantity, stated
 from scenes.kit.params import OneBallOnAnotherParams
 from scenes.kit.two_ball import TwoBallScene, grid, plan_collision
 
@@ -51,23 +51,25 @@ class HeavyOnLightTwiceU(TwoBallScene):
         self.open_stage(hit)
         shown = self.collision_part(
             hit,
-            intro=f"A heavy ball, {quantity(p.m1, 'kg')}, moves at "
-                  f"{quantity(u1, 'm/s', signed=True)} towards a light ball, "
-                  f"{quantity(p.m2, 'kg')}, at rest. The collision is elastic.",
+            intro=f"A heavy ball of {quantity(p.m1, 'kg', as_given=True)} moves at "
+                  f"{quantity(u1, 'm/s', signed=True, as_given=True)} towards a light ball of "
+                  f"{quantity(p.m2, 'kg', as_given=True)}, which is at rest. The collision is "
+                  "elastic.",
             motion="Watch both balls after they touch.",
-            after=f"The heavy ball hardly slows down: {quantity(v1, 'm/s', signed=True, scale=s)}. "
-                  f"The light ball shoots off at {quantity(v2, 'm/s', signed=True, scale=s)}.",
-            agree="Total momentum and total kinetic energy are the same before and after.",
+            after=f"The heavy ball hardly slows down: {marked(v1, 'm/s', signed=True, scale=s)}. "
+                  f"The light ball shoots off at {marked(v2, 'm/s', signed=True, scale=s)}.",
+            agree="The total momentum and the total kinetic energy are the same before and "
+                  "after.",
         )
 
         lim1, lim2 = self.limit
         t = theme.text
         panel = grid([
-            [t(f"m₁/m₂ = {fmt(p.m1 / p.m2)}", theme.SMALL), VGroup(), VGroup()],
+            [t(stated("m₁/m₂", p.m1 / p.m2), theme.SMALL), VGroup(), VGroup()],
             # The exact velocities in m/s are on the arrows above; here as multiples of u₁.
             [t("exact:", theme.SMALL, theme.HIGHLIGHT),
-             t(f"v₁ = {fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
-             t(f"v₂ = {fmt(v2 / u1, signed=True)} u₁", theme.SMALL)],
+             t(multiple("v₁", v1 / u1, "u₁"), theme.SMALL),
+             t(multiple("v₂", v2 / u1, "u₁"), theme.SMALL)],
             [t("limit m₁/m₂ → ∞:", theme.SMALL, theme.LIMIT),
              t(f"v₁ → u₁ = {quantity(lim1, 'm/s', signed=True, scale=s)}", theme.SMALL),
              t(f"v₂ → 2u₁ = {quantity(lim2, 'm/s', signed=True, scale=s)}", theme.SMALL)],
@@ -77,8 +79,8 @@ class HeavyOnLightTwiceU(TwoBallScene):
         assert shown.readouts is not None  # collision_part drew the readouts
         self.play(FadeOut(shown.readouts), run_time=0.6)
         self.narrate(FadeIn(panel[0]), FadeIn(panel[1]),
-                     caption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁ and v₂ = "
-                             f"{fmt(v2 / u1, signed=True)} u₁: close to u₁ and 2u₁, but not "
+                     caption=f"So {multiple('v₁', v1 / u1, 'u₁')} and "
+                             f"{multiple('v₂', v2 / u1, 'u₁')}: close to u₁ and 2u₁, but not "
                              "equal.")
         self.narrate(FadeIn(panel[2]), caption="Only an infinitely heavy ball 1 would keep "
                                                "exactly u₁ and send ball 2 off at exactly 2u₁.",
@@ -89,4 +91,4 @@ class HeavyOnLightTwiceU(TwoBallScene):
         takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
         self.narrate(FadeOut(panel), FadeIn(takeaway),
                      caption="The heavy ball hardly notices the light one, which leaves at "
-                             "almost twice the heavy ball's speed.", hold=1.0)
+                             "almost twice the speed the heavy ball came in with.", hold=1.0)

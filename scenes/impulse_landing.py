@@ -27,7 +27,7 @@ from collision_core.derivations import symbols as sym
 from scenes.kit import theme
 from scenes.kit.derive import as_given, step_row
 from scenes.kit.motion import DrawnBody, LessonScene
-from scenes.kit.numbers import SIG_FIGS, fmt, quantity
+from scenes.kit.numbers import SIG_FIGS, quantity, relation, times
 from scenes.kit.params import ExpectedRun, LessonParams, param
 from scenes.kit.plot import PlotAxes
 from scenes.kit.two_ball import slowed_text
@@ -58,8 +58,6 @@ class ImpulseLandingParams(LessonParams):
 
 
 SLOWDOWN = 4.0
-#: The module's g in this example (m/s²): the scene says "the module's" only for this value.
-MODULE_G = 10.0
 #: The fall: the height axis on the left, the person drawn as a block.
 FLOOR_Y = -2.35
 AXIS_X = -5.3
@@ -165,7 +163,8 @@ class ImpulseLanding(LessonScene):
             y = FLOOR_Y + self.scale * y_m
             tick = Line((AXIS_X - 0.1, y, 0.0), (AXIS_X, y, 0.0), color=theme.MUTED,
                         stroke_width=3)
-            label = theme.text(quantity(y_m, "m") if y_m else "0", theme.SMALL, theme.MUTED)
+            label = theme.text(quantity(y_m, "m", as_given=True) if y_m else "0", theme.SMALL,
+                               theme.MUTED)
             label.next_to(tick, LEFT, buff=0.08)
             group.add(tick, label)
         return group
@@ -176,19 +175,16 @@ class ImpulseLanding(LessonScene):
                      region=FALL_REGION)
         p = self.params
         floor = theme.floor(FLOOR_Y, AXIS_X, FALL_REGION[2] - 0.2)
-        mass = theme.text(quantity(p.m, "kg"), theme.SMALL)
+        mass = theme.text(quantity(p.m, "kg", as_given=True), theme.SMALL)
         offset = np.array([PERSON_HALF_WIDTH + LABEL_GAP + mass.width / 2, 0.0, 0.0])
         mass.move_to(person.get_center() + offset)
-        module_g = p.g == MODULE_G
-        whose = " (the module's)" if module_g else ""
-        given = theme.slowed_label(f"g = {quantity(p.g, 'acceleration')}{whose}    "
+        given = theme.slowed_label(f"g = {quantity(p.g, 'acceleration', as_given=True)}    "
                                    f"{slowed_text(SLOWDOWN)}")
         self.play(FadeIn(self._height_axis()), FadeIn(floor), FadeIn(person), FadeIn(mass),
                   FadeIn(given), run_time=1.0)
-        self.say(f"A person of mass {quantity(p.m, 'kg')} jumps down from a height of "
-                 f"{quantity(p.h, 'm')}. "
-                 f"Take g = {quantity(p.g, 'acceleration')}"
-                 f"{', as the module does' if module_g else ''}.")
+        self.say(f"A person of mass {quantity(p.m, 'kg', as_given=True)} jumps down from a "
+                 f"height of {quantity(p.h, 'm', as_given=True)}. Here we take "
+                 f"g = {quantity(p.g, 'acceleration', as_given=True)}.")
         width = RIGHT_WIDTH - PAGE_INDENT
         rows = [step_row([self.derivation.step("fall"), self.derivation.step("v")], width=width),
                 step_row([self.v_step], width=width),
@@ -202,10 +198,12 @@ class ImpulseLanding(LessonScene):
                      subcaption=f"He falls for {quantity(self.t_land, 's')} and lands at "
                                 f"{quantity(self.v, 'm/s')}.")
         self.finish_caption()
-        self.narrate(FadeIn(rows[1]), caption=f"v = √(2gh) = {quantity(self.v, 'm/s')}.")
+        self.narrate(FadeIn(rows[1]), caption=f"v = √(2gh) {relation(self.v)} "
+                                              f"{quantity(self.v, 'm/s')}.")
         self.narrate(FadeIn(rows[2]),
-                     caption=f"To stop him, the net force on him must take away his momentum, "
-                             f"{quantity(self.J, 'momentum')}: that is the impulse.", hold=0.5)
+                     caption=f"To stop him, the net force on him must take away his downward "
+                             f"momentum of {quantity(self.J, 'momentum')}. That change of "
+                             "momentum is the impulse, and it acts upwards on him.", hold=0.5)
         self.play(FadeOut(page), run_time=0.6)
 
     # -- the stops -------------------------------------------------------------------------------
@@ -225,7 +223,7 @@ class ImpulseLanding(LessonScene):
         axes = plot.axes(x_ticks=t_ticks, y_ticks=f_ticks, x_label="time / s",
                          y_label="net force F / N")
         title = theme.text(("stiff legs" if n == 0 else "bent knees")
-                           + f": {quantity(dt, 's')}", theme.BODY)
+                           + f": {quantity(dt, 's', as_given=True)}", theme.BODY)
         title.next_to(axes, UP, buff=0.15)
         # Both titles on one line, whatever their letters' descenders.
         title.set_y(GRAPH_BOTTOM + GRAPH_HEIGHT + TITLE_DY)
@@ -260,15 +258,16 @@ class ImpulseLanding(LessonScene):
         stiff, bent = self._graph(0), self._graph(1)
         f_stiff, f_bent = self.forces
         self.narrate(FadeIn(stiff[0]), FadeIn(bent[0]),
-                     caption="Two ways to stop him, with one change of momentum: the net "
-                             "force against time.")
-        weights = [fmt(float(step.value)) for step in self.ratio_steps]
+                     caption="Two ways to stop him, each with the same change of momentum. The "
+                             "graphs show the net force on him against time.")
+        weights = [times(float(step.value), "his weight") for step in self.ratio_steps]
+        stops = [quantity(dt, "s", as_given=True) for dt in self.stops]
         self.narrate(FadeIn(stiff[1]), FadeIn(stiff[2]),
-                     caption=f"Stiff legs stop him in {quantity(self.stops[0], 's')}: "
-                             f"F = {quantity(f_stiff, 'N')}, {weights[0]} times his weight.")
+                     caption=f"Suppose stiff legs stop him in {stops[0]}. Then "
+                             f"F {relation(f_stiff)} {quantity(f_stiff, 'N')}, {weights[0]}.")
         self.narrate(FadeIn(bent[1]), FadeIn(bent[2]),
-                     caption=f"Bent knees take {quantity(self.stops[1], 's')}: "
-                             f"F = {quantity(f_bent, 'N')}, {weights[1]} times his weight.",
+                     caption=f"Suppose bending his knees makes the stop last {stops[1]}. Then "
+                             f"F {relation(f_bent)} {quantity(f_bent, 'N')}, {weights[1]}.",
                      poster=True)
         self.narrate(caption=f"The shaded areas are equal: force times time, "
                              f"{quantity(self.J, 'N·s')}, the impulse.")
@@ -281,9 +280,9 @@ class ImpulseLanding(LessonScene):
                 row.shift((theme.FRAME_RIGHT - row.get_right()[0]) * RIGHT)
         pushes = [float(step.value) for step in self.floor_steps]
         self.narrate(FadeOut(stiff[2]), FadeOut(bent[2]), FadeIn(floor),
-                     caption="The graphs show the module's F, the net force, taken constant "
-                             f"over the stop. The floor pushes with F plus his weight: "
-                             f"{fmt(pushes[0])} N and {fmt(pushes[1])} N.")
+                     caption="The graphs show the net force, taken as constant during the "
+                             "stop. The floor pushes up with F plus his weight: "
+                             f"{quantity(pushes[0], 'N')} and {quantity(pushes[1], 'N')}.")
         takeaway = theme.lines(["Bent knees: the same impulse over a longer time,",
                                 "so a smaller force."], width=RIGHT_WIDTH - 0.6)
         takeaway.move_to((RIGHT_LEFT + RIGHT_WIDTH / 2 - 0.3, TAKEAWAY_Y, 0.0))

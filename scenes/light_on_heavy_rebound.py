@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 from manim import UP, FadeIn, FadeOut, VGroup
 
-from collision_core import collide, kinetic_energy
+from collision_core import collide, impulse, kinetic_energy
 from scenes.kit import theme
-from scenes.kit.numbers import fmt, quantity
+from scenes.kit.numbers import marked, multiple, quantity, stated
 from scenes.kit.params import ExpectedRun, OneBallOnAnotherParams
 from scenes.kit.two_ball import TwoBallScene, grid, plan_collision
 
@@ -64,17 +64,17 @@ class LightOnHeavyRebound(TwoBallScene):
         k_after = kinetic_energy(p.m1, w1)
         t = theme.text
         return grid([
-            [t(f"m₂/m₁ = {fmt(p.m2 / p.m1)}", theme.SMALL), VGroup(), VGroup()],
+            [t(stated("m₂/m₁", p.m2 / p.m1), theme.SMALL), VGroup(), VGroup()],
             [t("exact:", theme.SMALL, theme.HIGHLIGHT),
-             t(f"v₁ = {fmt(v1 / u1, signed=True)} u₁", theme.SMALL),
-             t(f"v₂ = {fmt(v2 / u1, signed=True)} u₁", theme.SMALL)],
+             t(multiple("v₁", v1 / u1, "u₁"), theme.SMALL),
+             t(multiple("v₂", v2 / u1, "u₁"), theme.SMALL)],
             [t("limit m₂/m₁ → ∞:", theme.SMALL, theme.LIMIT),
              t(f"v₁ → −u₁ = {quantity(lim1, 'm/s', signed=True, scale=s)}", theme.SMALL),
              t(f"v₂ → {quantity(lim2, 'm/s', signed=True, scale=s)}", theme.SMALL)],
             [t("wall, m₂ = ∞:", theme.SMALL, theme.LIMIT),
-             t(f"v₁ = {fmt(w1 / u1, signed=True)} u₁ = {quantity(w1, 'm/s', signed=True)}",
+             t(f"{multiple('v₁', w1 / u1, 'u₁')} = {quantity(w1, 'm/s', signed=True)}",
                theme.SMALL),
-             t(f"K: {quantity(k_before, 'J')} → {quantity(k_after, 'J')}", theme.SMALL)],
+             t(f"K: {marked(k_before, 'J')} → {marked(k_after, 'J')}", theme.SMALL)],
         ], equations=False)
 
     def construct(self) -> None:
@@ -85,13 +85,15 @@ class LightOnHeavyRebound(TwoBallScene):
 
         shown = self.collision_part(
             hit,
-            intro=f"A light ball, {quantity(p.m1, 'kg')}, moves at "
-                  f"{quantity(u1, 'm/s', signed=True)} towards a heavy ball, "
-                  f"{quantity(p.m2, 'kg')}, at rest. The collision is elastic.",
+            intro=f"A light ball of {quantity(p.m1, 'kg', as_given=True)} moves at "
+                  f"{quantity(u1, 'm/s', signed=True, as_given=True)} towards a heavy ball of "
+                  f"{quantity(p.m2, 'kg', as_given=True)}, which is at rest. The collision is "
+                  "elastic.",
             motion="Watch the light ball.",
-            after=f"It comes back at {quantity(v1, 'm/s', signed=True, scale=s)}. The heavy "
-                  f"ball moves off slowly, at {quantity(v2, 'm/s', signed=True, scale=s)}.",
-            agree="Total momentum and total kinetic energy are the same before and after.",
+            after=f"It comes back at {marked(v1, 'm/s', signed=True, scale=s)}. The heavy "
+                  f"ball moves off slowly, at {marked(v2, 'm/s', signed=True, scale=s)}.",
+            agree="The total momentum and the total kinetic energy are the same before and "
+                  "after.",
         )
 
         panel = theme.fit_width(self._panel())
@@ -99,8 +101,8 @@ class LightOnHeavyRebound(TwoBallScene):
         assert shown.readouts is not None  # collision_part drew the readouts
         self.play(FadeOut(shown.readouts), run_time=0.5)
         self.narrate(FadeIn(panel[0]), FadeIn(panel[1]), FadeIn(panel[2]),
-                     caption=f"So v₁ = {fmt(v1 / u1, signed=True)} u₁: close to −u₁, but not "
-                             "equal. Only an infinitely heavy ball gives exactly −u₁.", hold=0.5)
+                     caption=f"So {multiple('v₁', v1 / u1, 'u₁')}: close to −u₁, but not equal. "
+                             "Only an infinitely heavy ball would give exactly −u₁.", hold=0.5)
 
         self.clear_part(shown, stage.rail)
         wall = theme.wall(wall_hit.origin_x, theme.RAIL_Y - 1.1, theme.RAIL_Y + 1.1)
@@ -109,14 +111,18 @@ class LightOnHeavyRebound(TwoBallScene):
             wall_hit,
             intro="A wall fixed to the ground is that limit: a body of infinite mass.",
             motion="The ball hits the wall.",
-            after=f"It comes back at {quantity(wall_hit.v[0], 'm/s', signed=True)}: exactly "
+            after=f"It comes back at {marked(wall_hit.v[0], 'm/s', signed=True)}: exactly "
                   "−u₁, with all its kinetic energy.",
             agree=None,
             readouts=False,
             extra=[short_rail, wall],
         )
+        change = impulse(p.m1, p.u1, wall_hit.v[0])
         self.narrate(FadeIn(panel[3]),
-                     caption="The wall sends the ball back with all its kinetic energy.",
+                     caption="The wall sends the ball back with all its kinetic energy. But the "
+                             f"ball's momentum changes by 2m₁u₁ = "
+                             f"{marked(abs(change), 'kg·m/s')}: the wall, and the Earth it is "
+                             "fixed to, take that momentum, with almost no kinetic energy.",
                      hold=0.5)
         takeaway = theme.lines(["Light on heavy: the light ball comes back at almost −u₁.",
                                 "A wall (m₂ → ∞) is the limit."])

@@ -33,7 +33,7 @@ from collision_core import Body, bounce_schedule, bounce_totals, restitution_fro
 from collision_core.derivations import derivation, rebound_height_substitution
 from scenes.kit import theme
 from scenes.kit.motion import DrawnBody, LessonScene
-from scenes.kit.numbers import SIG_FIGS, fmt, quantity
+from scenes.kit.numbers import SIG_FIGS, fmt, marked, quantity, stated
 from scenes.kit.params import Apexes, ExpectedRun, LessonParams, param
 from scenes.kit.two_ball import slowed_text
 
@@ -181,7 +181,7 @@ class ReboundHeightDerivation(LessonScene):
             name = "h" if n == 0 else f"{power}h"
             if n == 1:
                 name = f"h′ = {name}"
-            label = theme.text(f"{name} = {quantity(height, 'm')}", theme.SMALL)
+            label = theme.text(stated(name, float(height), "m"), theme.SMALL)
             label_y = min(y, label_y - LABEL_GAP)
             x0 = BALL_X + self.body.radius_scene + 0.15
             label.move_to((x0 + 0.45, label_y, 0.0), aligned_edge=LEFT)
@@ -197,14 +197,15 @@ class ReboundHeightDerivation(LessonScene):
         ball = theme.ball(self.body.radius_scene, self.body.colour)
         self.add_run("bounce", self.run, [self.body], [ball], slowdown=SLOWDOWN)
         floor = theme.floor(FLOOR_Y, AXIS_X, PANEL_LEFT - 1.0)
-        given = theme.slowed_label(f"g = {quantity(p.g, 'acceleration')}    "
+        given = theme.slowed_label(f"g = {quantity(p.g, 'acceleration', as_given=True)}    "
                                    f"{slowed_text(SLOWDOWN)}")
         marks = self._apex_marks()
         # Marks go behind the ball: a dashed line never covers it.
         self.play(FadeIn(self._axis()), FadeIn(floor), FadeIn(marks[0]), FadeIn(ball),
                   FadeIn(given), run_time=1.0)
-        self.narrate(caption=f"A ball dropped from h = {quantity(p.h, 'm')} bounces back up to "
-                             f"h′ = {quantity(p.h_rebound, 'm')}.")
+        self.narrate(caption=f"A ball dropped from h = {quantity(p.h, 'm', as_given=True)} "
+                             f"bounces back up to h′ = {quantity(p.h_rebound, 'm', as_given=True)}"
+                             ".")
         apex_times = self.schedule.apex_times[: self.n]
         for n, t_apex in enumerate(apex_times, start=1):
             self.advance("bounce", float(t_apex),
@@ -214,7 +215,7 @@ class ReboundHeightDerivation(LessonScene):
             self.bring_to_back(marks[n])
         self.advance("bounce", self.t_show)
         self.finish_caption()
-        ratios = ", ".join(quantity(x, "m") for x in self.schedule.apex_heights[: min(self.n, 3)])
+        ratios = ", ".join(marked(x, "m") for x in self.schedule.apex_heights[: min(self.n, 3)])
         self.narrate(caption=f"The tops: {ratios}. Each is the same fraction of the one before. "
                              "Why?")
 
@@ -251,9 +252,10 @@ class ReboundHeightDerivation(LessonScene):
                 theme.fit_width(numbers, PANEL_WIDTH)
                 numbers.next_to(target, DOWN, buff=ROW_GAP).align_to(target, LEFT)
                 self.narrate(FadeIn(numbers),
-                             caption=f"With h = {quantity(self.params.h, 'm')} and "
-                                     f"h′ = {quantity(self.params.h_rebound, 'm')}: "
-                                     f"e ≈ {fmt(self.e)}.", poster=True)
+                             caption=f"With h = {quantity(self.params.h, 'm', as_given=True)} "
+                                     "and h′ = "
+                                     f"{quantity(self.params.h_rebound, 'm', as_given=True)}: "
+                                     f"{stated('e', self.e)}.", poster=True)
                 # The result stays, moved to the top; the steps before it make room for the
                 # takeaway.
                 kept = VGroup(*beats[-1], numbers)

@@ -20,13 +20,13 @@ from typing import Any
 
 from manim import LEFT, RIGHT, UP, FadeIn, FadeOut, VGroup, VMobject
 
-from collision_core import fractional_energy_loss, kinetic_energy
+from collision_core import fractional_energy_loss, kinetic_energy, momentum
 from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
 from scenes.kit.bars import kept_bar
 from scenes.kit.derive import as_given, step_row
-from scenes.kit.numbers import SIG_FIGS, fmt, quantity
+from scenes.kit.numbers import SIG_FIGS, fmt, marked, percent, quantity, stated
 from scenes.kit.params import ExpectedRun, HeadOnParams, param
 from scenes.kit.two_ball import Collision, TwoBallScene, plan_collision, slowed_text
 
@@ -131,12 +131,12 @@ class RestitutionCompared(TwoBallScene):
     # -- pieces --------------------------------------------------------------------------------
 
     def _legend(self) -> VGroup:
-        p, s = self.params, self.lanes[0].closing_scale
+        p = self.params
         parts: list[VMobject] = []
         for i, (m, u) in enumerate(((p.m1, p.u1), (p.m2, p.u2))):
             dot = theme.ball(LEGEND_BALL, theme.BALL_COLOURS[i])
-            words = theme.text(f"{quantity(m, 'kg')} at {quantity(u, 'm/s', signed=True, scale=s)}",
-                               theme.SMALL)
+            words = theme.text(f"{quantity(m, 'kg', as_given=True)} at "
+                               f"{quantity(u, 'm/s', signed=True, as_given=True)}", theme.SMALL)
             parts.append(VGroup(dot, words).arrange(RIGHT, buff=0.15))
         legend = VGroup(*parts).arrange(RIGHT, buff=0.8)
         # Left, clear of the pace in the top right corner.
@@ -157,7 +157,7 @@ class RestitutionCompared(TwoBallScene):
         out = []
         for k, c in enumerate(self.lanes):
             sep = c.v[1] - c.v[0]
-            line = theme.text(f"v₂ − v₁ = {quantity(sep, 'm/s', scale=c.closing_scale)}",
+            line = theme.text(stated("v₂ − v₁", sep, "m/s", scale=c.closing_scale),
                               theme.SMALL)
             out.append(self._column(k, line))
         return out
@@ -191,11 +191,27 @@ class RestitutionCompared(TwoBallScene):
         parts = []
         for e in self.es:
             lost = fractional_energy_loss(p.m1, p.m2, p.u1, p.u2, e)
-            how = ("all of it is kept" if fmt(lost, scale=1.0) == "0" else
-                   "most of it is lost" if lost > 0.5 else "part of it is lost")
-            stuck = " the balls stick together and" if e == 0 else ""
+            how = "all of it is kept" if fmt(lost, scale=1.0) == "0" else \
+                f"{percent(lost)} of it is lost"
+            stuck = " the balls stick together and" if e == 0 else ","
             parts.append(f"at e = {fmt(e)}{stuck} {how}")
-        return "Kinetic energy: " + ", ".join(parts[:-1]) + ", and " + parts[-1] + "."
+        return "Kinetic energy: " + "; ".join(parts[:-1]) + "; and " + parts[-1] + "."
+
+    def _kept_caption(self) -> str | None:
+        """Why the least elastic lane cannot lose all its kinetic energy: the momentum stays,
+        so the pair moves on (None when its balls come to rest: then they do lose it all)."""
+        p = self.params
+        c = self.lanes[-1]
+        total = momentum(p.m1, p.u1) + momentum(p.m2, p.u2)
+        s = c.closing_scale
+        kept = kinetic_energy(p.m1, c.v[0]) + kinetic_energy(p.m2, c.v[1])
+        if fmt(total, scale=s * (p.m1 + p.m2)) == "0":
+            return None
+        together = "together " if self.es[-1] == 0 else ""
+        return (f"Even at e = {fmt(self.es[-1])} not all of it is lost: the total momentum, "
+                f"{marked(total, 'kg·m/s', signed=True)}, is the same after the collision, so "
+                f"the balls move on {together}at {marked(c.v[1], 'm/s', signed=True, scale=s)}"
+                f" and keep {marked(kept, 'J')}.")
 
     # -- the lesson ----------------------------------------------------------------------------
 
@@ -215,18 +231,18 @@ class RestitutionCompared(TwoBallScene):
         self.play(*[FadeIn(m) for m in (*rails, *(b for pair in balls for b in pair),
                                         *columns, slowed)], run_time=1.0)
         self.finish_caption()
-        self.narrate(caption=f"In every lane they approach each other at u₁ − u₂ = "
-                             f"{quantity(approach, 'm/s', scale=s)}.")
+        self.narrate(caption=f"In every lane they approach each other at "
+                             f"{stated('u₁ − u₂', approach, 'm/s', scale=s)}.")
         self.advance_together([c.key for c in lanes], lanes[0].t_end,
                               subcaption="Watch how fast they separate after the collision.")
         self.finish_caption()
         self.mark_poster()
 
         separations = self._separations()
-        seps = [quantity(c.v[1] - c.v[0], "m/s", scale=c.closing_scale) for c in lanes]
+        seps = [marked(c.v[1] - c.v[0], "m/s", scale=c.closing_scale) for c in lanes]
         self.narrate(*[FadeOut(col) for col in columns], *[FadeIn(col) for col in separations],
-                     caption=f"They separate at {', '.join(seps)}: e times the speed of "
-                             "approach.")
+                     caption=f"They separate at {', '.join(seps[:-1])} and {seps[-1]}: e times "
+                             "the speed of approach.")
 
         formulas = self._formulas()
         self.narrate(*[FadeOut(col) for col in separations], *[FadeIn(f) for f in formulas],
@@ -236,6 +252,9 @@ class RestitutionCompared(TwoBallScene):
         energies = self._energies()
         self.narrate(*[FadeOut(f) for f in formulas], *[FadeIn(e) for e in energies],
                      caption=self._energy_caption(), hold=1.0)
+        kept = self._kept_caption()
+        if kept is not None:
+            self.narrate(caption=kept)
 
         takeaway = theme.text("e = separation / approach speed: smaller e, more energy lost.",
                               theme.BODY)

@@ -134,6 +134,9 @@ def _check_derived(d: Derivation, step: Step, resolve: Resolver) -> None:
 
 
 def _check_numeric(d: Derivation, step: Step, resolve: Resolver) -> None:
+    """A numeric step writes its inputs as the number rule does (an exact decimal as itself,
+    any other rounded, all to the same figures), its value exactly after ``=`` or rounded after
+    ``\\approx``, and the numbers written work out to the value shown."""
     (used,) = (_used_step(d, key, resolve) for key in step.uses)
     if not (isinstance(used.expr, sympy.Eq) and isinstance(step.expr, sympy.Eq)
             and used.expr.lhs == step.expr.lhs):
@@ -144,28 +147,51 @@ def _check_numeric(d: Derivation, step: Step, resolve: Resolver) -> None:
     if missing:
         raise DerivationError(f"{_where(d, step)}: no number given for {sorted(map(str, missing))}")
     figures = significant_figures(step.value)
-    exact = sympy.N(used.expr.rhs.subs(inputs), 30)
-    # The value shown is the exact value rounded to the figures shown ...
-    half_unit = sympy.Rational(1, 2) * unit_in_last_figure(exact, figures)
-    if abs(_decimal(step.value) - exact) > half_unit:
-        raise DerivationError(f"{_where(d, step)}: shows {step.value} but the exact value is "
-                              f"{exact} (to {figures} figures)")
-    # ... the numbers written into the expression are the inputs, rounded to the figures shown.
+    value = _decimal(step.value)
+    exact = sympy.nsimplify(used.expr.rhs.doit().subs(inputs)) \
+        if step.exact else sympy.N(used.expr.rhs.subs(inputs), 30)
+    if step.exact:
+        # "=": the value is the right-hand side exactly.
+        if sympy.simplify(exact - value) != 0:
+            raise DerivationError(f"{_where(d, step)}: shows = {step.value} but the exact value "
+                                  f"is {sympy.N(exact, 20)}")
+    else:
+        # "≈": the value shown is the exact value rounded to the figures shown ...
+        half_unit = sympy.Rational(1, 2) * unit_in_last_figure(exact, figures)
+        if abs(value - exact) > half_unit:
+            raise DerivationError(f"{_where(d, step)}: shows {step.value} but the exact value "
+                                  f"is {exact} (to {figures} figures)")
+        # ... and had to be: an exact value of those figures is written after "=".
+        if sympy.simplify(sympy.nsimplify(used.expr.rhs.doit().subs(inputs)) - value) == 0:
+            raise DerivationError(f"{_where(d, step)}: shows ≈ {step.value}, which is the "
+                                  "exact value: write it after =")
+    # The numbers written into the expression: each input either as itself, exactly, or
+    # rounded, all the rounded ones to the same figures. An input may be written more than once
+    # (m1 + m2 under two fractions): they are compared as sets; where each one is written is
+    # checked by the value below.
     floats = [x for x in sympy.preorder_traversal(step.expr.rhs) if isinstance(x, sympy.Float)]
-    shown_figures = {significant_figures(f) for f in floats} or {figures}
-    if len(shown_figures) != 1:
-        raise DerivationError(f"{_where(d, step)}: writes its inputs to different numbers of "
-                              f"figures {sorted(shown_figures)}")
-    (input_figures,) = shown_figures
-    # An input may be written more than once (m1 + m2 under two fractions): compare the numbers
-    # written with the inputs as sets; where each one is written is checked by the value below.
-    written = sorted({_decimal(f) for f in floats})
-    rounded = sorted({_decimal(decimal_float(x, input_figures)) for x in inputs.values()})
-    if written != rounded:
-        raise DerivationError(f"{_where(d, step)}: writes the numbers {written}, but its inputs "
-                              f"to {input_figures} figures are {rounded}")
-    # ... and with them the expression evaluates to the value shown, up to that rounding.
-    shown = sympy.N(_evaluated(step.expr.rhs.xreplace({f: _decimal(f) for f in floats})), 30)
+    written = {_decimal(f) for f in floats}
+    as_given = {x for x in inputs.values() if x in written}
+    rounded_floats = [f for f in floats if _decimal(f) not in as_given]
+    rounded_figures = {significant_figures(f) for f in rounded_floats}
+    if len(rounded_figures) > 1:
+        raise DerivationError(f"{_where(d, step)}: writes its rounded inputs to different "
+                              f"numbers of figures {sorted(rounded_figures)}")
+    input_figures = rounded_figures.pop() if rounded_figures else figures
+    expected = sorted(as_given | {_decimal(decimal_float(x, input_figures))
+                                  for x in inputs.values() if x not in as_given})
+    if sorted(written) != expected:
+        raise DerivationError(f"{_where(d, step)}: writes the numbers {sorted(written)}, but "
+                              f"its inputs, exact or to {input_figures} figures, are {expected}")
+    # ... and with them the expression evaluates to the value shown: exactly after "=", up to
+    # the rounding after "≈".
+    shown_exact = _evaluated(step.expr.rhs.xreplace({f: _decimal(f) for f in floats}))
+    if step.exact:
+        if sympy.simplify(sympy.nsimplify(shown_exact) - value) == 0:
+            return
+        raise DerivationError(f"{_where(d, step)}: the numbers written in give "
+                              f"{sympy.N(shown_exact, 20)}, not exactly {step.value}")
+    shown = sympy.N(shown_exact, 30)
     bound = WRITTEN_TOLERANCE_UNITS * unit_in_last_figure(exact, min(figures, input_figures))
     if not shown.is_number or abs(shown - exact) > bound:
         raise DerivationError(f"{_where(d, step)}: the numbers written in give {shown}, "

@@ -262,7 +262,8 @@ class Step:
     Parameters
     ----------
     latex : str
-        ``to_latex(expr)``, followed by ``\\approx value`` for a numeric step; checked on creation.
+        ``to_latex(expr)``, followed for a numeric step by ``= value`` (an exact value) or
+        ``\\approx value`` (a rounded one); checked on creation.
     expr : sympy relation
         What the step states (usually ``sympy.Eq``), built unevaluated for display.
     reason : str
@@ -280,10 +281,13 @@ class Step:
         The unknowns the checker solves the used steps for and substitutes into this step.
     conditions : tuple of Condition
         What this step needs besides the derivation's assumptions (``u1 != v1``).
-    value : sympy.Float or None
-        A numeric step's right-hand side, rounded to the significant figures shown.
+    value : sympy.Float, sympy.Integer or None
+        A numeric step's right-hand side: exactly (``exact``), or rounded to the significant
+        figures shown.
     inputs : tuple of (sympy.Symbol, sympy.Rational)
         A numeric step's exact input values (what the core is called with).
+    exact : bool
+        Whether a numeric step's value is its right-hand side exactly (written after ``=``).
     """
 
     latex: str
@@ -297,6 +301,7 @@ class Step:
     conditions: tuple[Condition, ...] = ()
     value: Any = None
     inputs: tuple[tuple[Any, Any], ...] = ()
+    exact: bool = False
 
     def __post_init__(self) -> None:
         if not self.key:
@@ -312,7 +317,7 @@ class Step:
             )
         if not self.reason.strip():
             raise ValueError(f"{where}: reason must say in plain English why the step holds")
-        expected = step_latex(self.expr, self.value)
+        expected = step_latex(self.expr, self.value, exact=self.exact)
         if self.latex != expected:
             raise ValueError(
                 f"{where}: latex must be printed from expr, got {self.latex!r}; "
@@ -324,19 +329,26 @@ class Step:
             raise ValueError(f"{where}: only a numeric step carries a value")
         if self.rule is Rule.NUMERIC and (len(self.uses) != 1 or self.value is None):
             raise ValueError(f"{where}: a numeric step uses exactly one step and has a value")
+        if self.exact and self.rule is not Rule.NUMERIC:
+            raise ValueError(f"{where}: only a numeric step has an exact value")
         if self.rule is Rule.DEFINITION and not isinstance(self.expr.lhs, sympy.Symbol):
             raise ValueError(f"{where}: a definition has the new symbol alone on the left")
 
     @classmethod
-    def of(cls, expr: Any, reason: str, *, value: Any = None, **fields: Any) -> Step:
+    def of(cls, expr: Any, reason: str, *, value: Any = None, exact: bool = False,
+           **fields: Any) -> Step:
         """The step stating *expr*, with its LaTeX printed from it."""
-        return cls(step_latex(expr, value), expr, reason, value=value, **fields)
+        return cls(step_latex(expr, value, exact=exact), expr, reason, value=value,
+                   exact=exact, **fields)
 
 
-def step_latex(expr: Any, value: Any = None) -> str:
-    """A step's LaTeX: the printed expression, then ``\\approx value`` for a numeric step."""
+def step_latex(expr: Any, value: Any = None, *, exact: bool = False) -> str:
+    """A step's LaTeX: the printed expression, then for a numeric step ``= value`` (exact) or
+    ``\\approx value`` (rounded)."""
     text = to_latex(expr)
-    return text if value is None else rf"{text} \approx {to_latex(value)}"
+    if value is None:
+        return text
+    return rf"{text} {'=' if exact else chr(92) + 'approx'} {to_latex(value)}"
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,13 @@
-"""Numbers substituted into a derived step, shown to a stated number of significant figures.
+"""Numbers substituted into a derived step, written as the lessons' number rule writes them.
 
-The numbers written into the expression are sympy Floats whose precision is the number of
-figures shown, so the printer writes "1.00", not "1" or "1.0000000". The value after
-``\\approx`` is the exact result for the exact inputs (what the core computes), rounded once.
+An input that is an exact decimal (a lesson's given value, as a Fraction of the decimal it was
+written as, or a core result within ``EXACT_RELATIVE`` of a decimal of at most *digits*
+figures) is written as that decimal, in its shortest form ("0.01", "5"); any other input is
+rounded, to as few figures as give the value shown (:func:`input_figures`). The value is
+written after ``=`` when it is exact (a decimal of at most *digits* significant figures) and
+after ``\\approx``, rounded once to *digits* figures, otherwise. The numbers are sympy Floats
+whose precision is the number of figures written, so the printer writes "0.01", not
+"0.0100000", and "5", not "5.0".
 """
 
 from __future__ import annotations
@@ -17,8 +22,9 @@ from sympy.core.numbers import prec_to_dps
 
 from ._model import Rule, Step, eq, mul
 
-__all__ = ["MAX_INPUT_FIGURES", "WRITTEN_TOLERANCE_UNITS", "decimal_float", "input_figures",
-           "significant_figures", "substitute", "unit_in_last_figure"]
+__all__ = ["EXACT_RELATIVE", "MAX_INPUT_FIGURES", "WRITTEN_TOLERANCE_UNITS", "decimal_float",
+           "exact_decimal", "input_figures", "significant_figures", "substitute",
+           "unit_in_last_figure", "written_inputs", "written_number"]
 
 #: How far the expression, worked out from the numbers written into it, may lie from the exact
 #: value, in units of the last figure shown (of the value, or of the inputs if they show fewer):
@@ -26,6 +32,10 @@ __all__ = ["MAX_INPUT_FIGURES", "WRITTEN_TOLERANCE_UNITS", "decimal_float", "inp
 WRITTEN_TOLERANCE_UNITS = 3
 #: The most significant figures :func:`input_figures` writes an input with (a float's 17).
 MAX_INPUT_FIGURES = 17
+#: How close a float input must be to a short decimal to be taken as that decimal: the rounding
+#: a float result of an exact formula carries, far below any rounding to a few figures (the
+#: scenes' number rule uses the same bound: scenes/kit/numbers.py).
+EXACT_RELATIVE = 1e-12
 
 Number = int | float | Fraction
 
@@ -49,6 +59,42 @@ def decimal_float(x: Any, figures: int) -> Any:
     return sympy.Float(str(d), figures)
 
 
+def exact_decimal(x: Number, digits: int) -> decimal.Decimal | None:
+    """*x* as the exact decimal it is, or None: an int; a Fraction whose decimal ends (any
+    number of figures: a given value written as a decimal); a float within
+    :data:`EXACT_RELATIVE` of a decimal of at most *digits* significant figures."""
+    if isinstance(x, bool):
+        raise TypeError(f"a number to substitute must not be a bool, got {x!r}")
+    if isinstance(x, int):
+        return decimal.Decimal(x)
+    if isinstance(x, Fraction):
+        q = x.denominator
+        for p in (2, 5):
+            while q % p == 0:
+                q //= p
+        if q != 1:
+            return None  # 1/3: no decimal ends
+        with decimal.localcontext() as ctx:
+            ctx.prec = 60  # a Fraction of a float's decimal has at most 17 figures
+            d = decimal.Decimal(x.numerator) / decimal.Decimal(x.denominator)
+        return d.normalize()
+    x = float(x)
+    if x == 0.0:
+        return decimal.Decimal(0)
+    rounded = decimal.Decimal(f"{x:.{digits - 1}e}")
+    if abs(float(rounded) - x) <= EXACT_RELATIVE * abs(x):
+        return rounded.normalize()
+    return None
+
+
+def written_number(d: decimal.Decimal) -> Any:
+    """The exact decimal *d* as the step writes it: a Float that prints exactly its own figures
+    ("0.01", "5", "5000"; the printer drops a whole number's point)."""
+    text = format(d.normalize(), "f")
+    digits = len(text.lstrip("-").replace(".", "").lstrip("0")) or 1
+    return sympy.Float(text, digits)
+
+
 def unit_in_last_figure(x: Any, figures: int) -> Any:
     """One unit in the last of *figures* significant figures of the sympy number *x*."""
     if x.is_zero:
@@ -57,11 +103,12 @@ def unit_in_last_figure(x: Any, figures: int) -> Any:
     return sympy.Integer(10) ** (exponent - figures + 1)
 
 
-def input_figures(expr: Any, inputs: Mapping[Any, Number], digits: int, start: int) -> int:
+def input_figures(expr: Any, inputs: Mapping[Any, Number], digits: int, start: int,
+                  exact_inputs: Mapping[Any, Any] | None = None) -> int:
     """The fewest significant figures, from *start* on, to write *inputs* with so that *expr*
-    worked out from the written numbers lies within :data:`WRITTEN_TOLERANCE_UNITS` units of the
-    last figure of its exact value shown to *digits* figures (or to the inputs' figures, if
-    fewer).
+    worked out from the written numbers (and *exact_inputs*, written exactly) lies within
+    :data:`WRITTEN_TOLERANCE_UNITS` units of the last figure of its exact value shown to
+    *digits* figures (or to the inputs' figures, if fewer).
 
     Rounding the inputs moves the result by their rounding errors times its sensitivity to
     them: ``sqrt(11.6 m / 12.8 m)`` is 0.952 where the exact heights 12.83 m and 11.55 m give
@@ -74,10 +121,11 @@ def input_figures(expr: Any, inputs: Mapping[Any, Number], digits: int, start: i
         If even :data:`MAX_INPUT_FIGURES` figures do not bring it within the bound.
     """
     evaluated = expr.doit()
-    exact = sympy.N(evaluated.subs({s: _exact(x) for s, x in inputs.items()}), 30)
+    fixed = dict(exact_inputs or {})
+    exact = sympy.N(evaluated.subs({**fixed, **{s: _exact(x) for s, x in inputs.items()}}), 30)
     for figures in range(start, MAX_INPUT_FIGURES + 1):
         written = {s: sympy.Rational(str(decimal_float(x, figures))) for s, x in inputs.items()}
-        worked = sympy.N(evaluated.subs(written), 30)
+        worked = sympy.N(evaluated.subs({**fixed, **written}), 30)
         bound = WRITTEN_TOLERANCE_UNITS * unit_in_last_figure(exact, min(digits, figures))
         if worked.is_number and abs(worked - exact) <= bound:
             return figures
@@ -88,6 +136,25 @@ def input_figures(expr: Any, inputs: Mapping[Any, Number], digits: int, start: i
 def significant_figures(x: Any) -> int:
     """How many significant figures the Float *x* carries (and prints)."""
     return int(prec_to_dps(x._prec))
+
+
+def written_inputs(expr: Any, inputs: Mapping[Any, Number], *, digits: int = 3,
+                   input_digits: int | None = None) -> tuple[dict[Any, Any], dict[Any, Any]]:
+    """The exact value each input is taken as, and the number written for it in *expr*: an
+    exact decimal (:func:`exact_decimal`) as itself, any other rounded to *input_digits*
+    (default *digits*) figures or to more where those would not give *expr*'s value to
+    *digits* figures (:func:`input_figures`)."""
+    decimals = {s: exact_decimal(x, digits) for s, x in inputs.items()}
+    exact = {s: sympy.Rational(str(d)) if d is not None else _exact(inputs[s])
+             for s, d in decimals.items()}
+    rounded = {s: inputs[s] for s, d in decimals.items() if d is None}
+    fixed = {s: exact[s] for s, d in decimals.items() if d is not None}
+    figures = input_figures(expr, rounded, digits,
+                            digits if input_digits is None else input_digits, fixed) \
+        if rounded else digits
+    numbers = {s: written_number(d) if d is not None else decimal_float(inputs[s], figures)
+               for s, d in decimals.items()}
+    return exact, numbers
 
 
 def substitute(
@@ -103,11 +170,13 @@ def substitute(
     """The numeric step that puts *inputs* into *step* (an ``Eq`` whose left side, a symbol or
     a ratio such as Delta K / K_i, holds none of the inputs).
 
-    Each input is written rounded to *input_digits* (default *digits*) significant figures, or
-    to more where those would not give the value shown (:func:`input_figures`), times its unit
-    when *units* gives one (e.g. the symbol ``metre``); the value after ``\\approx`` is the
-    right-hand side at the exact inputs, rounded to *digits*. The result is a NUMERIC step that
-    the checker verifies against *step*.
+    An input that is an exact decimal (:func:`exact_decimal`) is written as that decimal, and
+    taken as it; any other is written rounded to *input_digits* (default *digits*) significant
+    figures, or to more where those would not give the value shown (:func:`input_figures`);
+    each times its unit when *units* gives one (e.g. the symbol ``metre``). The value is the
+    right-hand side at the exact inputs: after ``=`` when it is a decimal of at most *digits*
+    figures, else after ``\\approx``, rounded to *digits*. The result is a NUMERIC step that the
+    checker verifies against *step*.
     """
     # The left side names what is computed (v1, or the fraction Delta K / K_i): it keeps its
     # symbols, so none of them may be an input.
@@ -119,15 +188,22 @@ def substitute(
     if missing:
         raise ValueError(f"inputs must give every symbol of step {step.key!r}; "
                          f"missing {sorted(map(str, missing))}")
-    figures = input_figures(step.expr.rhs, inputs, digits,
-                            digits if input_digits is None else input_digits)
-    written = {}
-    for s, x in inputs.items():
-        shown = decimal_float(x, figures)
-        written[s] = mul(shown, units[s]) if s in units else shown
-    exact = {s: _exact(x) for s, x in inputs.items()}
-    value = decimal_float(_rational_value(step.expr.rhs, exact), digits)
-    with sympy.evaluate(False):  # keep the written numbers as written: sqrt(0.600 m/1.00 m)
+    exact, numbers = written_inputs(step.expr.rhs, inputs, digits=digits,
+                                    input_digits=input_digits)
+    written = {s: mul(n, units[s]) if s in units else n for s, n in numbers.items()}
+    result = _rational_value(step.expr.rhs, exact)
+    ends = exact_decimal(Fraction(int(result.p), int(result.q)), digits) \
+        if result.is_Rational else None
+    short = ends is not None and len(ends.as_tuple().digits) <= digits
+    if short and numbers.keys() - {s for s in numbers if sympy.Rational(str(numbers[s]))
+                                   == exact[s]}:
+        # Some inputs are rounded: "=" only if the numbers written still give it exactly.
+        worked = step.expr.rhs.doit().subs({s: sympy.Rational(str(n)) for s, n in
+                                            numbers.items()})
+        short = sympy.simplify(worked - result) == 0
+    value = written_number(ends) if short and ends is not None else \
+        decimal_float(result, digits)
+    with sympy.evaluate(False):  # keep the written numbers as written: sqrt(0.6 m/1 m)
         rhs = step.expr.rhs.xreplace(written)
     return Step.of(
         eq(step.expr.lhs, rhs),
@@ -136,6 +212,7 @@ def substitute(
         rule=Rule.NUMERIC,
         uses=(step.key,),
         value=value,
+        exact=short,
         inputs=tuple(exact.items()),
     )
 

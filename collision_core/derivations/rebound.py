@@ -30,13 +30,14 @@ from ._model import (
     power,
     root,
     sub,
+    to_latex,
     u1,
     u2,
     v1,
     v2,
 )
 from ._model import h as h_symbol
-from ._numeric import decimal_float, input_figures, substitute
+from ._numeric import significant_figures, substitute, written_inputs
 
 __all__ = [
     "DEFAULT_DIGITS",
@@ -103,8 +104,8 @@ def rebound_height_substitution(
     height_digits: int = DEFAULT_HEIGHT_DIGITS,
     derivation: Derivation | None = None,
 ) -> Step:
-    """The step ``e = sqrt(h'/h)`` with the heights put in; for 1.00 m and 0.60 m and
-    ``digits=4``, ``e = \\sqrt{\\frac{0.600 \\,\\mathrm{m}}{1.00 \\,\\mathrm{m}}} \\approx 0.7746``.
+    """The step ``e = sqrt(h'/h)`` with the heights put in; for 1 m and 0.6 m and ``digits=4``,
+    ``e = \\sqrt{\\frac{0.6 \\,\\mathrm{m}}{1 \\,\\mathrm{m}}} \\approx 0.7746``.
 
     Parameters
     ----------
@@ -139,15 +140,21 @@ def rebound_height_substitution(
         derivation = cached("rebound_height")
     d = derivation
     step, inputs = d.step("e from heights"), {h_prime: h_rebound, h_symbol: h}
-    # The heights as substitute writes them: more figures where height_digits would not give e.
-    figures = input_figures(step.expr.rhs, inputs, digits, height_digits)
-    shown = ", ".join(f"{name} = {decimal_float(x, figures)} m"
-                      for name, x in (("h", h), ("h'", h_rebound)))
+    # The heights as substitute writes them: as given, or rounded with more figures where
+    # height_digits would not give e.
+    exact, numbers = written_inputs(step.expr.rhs, inputs, digits=digits,
+                                    input_digits=height_digits)
+    shown = ", ".join(f"{name} = {to_latex(numbers[s])} m"
+                      for name, s in (("h", h_symbol), ("h'", h_prime)))
+    # The figures the rounded heights were written with (already the fewest that give e):
+    # substitute's own search then ends at its first try.
+    rounded = [significant_figures(numbers[s]) for s in inputs
+               if exact[s] != sympy.Rational(str(numbers[s]))]
     return substitute(
         step,
         inputs,
         digits=digits,
-        input_digits=figures,  # already the fewest that give e: substitute keeps them
+        input_digits=rounded[0] if rounded else height_digits,
         units={h_symbol: metre, h_prime: metre},
         reason=f"the numbers: {shown}",
         key="e with numbers",

@@ -54,6 +54,9 @@ article { background: #fff; border-radius: 8px; padding: 1rem 1.25rem; margin: 1
           box-shadow: 0 1px 3px rgba(0, 0, 0, .12); }
 video { width: 100%; height: auto; background: #111418; border-radius: 4px; }
 .meta { color: #57606a; font-size: .9rem; }
+.teachers { margin-top: .75rem; border-top: 1px solid #d0d7de; padding-top: .5rem; }
+.teachers summary { cursor: pointer; font-weight: bold; }
+.teachers li { margin: .35rem 0; }
 [hidden] { display: none !important; }
 .predict { margin: .75rem 0 0; }
 .predict-prompt { font-weight: bold; margin: .5rem 0; }
@@ -158,8 +161,22 @@ def _article(lesson: RawLesson, rendered: dict[str, Any], question: Question | N
   <h2>{_e(lesson.title)}</h2>
   <p>{_e(lesson.description)}</p>
   {_player(name, item, src, question)}
-  <p class="meta">{_meta(name, quality, item, src, others)}</p>
+  <p class="meta">{_meta(name, quality, item, src, others)}</p>{_notes(lesson)}
 </article>"""
+
+
+def _notes(lesson: RawLesson) -> str:
+    """The lesson's notes for the teaching team: on the course page, never in the video."""
+    if not lesson.notes:
+        return ""
+    items = "\n".join(f"      <li>{_e(note)}</li>" for note in lesson.notes)
+    return f"""
+  <details class="teachers">
+    <summary>Notes for teachers</summary>
+    <ul>
+{items}
+    </ul>
+  </details>"""
 
 
 def _head(title: str) -> str:

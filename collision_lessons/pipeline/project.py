@@ -285,6 +285,8 @@ class RawLesson:
     params: dict[str, Any]
     table: dict[str, Any]
     error: str | None = None
+    #: What the teaching team should know of the lesson (shown on the page, not in the video).
+    notes: tuple[str, ...] = ()
 
 
 def read_lessons(project: Project) -> dict[str, RawLesson]:
@@ -315,6 +317,11 @@ def read_lessons(project: Project) -> dict[str, RawLesson]:
         if not isinstance(params, dict):
             problem = problem or f"params must be a table, got {params!r}"
             params = {}
+        notes = table.get("notes", [])
+        if not (isinstance(notes, list) and all(isinstance(n, str) and n.strip()
+                                                for n in notes)):
+            problem = problem or f"notes must be a list of sentences, got {notes!r}"
+            notes = []
         lessons[name] = RawLesson(
             name=name,
             scene=texts["scene"],
@@ -323,6 +330,7 @@ def read_lessons(project: Project) -> dict[str, RawLesson]:
             params=params,
             table=table,
             error=problem,
+            notes=tuple(notes),
         )
     return lessons
 

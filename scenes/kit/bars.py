@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from manim import DOWN, LEFT, RIGHT, UP, Line, Mobject, Rectangle, VGroup, VMobject
 
 from scenes.kit import theme
-from scenes.kit.numbers import fmt, quantity
+from scenes.kit.numbers import fmt, marked
 
 __all__ = [
     "BAR_HEIGHT",
@@ -92,10 +92,10 @@ def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bo
     # Values smaller than a billionth of the largest are rounding residue (numbers rule 4).
     scale = max(max(abs(x) for r in rows for x in r.shares), 1e-300)
     totals = [r.total for r in rows]
-    written = [quantity(t, unit, signed=signed, scale=scale) for t in totals]
+    written = [marked(t, unit, signed=signed, scale=scale) for t in totals]
     lost_text = None
     if lost is not None and fmt(lost, scale=scale) != "0":
-        lost_text = f"lost {quantity(lost, unit, scale=scale)}"
+        lost_text = f"lost {marked(lost, unit, scale=scale)}"
     total_width = max(theme.text(w, theme.SMALL).width for w in written)
     bar_width = width - LABEL_WIDTH - total_width - 2 * COLUMN_GAP
     if bar_width <= 1.0:
@@ -166,7 +166,7 @@ def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bo
 def kept_bar(before: float, after: float, unit: str, *, width: float,
              scale: float | None = None) -> VGroup:
     """How much of a total is kept: a grey bar for ``before`` (``width`` long), the part
-    kept, ``after``, in green over it from the left, and "0.219 J of 0.500 J" under them."""
+    kept, ``after``, in green over it from the left, and "0.125 J of 0.5 J kept" under them."""
     if not (before > 0 and 0 <= after <= before * (1 + 1e-12)):
         raise ValueError(f"kept_bar needs 0 <= after <= before and before > 0, got "
                          f"{after!r} of {before!r}")
@@ -181,8 +181,8 @@ def kept_bar(before: float, after: float, unit: str, *, width: float,
                          fill_color=theme.HIGHLIGHT, fill_opacity=1.0)
         kept.move_to((kept_width / 2, 0.0, 0.0))
         parts.append(kept)
-    words = theme.text(f"{quantity(after, unit, scale=scale)} of "
-                       f"{quantity(before, unit, scale=scale)} kept", theme.SMALL)
+    words = theme.text(f"{marked(after, unit, scale=scale)} of "
+                       f"{marked(before, unit, scale=scale)} kept", theme.SMALL)
     words.next_to(whole, DOWN, buff=0.12).align_to(whole, LEFT)
     parts.append(words)
     return VGroup(*parts)

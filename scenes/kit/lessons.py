@@ -7,6 +7,7 @@
     title = "..."
     description = "..."
     section = "9"             # the sections of the lesson module it follows (optional)
+    notes = ["..."]           # for the teaching team, on the course page (optional)
     [lessons.<name>.params]
     m = 1.0
 
@@ -72,7 +73,7 @@ LESSONS_FILE_ENV = "COLLISION_LESSONS_FILE"
 MANIM_FREE = ("numpy", "collision_core", "scenes.kit.params", "scenes.kit.numbers")
 
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
-_LESSON_KEYS = ("scene", "title", "description", "section", "params")
+_LESSON_KEYS = ("scene", "title", "description", "section", "notes", "params")
 #: The module's sections a lesson follows: "7", or a range "8-9".
 _SECTION = re.compile(r"^(\d+)(?:-(\d+))?$")
 #: The package the scene files form (the lessons file's folder).
@@ -92,6 +93,8 @@ class Lesson:
     values: Mapping[str, Any] = dataclasses.field(default_factory=dict)
     #: The sections of the lesson module it follows ("7", "8-9"), if it names them.
     section: str | None = None
+    #: What the teaching team should know (where the lesson departs from the module, and why).
+    notes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.section is not None:
@@ -534,6 +537,10 @@ def _lesson(name: str, table: Any, scenes: Mapping[str, SceneInfo]) -> Lesson:
     for key in ("scene", "title", "description"):
         if not isinstance(table.get(key), str) or not table[key].strip():
             raise LessonError(f"{key} must be a non-empty string", lesson=name)
+    notes = table.get("notes", [])
+    if not (isinstance(notes, list) and all(isinstance(n, str) and n.strip() for n in notes)):
+        raise LessonError(f"notes must be a list of sentences for the teaching team, got "
+                          f"{notes!r}", lesson=name)
     if "section" in table and not isinstance(table["section"], str):
         raise LessonError(f"section must be a string such as \"8-9\", got {table['section']!r}",
                           lesson=name)
@@ -552,6 +559,7 @@ def _lesson(name: str, table: Any, scenes: Mapping[str, SceneInfo]) -> Lesson:
         params=make_params(cls, params, lesson=name, scene=table["scene"]),
         values=dict(params),
         section=table.get("section"),
+        notes=tuple(notes),
     )
 
 

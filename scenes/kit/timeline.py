@@ -121,6 +121,9 @@ class TimelineScene(Scene):
         #: Narrated: seconds spent synthesising (cache misses) and seconds of speech made.
         self.narration_seconds: dict[str, float] = {}
         self._narrated: list[NarratedLine] = []
+        #: Every caption, as shown and as the voice says it (what a narrated render speaks,
+        #: known also to a silent build).
+        self.captions: list[tuple[str, str]] = []
         camera = cast(Camera, self.camera)  # the Cairo camera: the renderer this kit uses
         camera.background_color = ManimColor(theme.BACKGROUND)
         camera.init_background()
@@ -243,42 +246,49 @@ class TimelineScene(Scene):
             raise RuntimeError(f"caption {content!r} would start while the previous one is "
                                "still showing; call finish_caption() first")
         offset = at_frame / self.frame_rate - self.time
+        said = self._spoken(content, spoken)
+        self.captions.append((content, said))
         if self.narrator is None:
             words = len(content.split())
             duration = max(CAPTION_MIN_S, CAPTION_LEAD_S + words / READING_WORDS_PER_SECOND)
             n = self._n_frames(duration)
             self.add_subcaption(content, duration=n / self.frame_rate, offset=offset)
         else:
-            n = self._narrate(content, spoken, at_frame, offset)
+            n = self._narrate(content, said, at_frame, offset)
         self._caption_end_frame = at_frame + n
         return n / self.frame_rate
 
-    def _sentences(self, content: str, spoken: str | None) -> list[tuple[str, str]]:
-        """``(shown, spoken)`` per sentence of a caption: one cue each when the shown and the
-        spoken text have as many sentences, else one cue for the whole caption."""
+    def _spoken(self, content: str, spoken: str | None) -> str:
+        """The words the voice says for a caption (its own ``spoken`` text, through the rule);
+        a caption the rule cannot say fails the lesson here, naming it."""
         try:
-            words = spoken_form(content if spoken is None else spoken)
+            return spoken_form(content if spoken is None else spoken)
         except Unsayable as error:
             raise LessonError(f"caption {content!r} cannot be spoken: {error}",
                               lesson=self.lesson.name, scene=type(self).__name__) from error
+
+    @staticmethod
+    def _sentences(content: str, words: str) -> list[tuple[str, str]]:
+        """``(shown, spoken)`` per sentence of a caption said as ``words``: one cue each when
+        the shown and the spoken text have as many sentences, else one cue for the whole."""
         shown_parts, spoken_parts = sentences(content), sentences(words)
         if len(shown_parts) == len(spoken_parts):
             return list(zip(shown_parts, spoken_parts, strict=True))
         return [(content, words)]
 
-    def _narrate(self, content: str, spoken: str | None, at_frame: int, offset: float) -> int:
+    def _narrate(self, content: str, words: str, at_frame: int, offset: float) -> int:
         """Add the cues of a narrated caption starting at ``at_frame``; returns its frames."""
         assert self.narrator is not None
         pause = self.narrator.settings.sentence_pause_s
         start = at_frame / self.frame_rate
         cues, speech = [], []
         t = start
-        for shown, words in self._sentences(content, spoken):
-            said = self.narrator.speak(words)
-            cues.append(SpokenCue(t, t + said.duration, shown, words))
-            speech.append(said.samples)
-            self.add_subcaption(shown, duration=said.duration, offset=offset + (t - start))
-            t += said.duration + pause
+        for shown, sentence in self._sentences(content, words):
+            voice = self.narrator.speak(sentence)
+            cues.append(SpokenCue(t, t + voice.duration, shown, sentence))
+            speech.append(voice.samples)
+            self.add_subcaption(shown, duration=voice.duration, offset=offset + (t - start))
+            t += voice.duration + pause
         self._narrated.append(NarratedLine(tuple(cues), tuple(speech),
                                            self.narrator.sample_rate))
         spoken_s = cues[-1].end_s - start

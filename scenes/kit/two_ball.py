@@ -25,7 +25,7 @@ from collision_core import Body, collide, kinetic_energy, momentum, simulate
 from scenes.kit import theme
 from scenes.kit.bars import TotalsChart, TotalsRow, totals_chart
 from scenes.kit.motion import DrawnBody, LessonScene, Region
-from scenes.kit.numbers import fmt, quantity
+from scenes.kit.numbers import fmt, quantity, stated
 
 __all__ = [
     "AFTER_VIDEO_S",
@@ -39,6 +39,8 @@ __all__ = [
     "TwoBallScene",
     "choose_slowdown",
     "grid",
+    "moving",
+    "outcome",
     "plan_collision",
     "readout_charts",
     "slowed_text",
@@ -74,6 +76,31 @@ _SUBSCRIPTS = "₁₂"
 def symbol_of(letter: str, index: int) -> str:
     """``u₁``, ``v₂``, ``m₁``: the symbol of body ``index`` (0 or 1)."""
     return letter + _SUBSCRIPTS[index]
+
+
+def moving(v: float, *, scale: float, as_given: bool = False) -> str:
+    """A body's velocity in words: "is at rest", or "moves at +2 m/s" (``as_given``: a
+    lesson's parameter, written as given)."""
+    if fmt(v, scale=scale) == "0":
+        return "is at rest"
+    return f"moves at {quantity(v, 'm/s', signed=True, scale=scale, as_given=as_given)}"
+
+
+def outcome(u: float, v: float, *, scale: float) -> str:
+    """What a body does in a collision, from its velocity before (``u``) and after (``v``), as
+    a teacher says it: "stops", "bounces back", "slows down", "speeds up", "keeps its
+    velocity"; for a body at rest, "stays at rest" or "moves off". ``scale`` is the size of
+    the collision's velocities (a residue below it is zero, as on screen)."""
+    before, after = fmt(u, scale=scale), fmt(v, scale=scale)
+    if before == "0":
+        return "stays at rest" if after == "0" else "moves off"
+    if after == "0":
+        return "stops"
+    if (u > 0) != (v > 0):
+        return "bounces back"
+    if fmt(abs(v), scale=scale) == fmt(abs(u), scale=scale):
+        return "keeps its velocity"
+    return "slows down" if abs(v) < abs(u) else "speeds up"
 
 
 def slowed_text(slowdown: float) -> str:
@@ -356,7 +383,7 @@ class TwoBallScene(LessonScene):
         out: list[tuple[Mobject, np.ndarray]] = []
         for i, (b, ball) in enumerate(zip(c.bodies, balls, strict=True)):
             name = names[i] if names is not None else symbol_of("m", i)
-            label = theme.text(f"{name} = {quantity(b.mass, 'mass')}", size)
+            label = theme.text(stated(name, b.mass, "mass"), size)
             y = lowest - LABEL_GAP - label.height / 2 - LABEL_ROW * i
             offset = np.array([0.0, y - ball.get_center()[1], 0.0])
             label.move_to(ball.get_center() + offset)
@@ -376,9 +403,8 @@ class TwoBallScene(LessonScene):
             given = names[i] if names is not None else symbol_of(letter, i)
             if given is None:
                 continue
-            name = given
-            value = quantity(v, "velocity", signed=True, scale=c.closing_scale)
-            label = theme.text(f"{name} = {value}", size)
+            label = theme.text(stated(given, v, "velocity", signed=True, scale=c.closing_scale),
+                               size)
             if fmt(v, scale=c.closing_scale) == "0":
                 label.move_to((x, y_arrow + 0.1, 0.0))
                 groups.append(VGroup(label))

@@ -2,36 +2,45 @@
 
 Captions are written for the eye (``v₁ = −0.980 u₁``, ``√(h′/h)``, ``2.00 m/s``); a voice reading
 them as they are says "em slash es" and drops subscripts. :func:`spoken_form` turns a caption
-into words, from the same values the screen shows (the numbers stay as :mod:`scenes.kit.numbers`
-wrote them; Piper reads ``1.96`` as "one point nine six"). Manim-free, used by
+into words, from the same values the screen shows (the numbers as :mod:`scenes.kit.numbers`
+wrote them, less any zeros their decimals end in; Piper reads ``1.96`` as "one point nine
+six"). Manim-free, used by
 :mod:`scenes.kit.timeline` for every caption of every lesson.
 
 The rule
 --------
 1. **Quantities.** A number followed by a space (thin or not) and an SI unit symbol is read with
-   the unit in words: ``2.00 m/s`` "2.00 metres per second", ``20.0 kg·m/s`` "20.0 kilogram
-   metres per second", ``9.80 m/s²`` "9.80 metres per second squared", ``0.200 J`` "0.200
-   joules" (:data:`UNIT_WORDS`; singular only for exactly ``1``). A unit letter followed by a
-   subscript or prime is a symbol, not a unit (``2 m₁`` is "2 m one").
-2. **Signs.** A sign glued to what follows is said: ``+2.00`` "plus 2.00", ``−1.96`` "minus
-   1.96", ``−u₁`` "minus u one". Between spaces ``+`` and ``−`` are "plus" and "minus".
+   the unit in words: ``2 m/s`` "2 metres per second", ``0.3 kg·m/s`` "0.3 kilogram metres
+   per second", ``9.8 m/s²`` "9.8 metres per second squared", ``2.25 J`` "2.25 joules"
+   (:data:`UNIT_WORDS`; singular only for exactly ``1``: "1 kilogram"). After "a" or "an" and
+   before a noun, a quantity describes the noun and is one hyphenated word with the unit
+   singular: ``a 0.02 kg dart`` "a 0.02-kilogram dart". A unit letter followed by a subscript
+   or prime is a symbol, not a unit (``2 m₁`` is "2 m one").
+2. **Numbers.** A number is said as the screen shows it, but never with zeros at the end of its
+   decimals (``0.980`` "0.98", ``20.0`` "20"): they are figures of the written value, not
+   words. An equation's number, ``(4)``, is said only after "equation" or "equations" ("equation
+   4", "equations 3 and 4"); standing alone it is an error (heard as a count, it misleads).
+3. **Signs.** A sign glued to what follows is said: ``+2`` "plus 2", ``−1.96`` "minus 1.96",
+   ``−u₁`` "minus u one". Between spaces ``+`` and ``−`` are "plus" and "minus".
    ``1.23×10⁴`` is "1.23 times ten to the power 4".
-3. **Symbols.** A letter with subscripts, primes or a power is a symbol: ``u₁`` "u one", ``m₂``
+4. **Symbols.** A letter with subscripts, primes or a power is a symbol: ``u₁`` "u one", ``m₂``
    "m two", ``h′`` "h prime", ``e²`` "e squared", ``e⁴`` "e to the power 4". A single letter
    standing alone is a symbol too (``e``, ``g``, ``K``), read by its name, except ``a``, ``A``
    and ``I``, which are English words. Letters glued to a digit or to another symbol are
-   separate symbols: ``2gh`` "2 g h", ``e²h`` "e squared h". Ordinals (``2nd``) are words.
-   Greek letters are named (``μ`` "mu", ``Δ`` "delta").
-4. **Operators.** ``=`` "equals", ``≈`` "is about" after a symbol or number ("about" otherwise),
+   separate symbols: ``2gh`` "2 g h", ``e²h`` "e squared h". Where a caption has a capital
+   and its small letter both as symbols (``M`` and ``m``), the capital is "capital M": a
+   listener hears no case. Ordinals (``2nd``) are words. Greek letters are named (``μ`` "mu",
+   ``Δ`` "delta").
+5. **Operators.** ``=`` "equals", ``≈`` "is about" after a symbol or number ("about" otherwise),
    ``≠`` "does not equal", ``<`` "is less than", ``>`` "is greater than", ``≤`` "is at most",
    ``≥`` "is at least", ``±`` "plus or minus", ``×`` and ``·`` "times", ``/`` "over" (with a
    pause before it after a bracket: ``(v₂ − v₁)/(u₁ − u₂)`` "v two minus v one, over u one
    minus u two"), ``%`` "percent", ``°`` "degrees", ``∞`` "infinity".
-5. **Roots.** ``√x`` and ``√(…)`` are "the square root of …" (``∛`` "the cube root of").
-6. **Arrows and limits.** ``→`` is "tends to"; an arrow to infinity whose left side begins a
+6. **Roots.** ``√x`` and ``√(…)`` are "the square root of …" (``∛`` "the cube root of").
+7. **Arrows and limits.** ``→`` is "tends to"; an arrow to infinity whose left side begins a
    clause (the start, after punctuation, or after the word "limit") is a condition: ``m₂/m₁ →
    ∞`` "as m two over m one tends to infinity".
-7. **Punctuation** stays (``. , ; : ? !``, apostrophes and hyphens in words); brackets holding
+8. **Punctuation** stays (``. , ; : ? !``, apostrophes and hyphens in words); brackets holding
    only words (prose) become commas, other brackets group a formula and are not said; dashes
    become commas, quotation marks are dropped.
 
@@ -77,6 +86,7 @@ UNIT_WORDS: dict[str, tuple[str, str]] = {
     "s": ("second", "seconds"),
     "g": ("gram", "grams"),
     "h": ("hour", "hours"),
+    "%": ("percent", "percent"),
 }
 #: Units that are read only after a thin space (U+2009, as :func:`scenes.kit.numbers.quantity`
 #: writes them): after an ordinary space these letters are more often symbols ("2 g", "2 h").
@@ -99,6 +109,10 @@ _GREEK = {
 }
 #: Single letters that are English words, never symbols.
 _WORD_LETTERS = frozenset("aAI")
+#: Words after which a quantity describes the noun that follows ("a 20 kg dart").
+_ARTICLES = frozenset({"a", "an"})
+#: Words an equation number may follow: "equation (4)", "equations (3) and (4)".
+_EQUATION_WORDS = frozenset({"equation", "equations", "and", "or", "to"})
 _MINUS_SIGNS = "\u2212-"
 _SPACES = " \u2009\u00a0\u202f\t\n"
 _OPERATORS = {
@@ -139,6 +153,14 @@ class Unsayable(ValueError):
                 "by hand (say(..., spoken=...))")
 
 
+def _without_trailing_zeros(digits: str) -> str:
+    """A number as a voice says it: no zeros at the end of its decimals ("0.980" "0.98",
+    "20.0" "20"): a trailing zero is a figure of the written value, not a word."""
+    if "." not in digits:
+        return digits
+    return digits.rstrip("0").rstrip(".")
+
+
 def _digit_words(digits: str) -> str:
     return " ".join(_DIGIT_WORDS[int(d)] for d in digits)
 
@@ -157,8 +179,12 @@ def _power(exponent: str) -> str:
 class _Speaker:
     """One pass over a caption; ``out`` collects words and punctuation marks."""
 
-    def __init__(self, text: str) -> None:
+    def __init__(self, text: str, *, capitals: frozenset[str] = frozenset()) -> None:
         self.text = text
+        #: Letters said with "capital" (a caption that also has their small letter).
+        self.capitals = capitals
+        #: Every letter read as a symbol, to tell M from m on a second pass.
+        self.symbols: set[str] = set()
         self.i = 0
         self.out: list[str] = []
         #: Index in ``out`` where the mathematical expression being read began (None: prose).
@@ -193,7 +219,7 @@ class _Speaker:
         words = []
         if sign:
             words.append("plus" if sign == "+" else "minus")
-        digits = match["digits"]
+        digits = _without_trailing_zeros(match["digits"])
         words.append(digits)
         if match["exp"]:
             exponent = "".join(_SUPERSCRIPTS[c] for c in match["exp"])
@@ -202,8 +228,13 @@ class _Speaker:
         unit = _UNIT.match(self.text, self.i)
         if unit and not (unit["unit"] in _THIN_ONLY_UNITS and unit["space"] != "\u2009"):
             singular, plural = UNIT_WORDS[unit["unit"]]
-            words.append(singular if digits == "1" else plural)
             self.i = unit.end()
+            if self.out and self.out[-1].lower() in _ARTICLES and not sign \
+                    and _WORD.match(self.text, self.i + 1) and self.peek() == " ":
+                # "a 0.02 kg dart": the quantity describes the noun, "a 0.02-kilogram dart".
+                words[-1] = f"{words[-1]}-{singular.replace(' ', '-')}"
+            else:
+                words.append(singular if digits == "1" else plural)
             self.emit(*words)
             self.glued = False
             return True
@@ -216,7 +247,8 @@ class _Speaker:
 
     def symbol(self, letter: str) -> None:
         """A letter (already consumed) and the subscripts, primes and power that follow."""
-        words = [letter]
+        self.symbols.add(letter)
+        words = [f"capital {letter}" if letter in self.capitals else letter]
         while True:
             c = self.peek()
             if c in _SUBSCRIPT_DIGITS:
@@ -295,6 +327,16 @@ class _Speaker:
         if c == "(":
             close = self.text.find(")", self.i)
             inside = self.text[self.i:close if close >= 0 else len(self.text)]
+            if inside.isdigit() and close >= 0:
+                # An equation's number: said as a number after "equation" ("equation 4",
+                # "equations 3 and 4"); standing alone it would be heard as a count.
+                if not (self.out and self.out[-1].lower() in _EQUATION_WORDS):
+                    raise Unsayable(self.text, self.i - 1, "an equation number stands alone: "
+                                    f"write \"equation ({inside})\"")
+                self.emit(inside, math=False)
+                self.i = close + 1
+                self.glued = False
+                return
             # A bracket of prose holds only words; anything else is a group of a formula.
             prose = all(ch.isascii() and (ch.isalnum() or ch in " ,.;:'-") for ch in inside)
             in_math = self.glued or bool(self.out and self.out[-1] in _ROOTS.values()) \
@@ -379,6 +421,12 @@ class _Speaker:
                 self.i += 1
                 self.expr_start = None
                 continue
+            if c in "'’" and self.peek(1) == "s" and not self.peek(2).isalpha() and self.out \
+                    and self.out[-1][-1:].isalnum():
+                # "ball 1's energy": the possessive stays on its word.
+                self.out[-1] += "'s"
+                self.i += 2
+                continue
             if c in _DROPPED or c in "'’":
                 self.i += 1
                 continue
@@ -425,7 +473,12 @@ def spoken_form(text: str) -> str:
     Unsayable
         If ``text`` holds a character the rule cannot say.
     """
-    spoken = _Speaker(text).run()
+    speaker = _Speaker(text)
+    spoken = speaker.run()
+    # M and m together (a block M and a dart m): a listener hears no case, so M is "capital M".
+    both = frozenset(c for c in speaker.symbols if c.isupper() and c.lower() in speaker.symbols)
+    if both:
+        spoken = _Speaker(text, capitals=both).run()
     bad = next((i for i, ch in enumerate(spoken) if ch not in SPOKEN_CHARACTERS), None)
     if bad is not None:  # the rule itself let a symbol through: never hand it to the voice
         raise Unsayable(spoken, bad, "left in the spoken text by the rule")

@@ -193,7 +193,8 @@ def test_rebound_height_is_h_prime_equals_e_squared_h_applied_n_times(
 
 def test_the_lessons_heights_give_e_0_7746() -> None:
     step = rebound_height_substitution(1.00, 0.60, digits=4)
-    assert step.latex == r"e = \sqrt{\frac{0.600 \,\mathrm{m}}{1.00 \,\mathrm{m}}} \approx 0.7746"
+    # The heights as the lesson gives them; e rounded, so after "≈".
+    assert step.latex == r"e = \sqrt{\frac{0.6 \,\mathrm{m}}{1 \,\mathrm{m}}} \approx 0.7746"
     assert str(step.value) == "0.7746"
     check_with("rebound_height", step)
     default = rebound_height_substitution(1.00, 0.60)  # the scenes' three figures
@@ -217,7 +218,9 @@ def test_numbers_are_written_by_the_scenes_rule() -> None:
 
 def test_changed_heights_change_the_shown_step() -> None:
     step = rebound_height_substitution(2.0, 0.5)
-    assert step.latex == r"e = \sqrt{\frac{0.500 \,\mathrm{m}}{2.00 \,\mathrm{m}}} \approx 0.500"
+    # sqrt(1/4) is exactly 0.5: written after "=".
+    assert step.latex == r"e = \sqrt{\frac{0.5 \,\mathrm{m}}{2 \,\mathrm{m}}} = 0.5"
+    assert step.exact
     check_with("rebound_height", step)
 
 
@@ -243,8 +246,32 @@ def test_the_shown_e_is_the_cores_e_rounded(h_drop: Fraction, share: Fraction, d
     h_rebound = float(h_drop * share)
     step = rebound_height_substitution(float(h_drop), h_rebound, digits=digits)
     core_e = core.restitution_from_heights(float(h_drop), h_rebound)
-    assert step.latex.endswith(rf"\approx {rounded(core_e, digits)}")
+    # e from the heights the step takes (exactly as written, or the floats' values), exactly.
+    taken = dict(step.inputs)
+    e_exact = sympy.sqrt(taken[hp] / taken[h])
+    decimal_e = e_exact.is_Rational and _short_decimal(Fraction(int(e_exact.p), int(e_exact.q)),
+                                                       digits)
+    if decimal_e:
+        # An e that is a decimal of the figures shown is written exactly, after "=".
+        assert step.exact and step.latex.endswith(f"= {decimal_e}")
+        assert float(e_exact) == pytest.approx(core_e, rel=1e-12)
+    else:
+        assert not step.exact
+        assert step.latex.endswith(rf"\approx {rounded(core_e, digits)}")
     check_with("rebound_height", step)
+
+
+def _short_decimal(x: Fraction, digits: int) -> str | None:
+    """``x`` written as a decimal of at most ``digits`` significant figures, if it is one
+    ("0" for zero), else None."""
+    if x == 0:
+        return "0"
+    for places in range(30):
+        if (x * 10**places).denominator == 1:
+            text = f"{float(x):.{places}f}"
+            figures = text.replace("-", "").replace(".", "").lstrip("0")
+            return text if len(figures) <= digits else None
+    return None
 
 
 def test_heights_that_rounded_would_not_give_the_shown_e_are_written_with_one_more_figure(
@@ -255,8 +282,8 @@ def test_heights_that_rounded_would_not_give_the_shown_e_are_written_with_one_mo
                           r" \approx 0.949")
     assert step.reason == "the numbers: h = 12.83 m, h' = 11.55 m"
     check_with("rebound_height", step)
-    # Where three figures give e, three are written (the lessons' heights).
-    assert rebound_height_substitution(1.0, 0.6).latex.startswith(r"e = \sqrt{\frac{0.600")
+    # Heights that are short decimals are written as they are (the lessons' heights).
+    assert rebound_height_substitution(1.0, 0.6).latex.startswith(r"e = \sqrt{\frac{0.6 ")
 
 
 def test_a_wrong_shown_value_fails_the_checker() -> None:
@@ -278,16 +305,17 @@ def test_the_worked_example_in_7_writes_each_mass_twice_and_a_swap_of_them_fails
     given = {S.m1: Fraction("0.01"), S.m2: Fraction("0.03"), S.u1: Fraction(5),
              S.u2: Fraction(-5)}
     step = substitute(d.step("(7)"), given, key="(7) with numbers")
-    assert step.latex == (r"v_1 = 5.00 \frac{0.0100 - 0.0300}{0.0100 + 0.0300} + "
-                          r"\frac{2 \times 0.0300 \left(-5.00\right)}{0.0100 + 0.0300} "
-                          r"\approx -10.0")
+    # The module's numbers as it gives them, and v1 exactly: -10.
+    assert step.latex == (r"v_1 = 5 \frac{0.01 - 0.03}{0.01 + 0.03} + "
+                          r"\frac{2 \times 0.03 \left(-5\right)}{0.01 + 0.03} "
+                          r"= -10")
     check_with("elastic_velocities", step)
     # The same numbers, the masses swapped in the expression: written once or twice, each is
     # an input, but the value they give is not the one shown.
     swapped = substitute(d.step("(7)"), {**given, S.m1: given[S.m2], S.m2: given[S.m1]},
                          key="(7) with numbers")
-    wrong = dataclasses.replace(swapped, value=step.value, inputs=step.inputs,
-                                latex=step_latex(swapped.expr, step.value))
+    wrong = dataclasses.replace(swapped, value=step.value, inputs=step.inputs, exact=step.exact,
+                                latex=step_latex(swapped.expr, step.value, exact=step.exact))
     with pytest.raises(DerivationError, match="numbers written in give"):
         check_with("elastic_velocities", wrong)
 
@@ -296,8 +324,8 @@ def test_a_negative_number_after_a_minus_is_bracketed() -> None:
     d = derivation("restitution_general")
     step = substitute(d.step("e"), {S.u1: 5, S.u2: -5, S.v1: -6.25, S.v2: -1.25},
                       key="e with numbers")
-    assert step.latex == (r"e = \frac{-1.25 - \left(-6.25\right)}{5.00 - \left(-5.00\right)} "
-                          r"\approx 0.500")
+    assert step.latex == (r"e = \frac{-1.25 - \left(-6.25\right)}{5 - \left(-5\right)} "
+                          r"= 0.5")
     check_with("restitution_general", step)
 
 
@@ -305,7 +333,7 @@ def test_a_ratio_on_the_left_keeps_its_symbols_and_takes_the_numbers_on_the_righ
     d = derivation("dart_and_block")
     step = substitute(d.step("answer"), {S.M: Fraction(1), S.m: Fraction("0.02")},
                       key="answer with numbers")
-    assert step.latex.startswith(r"\frac{\Delta K}{K_{\mathrm{i}}} = \frac{1.00}{0.0200 + 1.00}")
+    assert step.latex == r"\frac{\Delta K}{K_{\mathrm{i}}} = \frac{1}{0.02 + 1} \approx 0.980"
     check_with("dart_and_block", step)
     with pytest.raises(ValueError, match="without any of the inputs"):
         substitute(d.step("momentum"), {S.m: 1, S.v: 2, S.M: 3, S.V: 4})
@@ -362,3 +390,42 @@ def test_the_stacked_balls_leave_the_floor_as_the_ball_stack_derivation_says(e_:
     assert math.isclose(run.events[1].v_j, leaves, rel_tol=1e-12)
     rise = float_at(rhs("ball_stack", "H"), {M: heavy, m: light, e: e_, h: drop})
     assert math.isclose(leaves**2 / (2 * g_), rise, rel_tol=1e-12)
+
+
+def test_an_exact_value_is_written_after_equals_and_a_rounded_one_after_approx() -> None:
+    d = derivation("dart_and_block")
+    given = {S.m: Fraction("0.02"), S.v: Fraction(15), S.M: Fraction(1)}
+    speed = substitute(d.step("V"), given, key="V with numbers")
+    assert not speed.exact and speed.latex.endswith(r"\approx 0.294")
+    heavy = substitute(d.step("V"), {**given, S.M: Fraction("0.28")}, key="V with numbers")
+    assert heavy.exact and heavy.latex.endswith("= 1")  # 0.3 / 0.3 is exactly 1
+    for step in (speed, heavy):
+        check_with("dart_and_block", step)
+
+
+def test_a_step_that_claims_equals_for_a_rounded_value_or_approx_for_an_exact_one_fails(
+        ) -> None:
+    d = derivation("dart_and_block")
+    given = {S.m: Fraction("0.02"), S.v: Fraction(15), S.M: Fraction(1)}
+    rounded_step = substitute(d.step("V"), given, key="V with numbers")
+    claims_exact = dataclasses.replace(
+        rounded_step, exact=True, latex=step_latex(rounded_step.expr, rounded_step.value,
+                                                   exact=True))
+    with pytest.raises(DerivationError, match="shows = 0.294 but the exact value"):
+        check_with("dart_and_block", claims_exact)
+    exact_step = substitute(d.step("V"), {**given, S.M: Fraction("0.28")}, key="V with numbers")
+    claims_rounded = dataclasses.replace(
+        exact_step, exact=False, latex=step_latex(exact_step.expr, exact_step.value))
+    with pytest.raises(DerivationError, match="which is the exact value: write it after ="):
+        check_with("dart_and_block", claims_rounded)
+
+
+def test_a_given_value_is_written_as_given_and_a_core_result_near_a_short_decimal_as_it() -> None:
+    d = derivation("restitution_general")
+    # The lesson's 5 and -5 m/s, and the core's float velocities for e = 0.5 (exact decimals).
+    step = substitute(d.step("e"), {S.u1: Fraction(5), S.u2: Fraction(-5),
+                                    S.v1: -6.250000000000001, S.v2: -1.2499999999999998},
+                      key="e with numbers")
+    assert step.latex == r"e = \frac{-1.25 - \left(-6.25\right)}{5 - \left(-5\right)} = 0.5"
+    assert dict(step.inputs)[S.v1] == sympy.Rational(-25, 4)
+    check_with("restitution_general", step)
