@@ -60,9 +60,45 @@ VALID: dict[Callable[..., Any], dict[str, Any]] = {
     landing_speed: {"h": 5.0, "g": 10.0},
     restitution_from_heights: {"h": 1.0, "h_rebound": 0.6},
     rebound_height: {"h": 1.0, "e": 0.5, "n": 2},
-    bounce_schedule: {"h": 1.0, "e": 0.5, "g": 9.8, "n": 3},
-    bounce_totals: {"h": 1.0, "e": 0.5, "g": 9.8},
+    # The module's 5 m drop at g = 10 m/s^2: a first fall of 1 s, so every figure is rational.
+    bounce_schedule: {"h": 5.0, "e": 0.5, "g": 10.0, "n": 3},
+    bounce_totals: {"h": 5.0, "e": 0.5, "g": 10.0},
 }
+
+#: What each function returns for its VALID arguments, worked by hand from its documented
+#: formula: exact values (a square root ``("sqrt", q)`` where the result is irrational). Every
+#: float argument above is exact in binary but 0.1 and 0.6: 500 / fl(0.1) and sqrt(fl(0.6)) round
+#: to the same floats as 500 / (1/10) and sqrt(3/5).
+RESULTS: dict[Callable[..., Any], Any] = {
+    # v_cm = 1/3 of 1 m/s; v1 = (3/2) v_cm - (1/2) u1 = 0, v2 = (3/2) v_cm - (1/2) u2 = 1/2.
+    collide: (Fraction(0), Fraction(1, 2)),
+    perfectly_inelastic: Fraction(1, 3),  # (1 * 1 + 2 * 0) / 3
+    kinetic_energy_lost: Fraction(1, 4),  # mu (1 - e^2) (u1 - u2)^2 / 2 = (2/3)(3/4)(1)/2
+    energy_transfer_fraction: Fraction(8, 9),  # 4 m1 m2 / (m1 + m2)^2
+    fractional_energy_loss: Fraction(1, 2),  # 1/4 J lost of 1/2 J
+    restitution: Fraction(1),  # (v2 - v1) / (u1 - u2)
+    momentum: Fraction(2),
+    kinetic_energy: Fraction(2),  # 1 * 2^2 / 2
+    impulse: Fraction(500),  # 50 (0 - (-10)): the module's jumper
+    average_force: Fraction(5000),  # 500 N s over 0.1 s: "+5000 N" in its docstring
+    landing_speed: Fraction(10),  # sqrt(2 * 10 * 5): "10 m/s" in its docstring
+    restitution_from_heights: ("sqrt", Fraction(3, 5)),  # "0.7746" in its docstring
+    rebound_height: Fraction(1, 16),  # e^(2n) h = (1/2)^4
+    # t0 = sqrt(2 h / g) = 1 s, v0 = 10 m/s; T_k = t0 (1 + 2 e + ... + 2 e^(k-1)).
+    bounce_schedule: {
+        "impact_times": [Fraction(1), Fraction(2), Fraction(5, 2)],
+        "impact_speeds": [Fraction(10), Fraction(5), Fraction(5, 2)],
+        "rebound_speeds": [Fraction(5), Fraction(5, 2), Fraction(5, 4)],
+        "apex_times": [Fraction(3, 2), Fraction(9, 4), Fraction(21, 8)],
+        "apex_heights": [Fraction(5, 4), Fraction(5, 16), Fraction(5, 64)],
+    },
+    # t0 (1 + e)/(1 - e) = 3 s; h (1 + e^2)/(1 - e^2) = 5 (5/4)/(3/4) = 25/3 m.
+    bounce_totals: (Fraction(3), Fraction(25, 3)),
+}
+#: The functions whose docstrings promise an exact Fraction for Fraction arguments.
+EXACT = [collide, perfectly_inelastic, kinetic_energy_lost, energy_transfer_fraction,
+         fractional_energy_loss, restitution, momentum, kinetic_energy, impulse, average_force,
+         rebound_height]
 
 # What each parameter is, by name, and (kind -> bad values, the words the message must use).
 KIND_OF = {
@@ -119,9 +155,54 @@ def test_two_infinite_masses_are_refused(function: Callable[..., Any]) -> None:
         function(**{**VALID[function], "m1": INF, "m2": INF})
 
 
+def _nearest_float(exact: Any) -> float:
+    """The float nearest ``exact`` (a Fraction, or ``("sqrt", q)``: the square root of one)."""
+    if isinstance(exact, Fraction):
+        return float(exact)  # correctly rounded
+    _, q = exact
+    x = math.sqrt(float(q))
+    # x is the nearest float to sqrt(q) when sqrt(q) lies within half a unit in the last place
+    # of it: checked on the squares, in exact arithmetic.
+    half = Fraction(math.ulp(x)) / 2
+    assert (Fraction(x) - half) ** 2 <= q <= (Fraction(x) + half) ** 2
+    return x
+
+
+def _as_floats(result: Any) -> Any:
+    """A result's numbers (a float, a tuple, or a schedule's arrays), each checked to be a float."""
+    if isinstance(result, BounceSchedule):
+        for name in RESULTS[bounce_schedule]:
+            assert getattr(result, name).dtype == np.float64
+        return {name: list(getattr(result, name)) for name in RESULTS[bounce_schedule]}
+    if isinstance(result, tuple):
+        return tuple(_as_floats(x) for x in result)
+    assert type(result) is float, type(result)
+    return result
+
+
+def _nearest_floats(exact: Any) -> Any:
+    if isinstance(exact, dict):
+        return {name: [_nearest_float(x) for x in values] for name, values in exact.items()}
+    if isinstance(exact, tuple) and exact[0] != "sqrt":
+        return tuple(_nearest_float(x) for x in exact)
+    return _nearest_float(exact)
+
+
 @pytest.mark.parametrize("function", list(VALID))
-def test_valid_arguments_are_accepted(function: Callable[..., Any]) -> None:
-    function(**VALID[function])
+def test_valid_arguments_give_the_documented_result_as_the_nearest_float(
+    function: Callable[..., Any]
+) -> None:
+    assert set(RESULTS) == set(VALID)
+    assert _as_floats(function(**VALID[function])) == _nearest_floats(RESULTS[function])
+
+
+@pytest.mark.parametrize("function", EXACT)
+def test_valid_arguments_as_fractions_give_the_exact_result(function: Callable[..., Any]) -> None:
+    exact = {name: value if name == "n" else Fraction(str(value))
+             for name, value in VALID[function].items()}
+    result = function(**exact)
+    assert result == RESULTS[function]
+    assert all(type(x) is Fraction for x in (result if isinstance(result, tuple) else (result,)))
 
 
 def test_the_messages_read_as_the_issue_asks() -> None:

@@ -64,14 +64,33 @@ def test_a_block_is_found_to_a_few_hundredths_of_a_pixel(dx: float, dy: float) -
     assert abs(seen.x - x) < 0.05 and abs(seen.y - y) < 0.05 and abs(seen.radius - hw) < 0.05
 
 
-def test_a_block_under_a_label_is_covered_and_one_not_drawn_is_missing() -> None:
-    block = Box(270.0, 155.0, 330.0, 245.0, BLUE)
-    label = Box(250.0, 140.0, 350.0, 260.0, (242, 242, 242))
-    img = draw(854, 480, BACKGROUND, [], boxes=[label], under=[block])
+#: A block of half-size 30 x 45 px at (300, 200), and the white of a label drawn over it.
+BLOCK = Box(270.0, 155.0, 330.0, 245.0, BLUE)
+LABEL_WHITE = (242, 242, 242)
+
+
+@pytest.mark.parametrize("label", [
+    # Over its left half: most of its colour shows, but too few lines across its faces are
+    # clean of the label's white to place it.
+    Box(250.0, 140.0, 300.0, 260.0, LABEL_WHITE),
+    # Over all but a 10 px strip at each end: too little of its colour shows to measure.
+    Box(250.0, 165.0, 350.0, 235.0, LABEL_WHITE),
+], ids=["over-its-left-half", "over-all-but-two-strips"])
+def test_a_block_under_a_label_is_covered_and_one_not_drawn_is_missing(label: Box) -> None:
+    img = draw(854, 480, BACKGROUND, [], boxes=[label], under=[BLOCK])
     (covered, missing) = detect_blocks(img, [BlockSpec("block", BLUE, 30.0, 45.0),
                                              BlockSpec("other", ORANGE, 30.0, 45.0)])
-    assert covered.status == "missing" or covered.status == "covered"
+    assert covered.status == "covered"
     assert missing.status == "missing"
+
+
+def test_a_block_wholly_under_a_label_is_missing_since_no_pixel_of_its_colour_shows() -> None:
+    """The rule of collision_lessons/verify/blocks.py: covered needs some of the block's colour
+    in view; a label over all of it leaves none, as if it were not drawn."""
+    label = Box(250.0, 140.0, 350.0, 260.0, LABEL_WHITE)
+    img = draw(854, 480, BACKGROUND, [], boxes=[label], under=[BLOCK])
+    (hidden,) = detect_blocks(img, [BlockSpec("block", BLUE, 30.0, 45.0)])
+    assert hidden.status == "missing"
 
 
 def test_a_dart_that_sticks_in_a_block_is_tracked_and_its_contact_timed(tmp_path) -> None:
