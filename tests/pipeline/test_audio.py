@@ -14,6 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from collision_lessons.pipeline.audio import (
+    LOUDNESS_TOLERANCE_LU,
     MAX_TRUE_PEAK_DBTP,
     PEAK_CEILING_DBTP,
     SAMPLE_RATE,
@@ -45,7 +46,7 @@ def test_any_level_of_speech_comes_out_at_the_target_with_its_peak_under_the_cei
         level_db: float, seed: int) -> None:
     x = speech_like(1.5, seed, SAMPLE_RATE).astype(np.float64) * 10 ** (level_db / 20)
     y = normalise(x, SAMPLE_RATE)
-    assert loudness_lufs(y, SAMPLE_RATE) == pytest.approx(TARGET_LUFS, abs=0.3)
+    assert abs(loudness_lufs(y, SAMPLE_RATE) - TARGET_LUFS) <= LOUDNESS_TOLERANCE_LU
     assert true_peak_dbtp(y) <= PEAK_CEILING_DBTP + 1e-6
 
 
@@ -100,7 +101,7 @@ def test_the_soundtrack_is_muxed_beside_the_videos_own_packets_and_ends_with_it(
     assert abs(figures["duration"] - video_s) <= 1 / 15
     assert report.duration == pytest.approx(figures["duration"], abs=1e-3)
     assert figures["true_peak_dbtp"] < MAX_TRUE_PEAK_DBTP
-    assert figures["loudness_lufs"] == pytest.approx(TARGET_LUFS, abs=1.0)
+    assert abs(figures["loudness_lufs"] - TARGET_LUFS) <= LOUDNESS_TOLERANCE_LU, figures
     assert (report.lines, report.cues, report.clicks) == (1, 1, 1)
     assert [p.name for p in tmp_path.iterdir()] == ["lesson.mp4"]  # nothing left beside it
 

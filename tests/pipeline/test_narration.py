@@ -1,8 +1,9 @@
 """Every lesson, rendered narrated at preview quality by the real command (``rendered_repo``):
 what its sound measures, since nobody can listen here. An AAC track as long as the video;
-speech inside every caption cue and silence between them; loudness about -16 LUFS with the true
-peak under -1 dBTP; a click within one frame of every collision of the frame track; Piper's
-phonemes of every spoken line free of symbol names; and the narration as a render input."""
+speech inside every caption cue and silence between them; loudness at -16 LUFS within the
+design's 0.2 LU (collision_lessons/pipeline/audio.py) with the true peak under -1 dBTP; a click
+within one frame of every collision of the frame track; Piper's phonemes of every spoken line
+free of symbol names; and the narration as a render input."""
 
 from __future__ import annotations
 
@@ -26,7 +27,13 @@ from audio_checks import (
 )
 from pipeline_helpers import REPO, copy_rendered, run_cli
 
-from collision_lessons.pipeline.audio import decode_audio, measure
+from collision_lessons.pipeline.audio import (
+    LOUDNESS_TOLERANCE_LU,
+    MAX_TRUE_PEAK_DBTP,
+    TARGET_LUFS,
+    decode_audio,
+    measure,
+)
 from collision_lessons.pipeline.manifest import read_manifest
 from collision_lessons.pipeline.transcript import read_transcript
 from collision_lessons.track import read_track
@@ -108,13 +115,19 @@ def test_inside_every_cue_there_is_speech_and_between_cues_silence(
 
 
 @pytest.mark.parametrize("lesson", LESSONS)
-def test_loudness_is_about_minus_16_lufs_with_the_true_peak_under_minus_1_dbtp(
+def test_loudness_is_minus_16_lufs_within_0_2_lu_with_the_true_peak_under_minus_1_dbtp(
         rendered_repo: Path, measured: dict[str, dict[str, float]], lesson: str) -> None:
+    """The decoded sound of the published file, as a player plays it, held to the design's
+    figures (audio.py: TARGET_LUFS, LOUDNESS_TOLERANCE_LU, MAX_TRUE_PEAK_DBTP)."""
     figures = measured[lesson]
-    assert figures["loudness_lufs"] == pytest.approx(-16.0, abs=1.0)
-    assert figures["true_peak_dbtp"] < -1.0
+    loudness = figures["loudness_lufs"]
+    assert abs(loudness - TARGET_LUFS) <= LOUDNESS_TOLERANCE_LU, (
+        f"{lesson}: {loudness:.3f} LUFS, {loudness - TARGET_LUFS:+.3f} LU from {TARGET_LUFS}")
+    assert figures["true_peak_dbtp"] < MAX_TRUE_PEAK_DBTP
+    # The manifest records the same measurement, to two decimals.
     recorded = entry(rendered_repo, lesson)["audio"]
-    assert recorded["loudness_lufs"] == pytest.approx(figures["loudness_lufs"], abs=0.05)
+    assert recorded["loudness_lufs"] == round(loudness, 2)
+    assert recorded["true_peak_dbtp"] == round(figures["true_peak_dbtp"], 2)
 
 
 @pytest.mark.parametrize("lesson", LESSONS)
