@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pipeline_helpers import run_cli_process
+from pipeline_helpers import checkout_env, run_cli_process
 
 __all__ = ["DASK", "PER_RENDER", "Certificates", "Cluster", "Worker", "make_certificates",
            "manifest", "published", "render_on", "render_processes"]
@@ -127,7 +127,7 @@ class Cluster:
             args += ["--protocol", "tls", *self.certificates.options()]
         try:
             self._scheduler = self._start(args, self.folder / "scheduler.log",
-                                          {**os.environ, **self.scheduler_env})
+                                          checkout_env(**self.scheduler_env))
             deadline = time.monotonic() + START_S
             while not info.is_file() or not info.read_text(encoding="utf-8").strip():
                 if self._scheduler.poll() is not None or time.monotonic() > deadline:
@@ -157,7 +157,7 @@ class Cluster:
                 "--nanny" if nanny else "--no-nanny"]
         if self.certificates is not None:
             args += self.certificates.options()
-        env = {**os.environ, "COLLISION_LESSONS_ROOT": str(root)}
+        env = checkout_env(COLLISION_LESSONS_ROOT=str(root))
         log = self.folder / f"worker-{name}.log"
         worker = Worker(name, self._start(args, log, env), local, log)
         self.workers[name] = worker

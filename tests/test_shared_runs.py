@@ -4,15 +4,14 @@ speech and formula caches seeded from the checkout's."""
 
 from __future__ import annotations
 
+import signal
 import sys
-import time
 from pathlib import Path
 
 import pytest
-from shared_runs import SharedJob, seed_speech_cache, seed_tex_cache, shared_folder
-
-#: How long a killed job's child may take to be gone (it must first get the core).
-CHILD_EXIT_S = 10.0
+import shared_runs
+from shared_runs import POLL_S, SharedJob, seed_speech_cache, seed_tex_cache, shared_folder
+from waiting import wait_for_exit, wait_until
 
 
 class _Factory:
@@ -25,9 +24,31 @@ class _Factory:
         return self.base
 
 
+class _Clock:
+    """The clock shared_runs waits by, in virtual time: a sleep moves it on without sleeping, and
+    counts."""
+
+    def __init__(self) -> None:
+        self.now, self.sleeps = 1000.0, 0
+
+    def monotonic(self) -> float:
+        return self.now
+
+    def sleep(self, seconds: float) -> None:
+        self.now += seconds
+        self.sleeps += 1
+
+
 @pytest.fixture
 def factory(tmp_path: Path) -> _Factory:
     return _Factory(tmp_path / "run")
+
+
+@pytest.fixture
+def clock(monkeypatch: pytest.MonkeyPatch) -> _Clock:
+    clock = _Clock()
+    monkeypatch.setattr(shared_runs, "time", clock)
+    return clock
 
 
 def test_a_shared_folder_is_made_once_and_then_reused(factory: _Factory) -> None:
@@ -96,51 +117,42 @@ def test_a_failed_job_fails_with_its_exit_code_and_log(factory: _Factory) -> Non
         job.wait(timeout=60)
 
 
-def test_waiting_for_a_job_that_was_never_started_fails_at_once(factory: _Factory) -> None:
-    start = time.monotonic()
+def test_waiting_for_a_job_that_was_never_started_fails_at_once(factory: _Factory,
+                                                                 clock: _Clock) -> None:
     with pytest.raises(pytest.fail.Exception, match="never started"):
         SharedJob(factory, "job").wait(timeout=60)  # type: ignore[arg-type]
-    assert time.monotonic() - start < 5
+    assert clock.sleeps == 0  # not one look for an end that cannot come
 
 
-def test_waiting_is_bounded(factory: _Factory) -> None:
+def test_waiting_is_bounded(factory: _Factory, clock: _Clock) -> None:
     job = SharedJob(factory, "job")  # type: ignore[arg-type]
-    job.start(["sleep", "30"], cwd=factory.base.parent)
+    job.start(["sleep", "3600"], cwd=factory.base.parent)
     try:
+        started = clock.now
         with pytest.raises(pytest.fail.Exception, match="took more than 1 s"):
             job.wait(timeout=1)
+        # It looked every POLL_S and gave up at the first look after the timeout had passed.
+        assert started + 1 < clock.now <= started + 1 + POLL_S
     finally:
         job.finish(interrupted=True)
+    assert job.process is not None and job.process.returncode == -signal.SIGTERM
 
 
 def test_an_interrupted_run_stops_the_job_and_its_children(factory: _Factory,
                                                            tmp_path: Path) -> None:
     job = SharedJob(factory, "job")  # type: ignore[arg-type]
     child = tmp_path / "child.pid"
-    job.start(["sh", "-c", f"sleep 60 & echo $! > {child}; wait"], cwd=factory.base.parent)
+    job.start(["sh", "-c", f"sleep 3600 & echo $! > {child}.tmp; mv {child}.tmp {child}; wait"],
+              cwd=factory.base.parent)
     assert job.process is not None
-    deadline = time.monotonic() + 30
-    while not (child.exists() and child.read_text().strip()):
-        assert time.monotonic() < deadline, "the job never started its child"
-        time.sleep(0.05)
-    start = time.monotonic()
+    pid = int(wait_until(lambda: child.exists() and child.read_text().strip(),
+                         "the job starting its child"))
     job.finish(interrupted=True)
-    assert job.process.poll() is not None and time.monotonic() - start < 15
-    # The child got its SIGTERM with the job; on a busy machine it may not have run since.
-    gone = time.monotonic() + CHILD_EXIT_S
-    while _running(int(child.read_text())):
-        assert time.monotonic() < gone, f"the job's child outlived it by {CHILD_EXIT_S} s"
-        time.sleep(0.05)
-
-
-def _running(pid: int) -> bool:
-    """Whether ``pid`` runs (a zombie whose parent died does not: it waits for init to reap it,
-    which some containers' init never does)."""
-    try:
-        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    except FileNotFoundError:
-        return False
-    return fields[0] != "Z"
+    # Stopped by the signal (an hour's sleep would otherwise still run), and reaped.
+    assert job.process.returncode == -signal.SIGTERM
+    assert not job.code_file.exists()  # it never got to write an exit code
+    # The child got its SIGTERM with the job's group; on a busy machine it may not have run since.
+    wait_for_exit([pid], "the job's child after the job was stopped")
 
 
 def test_the_run_says_what_the_checkouts_cache_holds_and_writes_only_into_its_own(

@@ -10,18 +10,19 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
-import time
 from pathlib import Path
 
 import pytest
-from cluster_helpers import Cluster, manifest, published, render_on, render_processes
-from pipeline_helpers import CLI, FIXTURE, copy_tree, run_cli
+from cluster_helpers import Cluster, Worker, manifest, published, render_on, render_processes
+from pipeline_helpers import CLI_COMMAND, FIXTURE, checkout_env, copy_tree, run_cli
+from waiting import Lines, wait_for_exit, wait_until
 
 pytestmark = pytest.mark.render
 
 FIXTURE_LESSONS = ("dot-a", "dot-b", "formula")
-#: Seconds a render process may outlive its task being killed or cancelled.
-STOP_BOUND_S = 15.0
+#: How long dot-a pauses in the tests that stop a render inside it: far longer than any of
+#: their waits, so the render cannot end by itself while they wait.
+HOLD_S = 3600.0
 
 
 def edit(root: Path, path: str, old: str, new: str) -> None:
@@ -31,34 +32,36 @@ def edit(root: Path, path: str, old: str, new: str) -> None:
     file.write_text(text.replace(old, new), encoding="utf-8")
 
 
-def lines_until(process: subprocess.Popen[str], marker: str, seen: list[str],
-                timeout: float = 120.0) -> str:
-    """Read the process's output into ``seen`` until a line holds ``marker``; that line."""
-    assert process.stdout is not None
-    deadline = time.monotonic() + timeout
-    for line in process.stdout:
-        seen.append(line)
-        if marker in line:
-            return line
-        if time.monotonic() > deadline:
-            break
-    raise AssertionError(f"no line with {marker!r} in {timeout:g} s:\n" + "".join(seen))
-
-
 def wait_gone(local: Path) -> None:
-    """Wait (bounded) until no render process works for the Dask worker at ``local``."""
-    deadline = time.monotonic() + STOP_BOUND_S
-    while render_processes(local):
-        assert time.monotonic() < deadline, f"render processes {render_processes(local)} of " \
-                                            f"{local} outlived their task"
-        time.sleep(0.2)
+    """Wait until no render process works for the Dask worker at ``local``."""
+    wait_for_exit(render_processes(local), f"the render processes of the Dask worker at {local}")
+    assert render_processes(local) == []
 
 
-def start_render(cluster: Cluster, root: Path, *args: str) -> subprocess.Popen[str]:
-    return subprocess.Popen(
-        [str(CLI), "--root", str(root), "render", "--quality", "preview", "--scheduler",
+def start_render(cluster: Cluster, root: Path, *args: str) -> tuple[subprocess.Popen[str], Lines]:
+    process = subprocess.Popen(
+        [*CLI_COMMAND, "--root", str(root), "render", "--quality", "preview", "--scheduler",
          cluster.address, *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-        start_new_session=True)
+        start_new_session=True, env=checkout_env())
+    return process, Lines(process)
+
+
+def hold_dot_a(client: Path, hold: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Make dot-a's pause a handshake in the folder ``hold`` for the workers started from now on
+    (tests/pipeline/fixtures/project/fixture_scenes/dot_a.py), lasting HOLD_S."""
+    edit(client, "lessons.toml", "pause_s = 0.0", f"pause_s = {HOLD_S}")
+    hold.mkdir()
+    monkeypatch.setenv("FIXTURE_HOLD", str(hold))
+
+
+def inside_dot_a(hold: Path, worker: Worker) -> int:
+    """The pid of ``worker``'s render process once it is inside dot-a's construct."""
+
+    def inside() -> int | None:
+        pids = {int(p.name.removeprefix("inside-")) for p in hold.glob("inside-*")}
+        return next(iter(pids & set(render_processes(worker.local_directory))), None)
+
+    return wait_until(inside, f"dot-a's render on worker {worker.name} reaching its pause")
 
 
 @pytest.fixture
@@ -74,22 +77,23 @@ def fixture_copies(rendered_fixture: Path, tmp_path: Path) -> tuple[Path, Path]:
 # -- faults, on the fixture project --------------------------------------------------------------
 
 def test_a_worker_killed_while_it_renders_has_its_lesson_rendered_elsewhere_and_published_once(
-        fixture_copies: tuple[Path, Path], tmp_path: Path) -> None:
+        fixture_copies: tuple[Path, Path], tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
     client, checkout = fixture_copies
-    edit(client, "lessons.toml", "pause_s = 0.0", "pause_s = 4.0")
+    hold = tmp_path / "hold"
+    hold_dot_a(client, hold, monkeypatch)
     with Cluster(tmp_path / "cluster") as cluster:
         for name in ("a", "b"):
             cluster.add_worker(name, checkout)
         cluster.wait()
-        process = start_render(cluster, client, "--force")
-        seen: list[str] = []
-        line = lines_until(process, "started  dot-a", seen)
+        process, lines = start_render(cluster, client, "--force")
+        line = lines.wait_for("started  dot-a")
         victim = cluster.by_address(line.rsplit(" on ", 1)[1].strip())
-        time.sleep(1.0)  # inside the scene now
-        assert render_processes(victim.local_directory)
+        inside_dot_a(hold, victim)
         victim.process.kill()  # SIGKILL: the worker cannot say goodbye
-        rest, _ = process.communicate(timeout=180)
-        output = "".join(seen) + rest
+        (hold / "release").touch()  # the render that takes dot-a over goes through its pause
+        lines.rest()
+        output = lines.text
         assert process.returncode == 0, output + cluster.logs()
         wait_gone(victim.local_directory)  # its render process died with it
     assert f"again    dot-a: the render on {victim.address} did not finish" in output
@@ -97,7 +101,7 @@ def test_a_worker_killed_while_it_renders_has_its_lesson_rendered_elsewhere_and_
     for lesson in FIXTURE_LESSONS:
         assert output.count(f"rendered {lesson}:") == 1, output
     entries = manifest(client)["lessons"]
-    assert entries["dot-a"]["preview"]["parameters"]["pause_s"] == 4.0
+    assert entries["dot-a"]["preview"]["parameters"]["pause_s"] == HOLD_S
     files = published(client)
     for lesson in FIXTURE_LESSONS:
         item = entries[lesson]["preview"]
@@ -155,26 +159,27 @@ def test_a_lesson_that_kills_every_worker_it_runs_on_fails_and_the_others_publis
 
 
 def test_ctrl_c_cancels_the_clusters_tasks_and_leaves_the_last_good_outputs(
-        fixture_copies: tuple[Path, Path], tmp_path: Path) -> None:
+        fixture_copies: tuple[Path, Path], tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
     client, checkout = fixture_copies
     before, entries = published(client), manifest(client)
-    edit(client, "lessons.toml", "pause_s = 0.0", "pause_s = 120.0")
+    hold = tmp_path / "hold"
+    hold_dot_a(client, hold, monkeypatch)
     with Cluster(tmp_path / "cluster") as cluster:
         worker = cluster.add_worker("a", checkout)
         cluster.wait()
-        process = start_render(cluster, client)
-        seen: list[str] = []
-        lines_until(process, "started  dot-a", seen)
-        time.sleep(1.0)
-        assert render_processes(worker.local_directory)
+        process, lines = start_render(cluster, client)
+        lines.wait_for("started  dot-a")
+        inside_dot_a(hold, worker)
         os.killpg(process.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
-        rest, _ = process.communicate(timeout=60)
-        assert process.returncode == 130, "".join(seen) + rest
+        # dot-a holds for an hour: the command and the render end only if Ctrl-C stops them.
+        lines.rest()
+        assert process.returncode == 130, lines.text
         wait_gone(worker.local_directory)  # the task stopped its render process
         assert worker.process.poll() is None, "the worker itself goes on serving"
-        deadline = time.monotonic() + STOP_BOUND_S
-        while cluster.client().run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.tasks)):
-            assert time.monotonic() < deadline, "the run's tasks are still on the scheduler"
-            time.sleep(0.2)
+        client_of_tests = cluster.client()
+        wait_until(lambda: not client_of_tests.run_on_scheduler(
+                       lambda dask_scheduler: len(dask_scheduler.tasks)),
+                   "the run's tasks leaving the scheduler")
     assert published(client) == before
     assert manifest(client) == entries

@@ -3,6 +3,7 @@ lose nothing. Every test works on its own copy of a project rendered once per se
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import hashlib
 import json
@@ -11,7 +12,7 @@ import resource
 import signal
 import subprocess
 import sys
-import time
+from collections.abc import Iterator
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -20,7 +21,8 @@ import av
 import numpy as np
 import pytest
 from PIL import Image
-from pipeline_helpers import CLI, run_cli, run_cli_process
+from pipeline_helpers import CLI, CLI_COMMAND, checkout_env, run_cli, run_cli_process
+from waiting import EVENT_TIMEOUT_S, Lines, group_members, wait_for_group_exit, wait_until
 
 from collision_lessons.pipeline.captions import parse_srt, parse_vtt
 from collision_lessons.pipeline.lock import MediaLock
@@ -31,6 +33,9 @@ from collision_lessons.pipeline.webready import top_level_boxes
 pytestmark = pytest.mark.render
 
 LESSONS = ("dot-a", "dot-b", "formula")
+#: How long dot-a pauses in the tests that stop a render inside it: far longer than any of
+#: their waits, so the render cannot end by itself while they wait.
+HOLD_S = 3600.0
 
 
 def output(root: Path, lesson: str, suffix: str, quality: str = "preview") -> Path:
@@ -135,20 +140,21 @@ def test_nothing_changed_renders_nothing_in_under_a_second_of_cpu_without_import
     before = snapshot(fixture_copy)
     env = {**os.environ, "PYTHONPROFILEIMPORTTIME": "1"}
     cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    started = time.perf_counter()
     result = run_cli_process(fixture_copy, "render", "--quality", "preview", env=env)
-    elapsed = time.perf_counter() - started
     cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "nothing to render; 3 up to date" in result.stdout
-    # The process's own CPU, not the wall clock: with two test suites on two cores the same
-    # run took 2.7 s of wall time and 0.46 s of CPU (the wall time is in the message).
-    assert cpu < 1.0, (cpu, elapsed)
-    imported = [line.rsplit("|", 1)[-1].strip() for line in result.stderr.splitlines()
-                if line.startswith("import time:")]
+    # The process's own CPU time (user and system), not the wall clock, which depends on what
+    # else the machine runs.
+    cpu = (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime)
+    assert cpu < 1.0, cpu
+    # What keeps it short, counted: no worker started, nothing heavy imported.
+    assert "worker" not in result.stdout
+    imported = {line.rsplit("|", 1)[-1].strip() for line in result.stderr.splitlines()
+                if line.startswith("import time:")}
     assert "collision_lessons.cli" in imported
-    assert not any(m.split(".")[0] == "manim" for m in imported)
+    heavy = {"manim", "numpy", "av", "sympy", "scipy", "cairo", "fixture_core"}
+    assert {m.split(".")[0] for m in imported} & heavy == set()
     assert snapshot(fixture_copy) == before
 
 
@@ -246,29 +252,47 @@ def test_verbose_shows_the_traceback_of_a_failure(fixture_copy: Path) -> None:
     assert 'raise RuntimeError("dot B was asked to fail")' in result.out
 
 
-def test_ctrl_c_stops_the_workers_and_leaves_the_outputs_as_they_were(
-        fixture_copy: Path) -> None:
-    before, entries = snapshot(fixture_copy), manifest(fixture_copy)
-    edit(fixture_copy, "lessons.toml", "pause_s = 0.0", "pause_s = 120.0")
+@contextlib.contextmanager
+def render_held_in_dot_a(root: Path, hold: Path) -> Iterator[tuple[subprocess.Popen[str], Lines]]:
+    """``render --quality preview`` of ``root`` in a process group of its own, with dot-a's
+    pause a handshake in the folder ``hold`` (tests/pipeline/fixtures/project/fixture_scenes/
+    dot_a.py) lasting HOLD_S; whatever is left of the group is killed at the end."""
+    edit(root, "lessons.toml", "pause_s = 0.0", f"pause_s = {HOLD_S}")
+    hold.mkdir()
     process = subprocess.Popen(
-        [str(CLI), "--root", str(fixture_copy), "render", "--quality", "preview"],
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
-    assert process.stdout is not None
-    seen = []
-    deadline = time.monotonic() + 120
-    for line in process.stdout:
-        seen.append(line)
-        if "started  dot-a" in line or time.monotonic() > deadline:
-            break
-    assert any("started  dot-a" in line for line in seen), "".join(seen)
-    time.sleep(1.0)  # inside the scene's construct now
-    started = time.monotonic()
-    os.killpg(process.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole group
-    rest, _ = process.communicate(timeout=30)
-    assert process.returncode == 130, "".join(seen) + rest
-    assert time.monotonic() - started < 15
-    with pytest.raises(ProcessLookupError):
-        os.killpg(process.pid, 0)  # no worker is left running
+        [*CLI_COMMAND, "--root", str(root), "render", "--quality", "preview"],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
+        env=checkout_env(FIXTURE_HOLD=str(hold)))
+    try:
+        yield process, Lines(process)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+
+
+def inside_dot_a(hold: Path, process: subprocess.Popen[str], lines: Lines) -> int:
+    """The pid of the worker rendering dot-a, once it is inside the scene's construct."""
+
+    def exited() -> str | None:
+        return None if process.poll() is None else f"the render exited:\n{lines.rest()}"
+
+    (marker,) = wait_until(lambda: list(hold.glob("inside-*")),
+                           "dot-a's worker reaching the pause in its scene", unless=exited)
+    return int(marker.name.removeprefix("inside-"))
+
+
+def test_ctrl_c_stops_the_workers_and_leaves_the_outputs_as_they_were(
+        fixture_copy: Path, tmp_path: Path) -> None:
+    before, entries = snapshot(fixture_copy), manifest(fixture_copy)
+    with render_held_in_dot_a(fixture_copy, tmp_path / "hold") as (process, lines):
+        inside_dot_a(tmp_path / "hold", process, lines)
+        os.killpg(process.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole group
+        # dot-a holds for an hour, so the render ends within the wait only if Ctrl-C stops it.
+        lines.rest()
+        assert process.returncode == 130, lines.text
+        with pytest.raises(ProcessLookupError):
+            os.killpg(process.pid, 0)  # no worker is left running: it stopped them before exiting
     assert snapshot(fixture_copy) == before
     assert manifest(fixture_copy) == entries
     tmp = fixture_copy / "media" / ".tmp"
@@ -276,38 +300,22 @@ def test_ctrl_c_stops_the_workers_and_leaves_the_outputs_as_they_were(
     MediaLock(load_project(fixture_copy)).acquire(wait=False).release()  # the lock is free
 
 
-def test_workers_stop_soon_after_the_main_process_is_killed_and_leave_no_half_files(
-        fixture_copy: Path) -> None:
+def test_workers_stop_after_the_main_process_is_killed_and_leave_no_half_files(
+        fixture_copy: Path, tmp_path: Path) -> None:
     before, entries = snapshot(fixture_copy), manifest(fixture_copy)
-    edit(fixture_copy, "lessons.toml", "pause_s = 0.0", "pause_s = 120.0")
-    process = subprocess.Popen(
-        [str(CLI), "--root", str(fixture_copy), "render", "--quality", "preview"],
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
-    assert process.stdout is not None
-    seen = []
-    deadline = time.monotonic() + 120
-    for line in process.stdout:
-        seen.append(line)
-        if "started  dot-a" in line or time.monotonic() > deadline:
-            break
-    assert any("started  dot-a" in line for line in seen), "".join(seen)
-    time.sleep(1.0)  # the worker is inside the scene's construct now
     tmp = fixture_copy / "media" / ".tmp"
-    assert list(tmp.glob("run-*/dot-a.preview")), "the worker's work folder"
-    process.kill()  # SIGKILL: the main process cannot stop its workers itself
-    process.wait(timeout=10)
-    killed = time.monotonic()
-    while time.monotonic() - killed < 10:
-        try:
-            os.killpg(process.pid, 0)
-        except ProcessLookupError:
-            break  # every worker of the group has exited
-        time.sleep(0.1)
-    else:
-        raise AssertionError("a worker was still running 10 s after its parent died")
+    with render_held_in_dot_a(fixture_copy, tmp_path / "hold") as (process, lines):
+        worker = inside_dot_a(tmp_path / "hold", process, lines)
+        assert list(tmp.glob("run-*/dot-a.preview")), "the worker's work folder"
+        assert worker in group_members(process.pid)
+        process.kill()  # SIGKILL: the main process cannot stop its workers itself
+        process.wait(timeout=EVENT_TIMEOUT_S)
+        # Each worker stops by itself (PR_SET_PDEATHSIG, or its watchdog): dot-a's would hold
+        # for an hour otherwise.
+        wait_for_group_exit(process.pid, "the workers of a render whose main process was killed")
     assert not list(tmp.glob("run-*/dot-a.preview")), "half a render was left behind"
     assert snapshot(fixture_copy) == before and manifest(fixture_copy) == entries
-    edit(fixture_copy, "lessons.toml", "pause_s = 120.0", "pause_s = 0.0")
+    edit(fixture_copy, "lessons.toml", f"pause_s = {HOLD_S}", "pause_s = 0.0")
     again = run_cli(fixture_copy, "render", "--quality", "preview")
     assert again.code == 0, again.out + again.err
     assert not tmp.exists() or not any(tmp.iterdir())  # what was left is cleaned up
@@ -321,15 +329,15 @@ def test_a_second_render_waits_for_the_lock_or_stops_with_no_wait(fixture_copy: 
         assert "another collision-lessons render holds" in busy.stderr
         assert f"pid {os.getpid()}" in busy.stderr
         waiting = subprocess.Popen(
-            [str(CLI), "--root", str(fixture_copy), "render", "--quality", "preview"],
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        assert waiting.stdout is not None
-        first = waiting.stdout.readline()
-        assert "waiting for it to finish" in first
+            [*CLI_COMMAND, "--root", str(fixture_copy), "render", "--quality", "preview"],
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=checkout_env())
+        lines = Lines(waiting)
+        lines.wait_for("waiting for it to finish")
+        assert waiting.poll() is None  # it waits for the lock
     finally:
         lock.release()
-    rest, _ = waiting.communicate(timeout=60)
-    assert waiting.returncode == 0, first + rest
+    rest = lines.rest()
+    assert waiting.returncode == 0, lines.text
     assert "nothing to render; 3 up to date" in rest
 
 
