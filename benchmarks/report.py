@@ -135,6 +135,14 @@ FINDINGS: dict[str, tuple[str, ...]] = {
         "medians: load_lessons() of the ten lessons 0.123 s of wall time (0.122 s of CPU) "
         "against 1.66 s (1.90 s of CPU) for importing the ten scene modules; the no-op render's "
         "breakdown below times both again.",
+        "The soundtrack is encoded without the AAC encoder's temporal noise shaping "
+        "(collision_lessons.pipeline.audio.AAC_OPTIONS): with it, FFmpeg's encoder put "
+        "sporadic bursts above 12 kHz into speech, where the voice (made at 22.05 kHz) has "
+        "nothing, and whether one came depended on the gain. Measured 2026-12-22 on "
+        f"{_BUILD_MACHINE}: the ten lessons' mixes, each normalised at three gains (-0.4, 0 "
+        "and +0.3 dB before normalising) and encoded at 128 kbit/s, 30 encodes: 3 had a burst "
+        "(heavy-on-light-twice-u at 46.75 s, at all three gains) with temporal noise shaping, "
+        "none without it; with perceptual noise substitution also off, the burst stayed.",
     ),
     "cluster": (
         "A render process on a Dask worker runs without the environment the nanny sets for the "

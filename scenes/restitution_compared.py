@@ -16,11 +16,12 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
-from typing import Any
+from fractions import Fraction
+from typing import Any, cast
 
 from manim import LEFT, RIGHT, UP, FadeIn, FadeOut, VGroup, VMobject
 
-from collision_core import fractional_energy_loss, kinetic_energy, momentum
+from collision_core import collide, fractional_energy_loss, kinetic_energy, momentum
 from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
@@ -86,13 +87,15 @@ BAR_WIDTH = 3.6
 BAR_DY = -0.05
 
 
-def restitution_step(u1: float, u2: float, v1: float, v2: float) -> Any:
+def restitution_step(m1: float, m2: float, u1: float, u2: float, e: float) -> Any:
     """e = (v2 - v1)/(u1 - u2) with one lane's velocities put in: the given ones as written,
-    the core's results exactly (a checked numeric step of ``restitution_general``)."""
+    the core's results exactly (``collide`` on the given values as exact fractions; a checked
+    numeric step of ``restitution_general``)."""
     d = derivation("restitution_general")
-    return substitute(d.step("e"), {sym.u1: as_given(u1), sym.u2: as_given(u2),
-                                    sym.v1: v1, sym.v2: v2}, digits=SIG_FIGS,
-                      key="e with numbers")
+    given = [as_given(x) for x in (m1, m2, u1, u2, e)]
+    v1, v2 = (cast(Fraction, v) for v in collide(*given))  # exact: the inputs are Fractions
+    return substitute(d.step("e"), {sym.u1: given[2], sym.u2: given[3], sym.v1: v1,
+                                    sym.v2: v2}, digits=SIG_FIGS, key="e with numbers")
 
 
 class RestitutionCompared(TwoBallScene):
@@ -126,7 +129,7 @@ class RestitutionCompared(TwoBallScene):
         self.lanes = [planned[k] for k in range(LANES)]
         # The widest lane's pace holds for all: a slower lane would have chosen its own.
         self.slowdown = self.lanes[order[0]].slowdown
-        self.steps = [restitution_step(p.u1, p.u2, *c.v) for c in self.lanes]
+        self.steps = [restitution_step(p.m1, p.m2, p.u1, p.u2, c.e) for c in self.lanes]
 
     # -- pieces --------------------------------------------------------------------------------
 

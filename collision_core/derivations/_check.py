@@ -148,8 +148,9 @@ def _check_numeric(d: Derivation, step: Step, resolve: Resolver) -> None:
         raise DerivationError(f"{_where(d, step)}: no number given for {sorted(map(str, missing))}")
     figures = significant_figures(step.value)
     value = _decimal(step.value)
-    exact = sympy.nsimplify(used.expr.rhs.doit().subs(inputs)) \
-        if step.exact else sympy.N(used.expr.rhs.subs(inputs), 30)
+    # The right-hand side at the exact inputs, exactly (a Rational, or a root of one).
+    at_inputs = used.expr.rhs.doit().subs(inputs)
+    exact = at_inputs if step.exact else sympy.N(used.expr.rhs.subs(inputs), 30)
     if step.exact:
         # "=": the value is the right-hand side exactly.
         if sympy.simplify(exact - value) != 0:
@@ -161,10 +162,9 @@ def _check_numeric(d: Derivation, step: Step, resolve: Resolver) -> None:
         if abs(value - exact) > half_unit:
             raise DerivationError(f"{_where(d, step)}: shows {step.value} but the exact value "
                                   f"is {exact} (to {figures} figures)")
-        # ... and had to be: an exact value of those figures is written after "=".
-        if sympy.simplify(sympy.nsimplify(used.expr.rhs.doit().subs(inputs)) - value) == 0:
-            raise DerivationError(f"{_where(d, step)}: shows ≈ {step.value}, which is the "
-                                  "exact value: write it after =")
+        # ... and had to be: a value that the numbers written give exactly is written after
+        # "=" (checked below, once those numbers are known).
+        exact_value = sympy.simplify(at_inputs - value) == 0
     # The numbers written into the expression: each input either as itself, exactly, or
     # rounded, all the rounded ones to the same figures. An input may be written more than once
     # (m1 + m2 under two fractions): they are compared as sets; where each one is written is
@@ -187,10 +187,13 @@ def _check_numeric(d: Derivation, step: Step, resolve: Resolver) -> None:
     # the rounding after "≈".
     shown_exact = _evaluated(step.expr.rhs.xreplace({f: _decimal(f) for f in floats}))
     if step.exact:
-        if sympy.simplify(sympy.nsimplify(shown_exact) - value) == 0:
+        if sympy.simplify(shown_exact - value) == 0:
             return
         raise DerivationError(f"{_where(d, step)}: the numbers written in give "
                               f"{sympy.N(shown_exact, 20)}, not exactly {step.value}")
+    if exact_value and sympy.simplify(shown_exact - value) == 0:
+        raise DerivationError(f"{_where(d, step)}: shows ≈ {step.value}, which is the exact "
+                              "value and what the numbers written give: write it after =")
     shown = sympy.N(shown_exact, 30)
     bound = WRITTEN_TOLERANCE_UNITS * unit_in_last_figure(exact, min(figures, input_figures))
     if not shown.is_number or abs(shown - exact) > bound:

@@ -10,8 +10,10 @@ at the collisions). :func:`add_soundtrack` runs after the silent, web-ready MP4 
 2. loudness: a gain brings the mix to :data:`TARGET_LUFS` integrated loudness (ITU-R BS.1770-4,
    ``pyloudnorm``), and a look-ahead limiter keeps the true peak (4x oversampled) at
    :data:`PEAK_CEILING_DBTP`, below the -1 dBTP that AAC's own overshoot must not cross; the
-   two alternate until the loudness is within :data:`LOUDNESS_TOLERANCE_LU`; if the decoded
-   AAC still peaks at -1 dBTP or above, it is made again with a lower ceiling;
+   two alternate until the mix's loudness is within :data:`MIX_TOLERANCE_LU`; if the decoded
+   AAC still peaks at -1 dBTP or above, or its loudness is not within
+   :data:`LOUDNESS_TOLERANCE_LU` of the target, it is made again (a lower ceiling, a target
+   moved by what the encoder changed), at most :data:`MAX_ENCODES` times;
 3. the mix is encoded as AAC-LC, mono, 48 kHz (:data:`AAC_BIT_RATE`), and muxed with the
    video's packets copied as they are (no re-encoding, timestamps kept), interleaved by time,
    ``moov`` first (faststart);
@@ -63,6 +65,9 @@ PEAK_CEILING_DBTP = -2.5
 CEILING_STEP_DB = 1.0
 MAX_ENCODES = 3
 LOUDNESS_TOLERANCE_LU = 0.2
+#: How close the mix is brought to its target before AAC: half the published tolerance, so
+#: that the encoder's own small change of loudness leaves the decoded file inside it.
+MIX_TOLERANCE_LU = 0.1
 #: Oversampling of the true-peak meter (BS.1770-4 annex 2 asks for at least 4x at 48 kHz) and
 #: the length of its interpolation filter.
 TRUE_PEAK_OVERSAMPLING = 4
@@ -70,8 +75,12 @@ TRUE_PEAK_TAPS = 48
 #: The limiter's look-ahead and release: the gain is at its lowest this long on each side of a
 #: peak, and moves smoothly over as long again.
 LIMITER_WINDOW_S = 0.005
-MAX_LOUDNESS_PASSES = 6
+MAX_LOUDNESS_PASSES = 8
 AAC_BIT_RATE = 128_000
+#: FFmpeg's AAC encoder without temporal noise shaping: with it, the encoder put sporadic
+#: bursts above 12 kHz into speech (where the voice, made at 22.05 kHz, has nothing), heard as
+#: clicks where no collision is, and whether one came depended on the gain (docs/NARRATION.md).
+AAC_OPTIONS = {"aac_tns": "0"}
 #: The audio's end may differ from the video's by at most this many frames.
 MAX_DURATION_MISMATCH_FRAMES = 1.0
 
@@ -171,32 +180,50 @@ def limit_true_peak(x: npt.NDArray[np.float64], rate: int, ceiling_dbtp: float
 
 
 def normalise(x: npt.NDArray[np.float64], rate: int, *, target_lufs: float = TARGET_LUFS,
-              ceiling_dbtp: float = PEAK_CEILING_DBTP) -> npt.NDArray[np.float64]:
-    """``x`` at ``target_lufs`` integrated loudness with its true peak at most
-    ``ceiling_dbtp`` (see the module docstring).
+              ceiling_dbtp: float = PEAK_CEILING_DBTP,
+              tolerance_lu: float = MIX_TOLERANCE_LU) -> npt.NDArray[np.float64]:
+    """``x`` within ``tolerance_lu`` of ``target_lufs`` integrated loudness with its true peak
+    at most ``ceiling_dbtp`` (see the module docstring).
 
     The oversampled envelope is computed once: it scales with the gain, and the limiter's gain
-    moves slowly (over :data:`LIMITER_WINDOW_S`), so each pass only rescales it."""
+    moves slowly (over :data:`LIMITER_WINDOW_S`), so each pass only rescales it. Each pass
+    measures the loudness of what it made, peak trimmed included: the result is the one
+    measured.
+
+    Raises
+    ------
+    RuntimeError
+        If :data:`MAX_LOUDNESS_PASSES` passes do not bring the loudness within the tolerance.
+    """
     level = loudness_lufs(x, rate)
     if not math.isfinite(level):
         raise ValueError("the soundtrack is silent (no block above the loudness gate): "
                          "nothing to normalise")
     envelope = peak_envelope(x)
-    gain = 10 ** ((target_lufs - level) / 20)
-    y = x
-    for _ in range(MAX_LOUDNESS_PASSES):
-        y = x * gain * limiter_gain(gain * envelope, rate, ceiling_dbtp)
-        level = loudness_lufs(y, rate)
-        if abs(level - target_lufs) <= LOUDNESS_TOLERANCE_LU:
-            break
-        gain *= 10 ** ((target_lufs - level) / 20)
-    # The limiter's gain varies, so the rescaled envelope is not quite the result's: its own
-    # peak is measured, and the limiter aims a tenth of a dB lower until it is under.
+    gain_db = target_lufs - level
     aim = ceiling_dbtp
-    while true_peak_dbtp(y) > ceiling_dbtp:
-        aim -= 0.1
+    previous: tuple[float, float] | None = None
+    for _ in range(MAX_LOUDNESS_PASSES):
+        gain = 10 ** (gain_db / 20)
         y = x * gain * limiter_gain(gain * envelope, rate, aim)
-    return y
+        # The limiter's gain varies, so the rescaled envelope is not quite the result's: its
+        # own peak is measured, and the limiter aims a tenth of a dB lower until it is under.
+        while true_peak_dbtp(y) > ceiling_dbtp:
+            aim -= 0.1
+            y = x * gain * limiter_gain(gain * envelope, rate, aim)
+        level = loudness_lufs(y, rate)
+        if abs(level - target_lufs) <= tolerance_lu:
+            return y
+        # The limiter takes back part of each dB of gain: the next step follows the loudness
+        # the last step bought (a secant), at least a fifth of a dB per dB, at most one.
+        slope = 1.0
+        if previous is not None and gain_db != previous[0]:
+            slope = min(1.0, max(0.2, (level - previous[1]) / (gain_db - previous[0])))
+        previous = (gain_db, level)
+        gain_db += (target_lufs - level) / slope
+    raise RuntimeError(f"the soundtrack's loudness is {level:.2f} LUFS after "
+                       f"{MAX_LOUDNESS_PASSES} passes, not within {tolerance_lu} LU of "
+                       f"{target_lufs} LUFS")
 
 
 def _encode_aac(samples: npt.NDArray[np.float64], stream: Any) -> list[Any]:
@@ -243,17 +270,29 @@ def add_soundtrack(video: Path, soundtrack: Any) -> AudioReport:
     if not duration > 0:
         raise ValueError(f"{video} has no duration to put sound under")
     mix = soundtrack.mix(SAMPLE_RATE, duration)
-    ceiling = PEAK_CEILING_DBTP
+    ceiling, target = PEAK_CEILING_DBTP, TARGET_LUFS
     for attempt in range(MAX_ENCODES):
-        report = _encode(video, normalise(mix, SAMPLE_RATE, ceiling_dbtp=ceiling), duration,
-                         fps, soundtrack)
-        if report.true_peak_dbtp < MAX_TRUE_PEAK_DBTP or attempt == MAX_ENCODES - 1:
+        report, decoded = _encode(video, normalise(mix, SAMPLE_RATE, target_lufs=target,
+                                                   ceiling_dbtp=ceiling),
+                                  duration, fps, soundtrack)
+        peaks = decoded["true_peak_dbtp"] >= MAX_TRUE_PEAK_DBTP
+        off = decoded["loudness_lufs"] - TARGET_LUFS
+        if (not peaks and abs(off) <= LOUDNESS_TOLERANCE_LU) or attempt == MAX_ENCODES - 1:
             break
-        ceiling -= CEILING_STEP_DB
-    if report.true_peak_dbtp >= MAX_TRUE_PEAK_DBTP:
+        # Made again: the limiter a dB lower if AAC's overshoot crossed the ceiling, the mix's
+        # target moved by what AAC changed if the decoded loudness left the tolerance.
+        if peaks:
+            ceiling -= CEILING_STEP_DB
+        if abs(off) > LOUDNESS_TOLERANCE_LU:
+            target -= off
+    problem = (f"peaks at {decoded['true_peak_dbtp']:.2f} dBTP" if peaks else
+               f"measures {decoded['loudness_lufs']:.2f} LUFS, not within "
+               f"{LOUDNESS_TOLERANCE_LU} LU of {TARGET_LUFS}" if abs(off) > LOUDNESS_TOLERANCE_LU
+               else "")
+    if problem:
         _pending(video).unlink(missing_ok=True)
-        raise RuntimeError(f"{video}: the AAC soundtrack peaks at {report.true_peak_dbtp} dBTP "
-                           f"even with the limiter at {ceiling} dBTP")
+        raise RuntimeError(f"{video}: the AAC soundtrack {problem} after {MAX_ENCODES} "
+                           f"encodes (the limiter at {ceiling} dBTP)")
     os.replace(_pending(video), video)
     return report
 
@@ -264,8 +303,9 @@ def _pending(video: Path) -> Path:
 
 
 def _encode(video: Path, mix: npt.NDArray[np.float64], duration: float, fps: float,
-            soundtrack: Any) -> AudioReport:
-    """Mux ``mix`` as AAC beside the video packets of ``video`` into its pending file."""
+            soundtrack: Any) -> tuple[AudioReport, dict[str, float]]:
+    """Mux ``mix`` as AAC beside the video packets of ``video`` into its pending file; its
+    report, and the decoded audio's figures unrounded."""
     import av
 
     tmp = _pending(video)
@@ -275,7 +315,8 @@ def _encode(video: Path, mix: npt.NDArray[np.float64], duration: float, fps: flo
         ) as out:
             video_in = source.streams.video[0]
             video_out = out.add_stream_from_template(template=video_in)
-            audio_out = out.add_stream("aac", rate=SAMPLE_RATE, layout="mono")
+            audio_out = out.add_stream("aac", rate=SAMPLE_RATE, layout="mono",
+                                       options=AAC_OPTIONS)
             audio_out.bit_rate = AAC_BIT_RATE
             audio_out.time_base = Fraction(1, SAMPLE_RATE)
             packets = [(p, video_out) for p in source.demux(video_in) if p.dts is not None]
@@ -286,11 +327,11 @@ def _encode(video: Path, mix: npt.NDArray[np.float64], duration: float, fps: flo
                 if stream is video_out:
                     packet.stream = video_out
                 out.mux(packet)
-        report = _check(tmp, duration, fps, soundtrack)
+        report, figures = _check(tmp, duration, fps, soundtrack)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
-    return report
+    return report, figures
 
 
 def decode_audio(path: Path) -> tuple[npt.NDArray[np.float64], int]:
@@ -320,7 +361,8 @@ def measure(path: Path) -> dict[str, float]:
             "duration": len(samples) / rate}
 
 
-def _check(path: Path, video_duration: float, fps: float, soundtrack: Any) -> AudioReport:
+def _check(path: Path, video_duration: float, fps: float, soundtrack: Any
+           ) -> tuple[AudioReport, dict[str, float]]:
     import av
 
     with av.open(str(path)) as container:
@@ -335,7 +377,7 @@ def _check(path: Path, video_duration: float, fps: float, soundtrack: Any) -> Au
     if mismatch > MAX_DURATION_MISMATCH_FRAMES:
         raise RuntimeError(f"{path}: the audio lasts {figures['duration']:.4f} s, the video "
                            f"{video_duration:.4f} s ({mismatch:.2f} frames apart)")
-    return AudioReport(
+    report = AudioReport(
         codec="aac", sample_rate=SAMPLE_RATE, channels=int(channels),
         duration=round(figures["duration"], 4),
         loudness_lufs=round(figures["loudness_lufs"], 2),
@@ -343,6 +385,7 @@ def _check(path: Path, video_duration: float, fps: float, soundtrack: Any) -> Au
         speech_seconds=round(float(soundtrack.speech_seconds()), 3),
         lines=len(soundtrack.lines), cues=len(soundtrack.cues), clicks=len(soundtrack.clicks),
     )
+    return report, figures
 
 
 def publish_sound(scene: Any, video: Path, out: Path, stem: str, title: str

@@ -411,12 +411,13 @@ def test_a_step_that_claims_equals_for_a_rounded_value_or_approx_for_an_exact_on
     claims_exact = dataclasses.replace(
         rounded_step, exact=True, latex=step_latex(rounded_step.expr, rounded_step.value,
                                                    exact=True))
-    with pytest.raises(DerivationError, match="shows = 0.294 but the exact value"):
+    with pytest.raises(DerivationError, match=r"shows = 0\.294 but the exact value"):
         check_with("dart_and_block", claims_exact)
     exact_step = substitute(d.step("V"), {**given, S.M: Fraction("0.28")}, key="V with numbers")
     claims_rounded = dataclasses.replace(
         exact_step, exact=False, latex=step_latex(exact_step.expr, exact_step.value))
-    with pytest.raises(DerivationError, match="which is the exact value: write it after ="):
+    with pytest.raises(DerivationError, match="which is the exact value and what the numbers "
+                                              "written give: write it after ="):
         check_with("dart_and_block", claims_rounded)
 
 

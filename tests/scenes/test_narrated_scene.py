@@ -76,7 +76,7 @@ def test_each_caption_lasts_its_speech_and_a_pause_with_a_cue_per_sentence(
         tmp_path: Path) -> None:
     scene = build(TwoCaptions, tmp_path)
     first, second = scene.soundtrack.lines
-    assert [c.spoken for c in first.cues] == ["So v one equals plus 0.980 u one.",
+    assert [c.spoken for c in first.cues] == ["So v one equals plus 0.98 u one.",
                                               "Watch again."]
     assert [c.shown for c in first.cues] == ["So v₁ = +0.980 u₁.", "Watch again."]
     assert second.spoken == "x squared grows" and second.shown == "x^2 grows"

@@ -9,35 +9,57 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis_examples import examples
 
-from scenes.kit import theme
-from scenes.kit.numbers import MINUS, THIN_SPACE, fmt, numbers_in, quantity
+from scenes.kit import numbers, theme
+from scenes.kit.numbers import (
+    APPROX,
+    MINUS,
+    THIN_SPACE,
+    fmt,
+    marked,
+    multiple,
+    numbers_in,
+    percent,
+    quantity,
+    relation,
+    stated,
+    times,
+)
 
 
 @pytest.mark.parametrize(
     ("x", "kwargs", "shown"),
     [
-        (2.0, {}, "2.00"),
-        (2.0, {"signed": True}, "+2.00"),
-        (-1.0, {"signed": True}, f"{MINUS}1.00"),
-        (-1.0, {}, f"{MINUS}1.00"),
-        (20.0, {}, "20.0"),
+        # Exact values: the shortest decimal they are.
+        (2.0, {}, "2"),
+        (2.0, {"signed": True}, "+2"),
+        (-1.0, {"signed": True}, f"{MINUS}1"),
+        (-1.0, {}, f"{MINUS}1"),
+        (20.0, {}, "20"),
+        (-10.000000000000002, {"signed": True}, f"{MINUS}10"),  # a float result of exactly -10
+        (0.5, {}, "0.5"),
+        (2.25, {}, "2.25"),
+        (9.8, {}, "9.8"),
+        (100.0, {}, "100"),
+        (5000.0, {}, "5000"),
+        (0.00784, {}, "0.00784"),
+        (1e4, {}, "1×10⁴"),
+        # Rounded values: three significant figures, trailing zeros kept.
         (0.0198019801980198, {}, "0.0198"),
         (1.98019801980198, {}, "1.98"),
         (-0.980198019801980, {"signed": True}, f"{MINUS}0.980"),
-        (0.00784, {}, "0.00784"),
-        (100.0, {}, "100"),
         (1234.0, {}, "1230"),
         (9.996, {}, "10.0"),
         (0.9996, {}, "1.00"),
-        (9.8, {}, "9.80"),
+        (0.29411764705882354, {}, "0.294"),
         (0.7745966692414834, {}, "0.775"),
         (12345.0, {}, "1.23×10⁴"),
         (0.000123, {}, "1.23×10⁻⁴"),
         (0.0, {"signed": True}, "0"),
         (-0.0, {"signed": True}, "0"),
         (2.2e-16, {"signed": True, "scale": 2.0}, "0"),
-        (2.2e-16, {}, "2.20×10⁻¹⁶"),
-        (3e-9, {"scale": 1.0}, "3.00×10⁻⁹"),
+        (2.2e-16, {}, "2.2×10⁻¹⁶"),
+        (3e-9, {"scale": 1.0}, "3×10⁻⁹"),
+        (3.3333e-9, {"scale": 1.0}, "3.33×10⁻⁹"),
     ],
 )
 def test_numbers_follow_the_documented_rule(x: float, kwargs: dict[str, object], shown: str) \
@@ -45,10 +67,39 @@ def test_numbers_follow_the_documented_rule(x: float, kwargs: dict[str, object],
     assert fmt(x, **kwargs) == shown  # type: ignore[arg-type]
 
 
+@pytest.mark.parametrize(("x", "relation_"), [
+    (-10.000000000000002, "="), (0.0, "="), (2.25, "="), (5000.0, "="), (0.5, "="),
+    (0.29411764705882354, APPROX), (0.980198, APPROX), (1234.0, APPROX), (12.25, APPROX),
+])
+def test_equals_or_approx_follows_from_the_value(x: float, relation_: str) -> None:
+    assert relation(x) == relation_
+    assert stated("V", x) == f"V {relation_} {fmt(x)}"
+
+
+def test_a_given_value_is_written_as_the_lessons_file_gives_it() -> None:
+    assert [numbers.given(x) for x in (0.01, 5.0, 50.0, 0.1, 0.7, 12.83, 0.057, -5.0)] == [
+        "0.01", "5", "50", "0.1", "0.7", "12.83", "0.057", f"{MINUS}5"]
+    assert numbers.given(5.0, signed=True) == "+5"
+    assert quantity(0.01, "kg", as_given=True) == f"0.01{THIN_SPACE}kg"
+
+
 def test_a_quantity_has_a_thin_space_before_its_si_unit() -> None:
-    assert quantity(0.2, "momentum", signed=True) == f"+0.200{THIN_SPACE}kg·m/s"
-    assert quantity(9.8, "acceleration") == f"9.80{THIN_SPACE}m/s²"
+    assert quantity(0.2, "momentum", signed=True) == f"+0.2{THIN_SPACE}kg·m/s"
+    assert quantity(9.8, "acceleration") == f"9.8{THIN_SPACE}m/s²"
     assert quantity(-1.96, "m/s", signed=True) == f"{MINUS}1.96{THIN_SPACE}m/s"
+    assert stated("v₂", 1e-17, "m/s", scale=2.0) == "v₂ = 0"  # zero takes no unit
+
+
+def test_a_share_is_given_in_whole_percent_and_a_multiple_as_a_teacher_says_it() -> None:
+    assert (percent(0.75), percent(0.5625), percent(1.0)) == (
+        f"75{THIN_SPACE}%", f"{APPROX} 56{THIN_SPACE}%", f"100{THIN_SPACE}%")
+    assert (times(10.0, "his weight"), times(1.0, "his weight"), times(2.0, "it")) == (
+        "10 times his weight", "equal to his weight", "twice it")
+    assert times(16.23, "his weight") == "about 16.2 times his weight"
+    assert multiple("v₁", -0.9801980198, "u₁") == f"v₁ {APPROX} {MINUS}0.980 u₁"
+    assert multiple("v₁", -1.0000000000000002, "u₁") == f"v₁ = {MINUS}u₁"
+    assert marked(0.0441176, "J") == f"{APPROX} 0.0441{THIN_SPACE}J"
+    assert marked(2.25, "J") == f"2.25{THIN_SPACE}J"
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
@@ -74,13 +125,19 @@ def test_every_formatted_number_reads_back_as_one_number_within_half_a_last_digi
         mantissa, exponent = plain.split("×10")
         exp = int(exponent.translate(str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻", "0123456789-")))
         value, step = float(mantissa) * 10.0 ** exp, 0.01 * 10.0 ** exp
+        digits = mantissa.lstrip("+-").replace(".", "")
     else:
         value = float(plain)
         digits = plain.lstrip("+-").replace(".", "").lstrip("0")
-        # Three significant figures; 1000-9999 are written as four digits ending in 0.
-        assert len(digits) == 3 or (len(digits) == 4 and digits.endswith("0")), shown
         step = 10.0 ** (math.floor(math.log10(abs(value))) - 2)
-    assert abs(value - x) <= step * 0.5000001 + 1e-300
+    if numbers.is_exact(x):
+        # "=": the value itself, in at most three figures, with no zero its decimals end in.
+        assert abs(value - x) <= 1e-12 * abs(x), shown
+        assert "." not in plain.split("×")[0] or not plain.split("×")[0].endswith("0"), shown
+    else:
+        # "≈": rounded once to three figures (1000-9999 as four digits ending in 0).
+        assert len(digits) == 3 or (len(digits) == 4 and digits.endswith("0")), shown
+        assert abs(value - x) <= step * 0.5000001 + 1e-300
 
 
 def test_coefficients_glued_to_symbols_are_not_numbers() -> None:

@@ -156,7 +156,7 @@ def test_plain_manim_renders_the_lesson_named_by_the_environment(tmp_path: Path)
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     mp4 = next(media.rglob("HeavyOnLightTwiceU.mp4"))
     captions = mp4.with_suffix(".srt").read_text(encoding="utf-8")
-    assert "3.00\u2009kg" in captions and "0.200\u2009kg" in captions  # the changed masses
+    assert "3\u2009kg" in captions and "0.2\u2009kg" in captions  # the changed masses, as given
 
 
 def test_plain_manim_refuses_a_bad_lesson_before_drawing_a_frame(tmp_path: Path) -> None:

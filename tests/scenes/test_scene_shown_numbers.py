@@ -68,11 +68,13 @@ def test_the_derivation_shows_the_cores_latex_step_by_step_then_the_numbers(
     assert set(seen.tex) == exp.tex, "every derivation step and the substitution, nothing else"
     numeric = [t for t in seen.tex if r"\approx" in t]
     assert len(numeric) == 1
-    decimals = re.findall(r"\d+\.\d+", numeric[0])
+    written = re.findall(r"\d+(?:\.\d+)?", numeric[0].replace("\\,", " "))
     p = lesson.params
     from collision_core import restitution_from_heights
-    from scenes.kit.numbers import fmt
-    assert decimals == [fmt(p.h_rebound), fmt(p.h), fmt(restitution_from_heights(p.h, p.h_rebound))]
+    from scenes.kit.numbers import fmt, given
+    # The heights as the lessons file gives them, e rounded (after "≈").
+    assert written == [given(p.h_rebound), given(p.h),
+                       fmt(restitution_from_heights(p.h, p.h_rebound))]
 
 
 def test_the_derivation_steps_appear_in_the_cores_order(

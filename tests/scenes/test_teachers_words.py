@@ -145,7 +145,7 @@ def test_the_checks_above_can_fail() -> None:
     # What the rule replaced: each of these would fail the checks above.
     assert TRAILING_ZERO.search(spoken_form("0.980 m")) is None  # the rule drops it ...
     assert TRAILING_ZERO.search("zero point 0.980")  # ... and the check sees one left
-    assert given(0.01) == "0.01" and "0.0100" != given(0.01)
+    assert given(0.01) == "0.01" and given(0.01) != "0.0100"
     assert _figures("0.294") == 3 and _figures("0.5") == 1 and _figures("1.98×10⁴") == 3
     assert _figures("0.980") == 3 and _figures("9500") == 2
     assert SOURCE_WORDS.search("as the module does")

@@ -3,6 +3,8 @@ arrows and limits in words; anything else refused with where it is."""
 
 from __future__ import annotations
 
+import re
+
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -14,12 +16,23 @@ THIN = "\u2009"
 
 
 @pytest.mark.parametrize(("shown", "spoken"), [
-    (f"+2.00{THIN}m/s", "plus 2.00 metres per second"),
+    (f"+2{THIN}m/s", "plus 2 metres per second"),
+    (f"+2.00{THIN}m/s", "plus 2 metres per second"),
     (f"−1.96{THIN}m/s", "minus 1.96 metres per second"),
-    (f"20.0{THIN}kg·m/s", "20.0 kilogram metres per second"),
-    (f"9.80{THIN}m/s²", "9.80 metres per second squared"),
-    (f"1{THIN}kg and 1.00{THIN}kg", "1 kilogram and 1.00 kilograms"),
-    (f"0.200{THIN}J", "0.200 joules"),
+    (f"20.0{THIN}kg·m/s", "20 kilogram metres per second"),
+    (f"9.8{THIN}m/s²", "9.8 metres per second squared"),
+    (f"1{THIN}kg and 1.00{THIN}kg", "1 kilogram and 1 kilogram"),
+    (f"0.200{THIN}J", "0.2 joules"),
+    (f"0.015{THIN}kg", "0.015 kilograms"),
+    (f"A 0.02{THIN}kg dart and a 1{THIN}kg block", "A 0.02-kilogram dart and a 1-kilogram block"),
+    (f"a block of 1{THIN}kg.", "a block of 1 kilogram."),
+    ("Momentum is conserved: equation (1).", "Momentum is conserved: equation 1."),
+    ("equations (3) and (4); divide equation (4) by equation (3)",
+     "equations 3 and 4; divide equation 4 by equation 3"),
+    ("the fraction lost is M/(m + M)", "the fraction lost is capital M over m plus capital M"),
+    ("m₁ and M", "m one and capital M"),
+    (f"≈ 56{THIN}% of it", "about 56 percent of it"),
+    ("ball 1's energy", "ball 1's energy"),
     (f"1.23×10⁴{THIN}kg", "1.23 times ten to the power 4 kilograms"),
     ("4.5×10⁻³", "4.5 times ten to the power minus 3"),
     ("u₁ and m₂", "u one and m two"),
@@ -27,7 +40,7 @@ THIN = "\u2009"
     ("√(h′/h)", "the square root of h prime over h"),
     ("√(2gh)", "the square root of 2 g h"),
     ("√0.6", "the square root of 0.6"),
-    ("v₁ = −0.980 u₁", "v one equals minus 0.980 u one"),
+    ("v₁ = −0.980 u₁", "v one equals minus 0.98 u one"),
     ("m₂/m₁ → ∞", "as m two over m one tends to infinity"),
     ("limit m₂/m₁ → ∞: v₁ → −u₁", "limit as m two over m one tends to infinity: v one tends to "
                                   "minus u one"),
@@ -46,7 +59,8 @@ def test_the_rule_says_each_form_in_words(shown: str, spoken: str) -> None:
 
 
 @pytest.mark.parametrize(("text", "char"), [("x^2", "^"), ("a_b", "_"), ("v₁ ≅ u₁", "≅"),
-                                            ("see [1]", "["), ("2*3", "*"), ("a\\b", "\\")])
+                                            ("see [1]", "["), ("2*3", "*"), ("a\\b", "\\"),
+                                            ("Momentum is conserved (1).", "(")])
 def test_a_character_the_rule_cannot_say_is_an_error_naming_it_and_where(text: str,
                                                                         char: str) -> None:
     with pytest.raises(Unsayable) as caught:
@@ -67,7 +81,9 @@ def test_every_quantity_the_screen_can_show_is_said_in_plain_words(x: float, uni
     assert set(spoken) <= SPOKEN_CHARACTERS
     assert "/" not in spoken and "slash" not in spoken
     digits = fmt(x, signed=signed).lstrip("+−").split("×")[0]
-    assert digits in spoken  # the same value is said as is shown
+    said = digits.rstrip("0").rstrip(".") if "." in digits else digits
+    assert said in spoken  # the same value is said as is shown, less trailing zeros
+    assert not re.search(r"\d\.\d*0(?!\d)", spoken)  # never "point ... zero" at the end
     if shown.startswith("−"):
         assert spoken.startswith("minus ")
     elif shown.startswith("+"):

@@ -22,7 +22,7 @@ from manim import MathTex, Text
 from collision_core import collide, kinetic_energy, momentum
 from scenes.kit.lessons import Lesson
 from scenes.kit.motion import LessonScene
-from scenes.kit.numbers import fmt, numbers_in
+from scenes.kit.numbers import fmt, numbers_in, percent
 
 
 @dataclass
@@ -63,6 +63,12 @@ def collision_readouts(exp: Expected, m1: float, m2: float, u1: float, u2: float
             exp.add(fmt(row[0], scale=sk), fmt(row[1], scale=sk))
             exp.add(fmt(row[0] + row[1], scale=sk), required=True)
     return v1, v2, s
+
+
+def percent_number(share: float) -> str:
+    """The number a share is given as on screen, in whole percent ("56" for 0.5625)."""
+    (number,) = numbers_in(percent(share))
+    return number
 
 
 def oracle_for(scene: type | str) -> ModuleType:

@@ -7,7 +7,7 @@ from fractions import Fraction
 from typing import Any
 
 from collision_core import collide, fractional_energy_loss, kinetic_energy, kinetic_energy_lost
-from oracles import Expected, chart_totals
+from oracles import Expected, chart_totals, percent_number
 from scenes.kit.numbers import fmt
 
 DEFAULTS = {"dart-and-block": {"m": 0.02, "v": 15.0, "M": 1.0}}
@@ -35,7 +35,7 @@ def expected(exp: Expected, p: Any) -> None:
     k_before = kinetic_energy(p.m, p.v)
     k_after = kinetic_energy(p.m, v1) + kinetic_energy(p.M, v2)
     exp.add(fmt(k_before), fmt(k_after, scale=k_before), fmt(lost, scale=k_before),
-            fmt(fractional_energy_loss(p.m, p.M, p.v, 0.0, 0.0)), required=True)
+            percent_number(fractional_energy_loss(p.m, p.M, p.v, 0.0, 0.0)), required=True)
     d = derivation("dart_and_block")
     given = {sym.m: Fraction(repr(p.m)), sym.M: Fraction(repr(p.M))}
     numeric = [substitute(d.step("V"), {**given, sym.v: Fraction(repr(p.v))}, digits=3,

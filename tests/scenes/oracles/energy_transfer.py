@@ -8,7 +8,7 @@ import math
 from typing import Any
 
 from collision_core import collide, energy_transfer_fraction, kinetic_energy
-from oracles import Expected
+from oracles import Expected, percent_number
 from scenes.kit.numbers import fmt
 
 DEFAULTS = {"energy-transfer": {"m2": 1.0, "u1": 2.0, "light_ratio": 0.01, "heavy_ratio": 100.0,
@@ -48,6 +48,7 @@ def expected(exp: Expected, p: Any) -> None:
         # The plot's function and the collision agree to the number rule.
         assert fmt(fraction) == fmt(float(energy_transfer_fraction(m1, p.m2)))
         exp.add(fmt(m1), fmt(p.m2), fmt(ratio), fmt(fraction), required=True)
+        exp.add(percent_number(fraction))  # in a caption
     exp.add(fmt(p.u1, signed=True), required=True)
     exp.tex = {derivation("energy_transfer").step(k).latex
                for k in ("fraction of masses", "fraction of ratio")}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from collision_core import collide, kinetic_energy
+from collision_core import collide, impulse, kinetic_energy
 from oracles import Expected, collision_readouts
 from scenes.kit.numbers import fmt
 
@@ -29,5 +29,8 @@ def expected(exp: Expected, p: Any) -> None:
     lim1, lim2 = collide(p.m1, math.inf, p.u1, 0.0)
     exp.add(fmt(lim1, signed=True, scale=s), fmt(lim2, signed=True, scale=s), required=True)
     w1, _, _ = collision_readouts(exp, p.m1, math.inf, p.u1, 0.0, table=False)
-    exp.add(fmt(w1, signed=True), fmt(w1 / p.u1, signed=True),
-            fmt(kinetic_energy(p.m1, p.u1)), fmt(kinetic_energy(p.m1, w1)), required=True)
+    exp.add(fmt(w1, signed=True), fmt(kinetic_energy(p.m1, p.u1)),
+            fmt(kinetic_energy(p.m1, w1)), required=True)
+    # The wall gives v1 = -u1 exactly, written without a coefficient; the momentum it takes.
+    assert fmt(w1 / p.u1) == "\u22121"
+    exp.add(fmt(abs(impulse(p.m1, p.u1, w1))))  # in a caption

@@ -6,8 +6,8 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from collision_core import collide, kinetic_energy
-from oracles import Expected
+from collision_core import collide, fractional_energy_loss, kinetic_energy, momentum
+from oracles import Expected, percent_number
 from scenes.kit.numbers import fmt
 
 DEFAULTS = {"restitution-compared": {"m1": 0.01, "m2": 0.03, "u1": 5.0, "u2": -5.0,
@@ -37,14 +37,26 @@ def expected(exp: Expected, p: Any) -> None:
     exp.add(fmt(p.u1 - p.u2, scale=s_top))  # the speed of approach, in a caption
     before = kinetic_energy(p.m1, p.u1) + kinetic_energy(p.m2, p.u2)
     exp.add(fmt(before), required=True)
+    # Why the least elastic lane keeps some: the total momentum, its velocity after, the
+    # kinetic energy it keeps.
+    total = momentum(p.m1, p.u1) + momentum(p.m2, p.u2)
+    low = collide(p.m1, p.m2, p.u1, p.u2, es[-1])
+    exp.add(fmt(total, signed=True), fmt(low[1], signed=True,
+                                         scale=max(abs(x) for x in (p.u1, p.u2, *low))),
+            fmt(kinetic_energy(p.m1, low[0]) + kinetic_energy(p.m2, low[1])))  # a caption
     exp.tex = set()
     for e in es:
         v1, v2 = collide(p.m1, p.m2, p.u1, p.u2, e)
         s = max(abs(x) for x in (p.u1, p.u2, v1, v2))
         after = kinetic_energy(p.m1, v1) + kinetic_energy(p.m2, v2)
         exp.add(fmt(e), fmt(v2 - v1, scale=s), fmt(after, scale=before), required=True)
+        lost = fractional_energy_loss(p.m1, p.m2, p.u1, p.u2, e)
+        if fmt(lost, scale=1.0) != "0":
+            exp.add(percent_number(lost))  # the share lost, in a caption
+        exact = collide(*(Fraction(repr(x)) for x in (p.m1, p.m2, p.u1, p.u2, e)))
         step = substitute(d.step("e"), {sym.u1: Fraction(repr(p.u1)),
-                                        sym.u2: Fraction(repr(p.u2)), sym.v1: v1, sym.v2: v2},
+                                        sym.u2: Fraction(repr(p.u2)), sym.v1: exact[0],
+                                        sym.v2: exact[1]},
                           digits=3, key="e with numbers")
         check_with(d, step)
         exp.tex.add(step.latex)
