@@ -7,6 +7,8 @@
     title = "..."
     description = "..."
     section = "9"             # the sections of the lesson module it follows (optional)
+    teaches = ["restitution"] # the ideas it teaches, and those it uses (optional): the order
+    uses = ["momentum"]       # of the lessons teaches each idea before a lesson uses it
     notes = ["..."]           # for the teaching team, on the course page (optional)
     [lessons.<name>.params]
     m = 1.0
@@ -43,7 +45,7 @@ import symtable
 import sys
 import tomllib
 import types
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -57,6 +59,7 @@ __all__ = [
     "MANIM_FREE",
     "Lesson",
     "SceneInfo",
+    "check_order",
     "find_scenes",
     "lesson_for_scene",
     "load_lessons",
@@ -73,7 +76,8 @@ LESSONS_FILE_ENV = "COLLISION_LESSONS_FILE"
 MANIM_FREE = ("numpy", "collision_core", "scenes.kit.params", "scenes.kit.numbers")
 
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
-_LESSON_KEYS = ("scene", "title", "description", "section", "notes", "params")
+_LESSON_KEYS = ("scene", "title", "description", "section", "teaches", "uses", "notes",
+                "params")
 #: The module's sections a lesson follows: "7", or a range "8-9".
 _SECTION = re.compile(r"^(\d+)(?:-(\d+))?$")
 #: The package the scene files form (the lessons file's folder).
@@ -95,6 +99,9 @@ class Lesson:
     section: str | None = None
     #: What the teaching team should know (where the lesson departs from the module, and why).
     notes: tuple[str, ...] = ()
+    #: The ideas the lesson teaches, and the ideas it uses that earlier lessons teach.
+    teaches: tuple[str, ...] = ()
+    uses: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.section is not None:
@@ -541,6 +548,13 @@ def _lesson(name: str, table: Any, scenes: Mapping[str, SceneInfo]) -> Lesson:
     if not (isinstance(notes, list) and all(isinstance(n, str) and n.strip() for n in notes)):
         raise LessonError(f"notes must be a list of sentences for the teaching team, got "
                           f"{notes!r}", lesson=name)
+    ideas = {}
+    for key in ("teaches", "uses"):
+        ideas[key] = table.get(key, [])
+        if not (isinstance(ideas[key], list)
+                and all(isinstance(i, str) and i.strip() for i in ideas[key])):
+            raise LessonError(f"{key} must be a list of ideas (words), got {ideas[key]!r}",
+                              lesson=name)
     if "section" in table and not isinstance(table["section"], str):
         raise LessonError(f"section must be a string such as \"8-9\", got {table['section']!r}",
                           lesson=name)
@@ -560,6 +574,8 @@ def _lesson(name: str, table: Any, scenes: Mapping[str, SceneInfo]) -> Lesson:
         values=dict(params),
         section=table.get("section"),
         notes=tuple(notes),
+        teaches=tuple(ideas["teaches"]),
+        uses=tuple(ideas["uses"]),
     )
 
 
@@ -590,6 +606,32 @@ def load_lessons(path: str | os.PathLike[str] | None = None,
         raise LessonError(f"{file}: no [lessons.<name>] tables")
     scenes = find_scenes(scenes_dir)
     return {name: _lesson(name, table, scenes) for name, table in lessons.items()}
+
+
+def check_order(lessons: Iterable[Lesson]) -> None:
+    """The lessons, in their order, teach every idea once and before any lesson uses it.
+
+    Raises
+    ------
+    LessonError
+        Naming the lesson that uses an idea no earlier lesson teaches (and the lesson that
+        teaches it later, if one does), or the second lesson that teaches an idea.
+    """
+    ordered = list(lessons)
+    taught: dict[str, str] = {}
+    for lesson in ordered:
+        for idea in lesson.uses:
+            if idea not in taught:
+                later = next((other.name for other in ordered if idea in other.teaches), None)
+                where = (f"lesson '{later}' teaches it later: put that lesson first"
+                         if later else "no lesson teaches it")
+                raise LessonError(f"uses {idea!r} before it is taught ({where})",
+                                  lesson=lesson.name, scene=lesson.scene)
+        for idea in lesson.teaches:
+            if idea in taught:
+                raise LessonError(f"teaches {idea!r}, which lesson '{taught[idea]}' teaches "
+                                  "already", lesson=lesson.name, scene=lesson.scene)
+            taught[idea] = lesson.name
 
 
 def lesson_for_scene(

@@ -1,7 +1,7 @@
 """A new lesson is one scene file, one table in lessons.toml and one oracle: nothing else.
 
 In a copy of the rendered repository, a new module subclasses an existing scene, a new table
-names it (placed in the order of the module's sections) and a new oracle says what it must
+names it (placed after the lesson whose idea it uses) and a new oracle says what it must
 show. Then, with no other edit, the suite's tests of the lessons (the lessons file, every
 number and formula each lesson shows, its frame track) pass there, the new lesson among them;
 the real command lists it, renders it (and only it), verifies its video against the physics
@@ -42,6 +42,8 @@ scene = "HeavierOnLight"
 title = "A much heavier ball on a light one"
 description = "The heavy-on-light lesson with a ball two hundred times heavier."
 section = "9"
+teaches = ["a much heavier ball"]
+uses = ["elastic velocities", "heavy on light"]
 
 [lessons.heavier-on-light.params]
 m1 = 20.0
@@ -58,8 +60,9 @@ __all__ = ["BAD", "CHANGED", "DEFAULTS", "expected"]
 DEFAULTS = {"heavier-on-light": {"m1": 20.0, "m2": 0.1, "u1": 1.5}}
 '''
 NEW = "heavier-on-light"
-#: The table goes where the module's sections put it: after the lesson of section 9 it varies.
-AFTER = "[lessons.ball-stack-drop]"
+#: The table goes where the order of ideas puts it: after the heavy-on-light lesson, whose idea
+#: it uses, before the next lesson's table (and the comment above that table).
+AFTER = "# Section 10, the last example"
 
 
 def add_lesson(root: Path) -> None:

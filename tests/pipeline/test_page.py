@@ -148,3 +148,21 @@ def test_a_lesson_page_of_a_package_links_its_files_beside_it_and_turns_scorm_on
     assert [a["src"] for t, a in found if t in ("source", "track")] == ["a.mp4", "a.vtt"]
     assert ("script", {"src": "../lesson-player.js"}) in found
     assert lesson_data(html)[0]["question"] == ASKED
+
+
+def test_the_notes_for_teachers_are_under_their_lesson_on_the_course_page_not_in_a_package(
+        ) -> None:
+    noted = RawLesson("a", "DotA", "Title", "Description", {}, {},
+                      notes=("The module misprints a step.", EVIL))
+    manifest = empty_manifest()
+    manifest["lessons"] = {"a": rendered("a", "1080p"), "b": rendered("b", "1080p")}
+    html = page_html({"a": noted, "b": lesson("b")}, manifest)
+    article_a = html[html.index('<article id="a">'):html.index('<article id="b">')]
+    assert "<summary>Notes for teachers</summary>" in article_a
+    assert "<li>The module misprints a step.</li>" in article_a
+    assert EVIL not in html and "&lt;script&gt;" in article_a  # escaped like every text
+    assert "Notes for teachers" not in html[html.index('<article id="b">'):]
+    item = rendered("a", "preview")["preview"]
+    item["quality"] = "preview"
+    package_page = lesson_page_html(noted, item, None, script_href="lesson-player.js")
+    assert "Notes for teachers" not in package_page and "misprints" not in package_page

@@ -22,6 +22,7 @@ from scenes.kit.lessons import (
     LESSON_ENV,
     LESSONS_FILE_ENV,
     Lesson,
+    check_order,
     find_scenes,
     lesson_for_scene,
     load_lessons,
@@ -61,15 +62,34 @@ def test_each_scene_is_a_class_naming_its_parameters_in_the_file_named_after_it(
     assert not any(name.startswith("_") for name in SCENES)
 
 
-def _first_section(lesson: Lesson) -> int:
-    assert lesson.section is not None, f"lesson {lesson.name} names no section"
-    return int(lesson.section.split("-")[0])
-
-
-def test_the_lessons_are_listed_in_the_order_of_the_modules_sections() -> None:
+def test_the_lessons_are_listed_in_an_order_that_teaches_each_idea_before_it_is_used() -> None:
     # The course page and the manifest show them in this order.
-    sections = [_first_section(lesson) for lesson in load_lessons().values()]
-    assert sections == sorted(sections)
+    lessons = load_lessons()
+    check_order(lessons.values())
+    assert all(lesson.teaches for lesson in lessons.values()), "every lesson teaches something"
+
+
+def test_an_idea_used_before_it_is_taught_or_taught_twice_is_refused_naming_both() -> None:
+    lessons = list(load_lessons().values())
+    user = next(i for i, lesson in enumerate(lessons) if lesson.uses)
+    teacher = next(i for i, lesson in enumerate(lessons) if lessons[user].uses[0] in
+                   lesson.teaches)
+    swapped = lessons.copy()
+    swapped[user], swapped[teacher] = swapped[teacher], swapped[user]
+    with pytest.raises(LessonError, match=rf"lesson '{lessons[user].name}'.*uses "
+                                          rf"'{lessons[user].uses[0]}' before it is taught "
+                                          rf"\(lesson '{lessons[teacher].name}' teaches it later"):
+        check_order(swapped)
+    twice = [*lessons, dataclasses.replace(lessons[teacher], name="again")]
+    with pytest.raises(LessonError, match=rf"lesson 'again'.*teaches "
+                                          rf"'{lessons[teacher].teaches[0]}', which lesson "
+                                          rf"'{lessons[teacher].name}' teaches already"):
+        check_order(twice)
+
+
+def test_every_lesson_names_the_sections_of_the_module_it_follows() -> None:
+    for lesson in load_lessons().values():
+        assert lesson.section is not None, lesson.name
 
 
 def test_a_section_that_is_not_a_section_number_or_range_is_refused(tmp_path: Path) -> None:
@@ -275,3 +295,10 @@ def test_a_lesson_refuses_parameters_that_are_not_a_scenes() -> None:
 def test_the_checked_in_file_parses_as_plain_toml() -> None:
     data = tomllib.loads(DEFAULT_LESSONS_FILE.read_text(encoding="utf-8"))
     assert list(data) == ["lessons"]
+
+
+def test_the_notes_for_teachers_are_in_the_physics_page_as_the_lessons_file_writes_them() -> None:
+    page = (DEFAULT_LESSONS_FILE.parents[1] / "docs" / "PHYSICS.md").read_text(encoding="utf-8")
+    for lesson in load_lessons().values():
+        for note in lesson.notes:
+            assert f"- {note}\n" in page, (lesson.name, note)
