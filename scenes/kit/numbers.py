@@ -118,7 +118,7 @@ def _short(x: float, sig: int) -> Decimal | None:
 
 def _plain(d: Decimal) -> str:
     """A positive decimal in the plain or the ×10ⁿ form of rule 7, with its own figures."""
-    if PLAIN_MIN <= d < PLAIN_MAX:
+    if PLAIN_MIN <= float(d) < PLAIN_MAX:
         return format(d, "f")
     _, digits, exponent = d.as_tuple()
     assert isinstance(exponent, int)

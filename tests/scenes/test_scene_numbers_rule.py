@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from hypothesis_examples import examples
 
@@ -168,3 +168,30 @@ def test_a_drawn_ball_has_no_outline_so_its_edge_is_its_radius() -> None:
     ball = theme.ball(0.5, theme.BALL_COLOURS[0])
     assert ball.stroke_width == 0
     assert ball.width == pytest.approx(1.0, rel=1e-6)
+
+
+@settings(max_examples=examples(300), deadline=None)
+@given(st.floats(min_value=1e-3, max_value=9999.0, allow_nan=False), st.booleans())
+def test_a_given_value_round_trips_to_its_shortest_decimal(x: float, negative: bool) -> None:
+    x = -x if negative else x
+    written = numbers.given(x)
+    assert float(written.replace(MINUS, "-")) == x  # exactly the float the file held
+    assert written == repr(x).removesuffix(".0").replace("-", MINUS) or "e" in repr(x)
+
+
+@settings(max_examples=examples(300), deadline=None)
+@given(st.floats(min_value=-1e6, max_value=1e6, allow_nan=False).filter(lambda x: x != 0))
+@example(x=0.98)
+@example(x=0.9803921568627451)
+@example(x=-10.000000000000002)
+def test_approx_exactly_when_writing_the_value_changed_it(x: float) -> None:
+    shown = fmt(x)
+    plain = shown.replace(MINUS, "-")
+    if "×10" in plain:
+        mantissa, exponent = plain.split("×10")
+        value = float(mantissa) * 10.0 ** int(
+            exponent.translate(str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻", "0123456789-")))
+    else:
+        value = float(plain)
+    changed = abs(value - x) > numbers.EXACT_RELATIVE * abs(x)
+    assert relation(x) == (APPROX if changed else "=")
