@@ -101,7 +101,8 @@ SYMBOL_LATEX: Mapping[sympy.Symbol, str] = {
     K_i: r"K_{\mathrm{i}}",
     K_f: r"K_{\mathrm{f}}",
     K_lost: r"\Delta K",
-    J: "J",
+    # The impulse is the change of momentum, written so: J is the joule's letter.
+    J: r"\Delta p",
     dt: r"\Delta t",
     F: "F",
     F_floor: r"F_{\mathrm{floor}}",

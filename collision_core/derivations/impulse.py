@@ -52,8 +52,8 @@ def landing() -> Derivation:
                 "the impulse that stops the body is its change of momentum, from m v to 0",
                 key="impulse", rule=Rule.LAW),
         Step.of(eq(F, frac(J, dt)),
-                "the module's F: change of momentum over the time of the stop, a constant net "
-                "force", key="force", rule=Rule.LAW),
+                "change of momentum over the time of the stop: a constant net force",
+                key="force", rule=Rule.LAW),
         Step.of(eq(W, mul(m, g)), "the weight", key="weight", rule=Rule.DEFINITION),
         Step.of(eq(sub(F_floor, W), F),
                 "the net force is the floor's push up less the weight", key="net",
