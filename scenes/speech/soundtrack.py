@@ -13,10 +13,11 @@ over a 1.5 ms burst of white noise (the contact itself, broadband up to the top 
 where speech from a 22 kHz voice has nothing: so a click can be found in the soundtrack next to
 speech). It starts on the first sample of the video frame that holds the contact (the frame
 whose physical interval ``[t_k - dt/2, t_k + dt/2)`` holds the contact time, the same rule as
-``collision-lessons verify``). Its amplitude is proportional to the impulse ``|m Δv|`` of the
-collision, the lesson's largest impulse at :data:`CLICK_PEAK`; contacts weaker than
-:data:`CLICK_FLOOR_DB` below it are not sounded (the last bounces of a ball coming to rest);
-contacts in the same frame are one click with their impulses added.
+``collision-lessons verify``). Every collision shown is heard: its amplitude grows with the
+impulse ``|m Δv|`` of the collision as its square root (a ten times smaller impulse sounds
+about a third as loud, as the ear hears it, not a tenth), the lesson's largest impulse at
+:data:`CLICK_PEAK`, and never falls below :data:`CLICK_MIN_GAIN` of it (a light ball's tap
+is quiet, never silent); contacts in the same frame are one click with their impulses added.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
-    "CLICK_FLOOR_DB",
+    "CLICK_MIN_GAIN",
     "CLICK_PEAK",
     "Click",
     "NarratedLine",
@@ -42,8 +43,8 @@ __all__ = [
 #: Peak of the loudest click of a lesson, on the scale of the voice's samples (Piper's speech
 #: peaks at about 0.5 to 0.7): heard clearly, never louder than the voice.
 CLICK_PEAK = 0.35
-#: Clicks weaker than this (relative to the lesson's loudest) are left out.
-CLICK_FLOOR_DB = -40.0
+#: The quietest click, relative to the lesson's loudest: still heard beside the voice.
+CLICK_MIN_GAIN = 0.1
 CLICK_TONE_HZ = 2200.0
 CLICK_TONE_DECAY_S = 0.008
 CLICK_NOISE_DECAY_S = 0.0015
@@ -107,7 +108,7 @@ class Click:
 
 def clicks_from_contacts(contacts: Sequence[tuple[int, float]], fps: float) -> list[Click]:
     """Clicks for ``(frame, impulse)`` contacts: one per frame (impulses added), at the frame's
-    time, amplitude proportional to the impulse (see the module docstring)."""
+    time, louder for a larger impulse, never silent (see the module docstring)."""
     per_frame: dict[int, float] = {}
     for frame, impulse in contacts:
         if frame < 0 or not (math.isfinite(impulse) and impulse >= 0):
@@ -117,9 +118,8 @@ def clicks_from_contacts(contacts: Sequence[tuple[int, float]], fps: float) -> l
     strongest = max(per_frame.values(), default=0.0)
     if strongest <= 0:
         return []
-    floor = 10 ** (CLICK_FLOOR_DB / 20)
-    return [Click(frame / fps, impulse, impulse / strongest)
-            for frame, impulse in sorted(per_frame.items()) if impulse / strongest >= floor]
+    return [Click(frame / fps, impulse, max(CLICK_MIN_GAIN, math.sqrt(impulse / strongest)))
+            for frame, impulse in sorted(per_frame.items()) if impulse > 0]
 
 
 def click_samples(sample_rate: int) -> npt.NDArray[np.float64]:

@@ -37,6 +37,7 @@ from collision_lessons.pipeline.audio import (
 from collision_lessons.pipeline.manifest import read_manifest
 from collision_lessons.pipeline.transcript import read_transcript
 from collision_lessons.track import read_track
+from scenes.speech.soundtrack import CLICK_MIN_GAIN
 
 pytestmark = pytest.mark.render
 
@@ -145,14 +146,17 @@ def test_each_collision_click_lies_within_one_frame_of_its_contact_in_the_track(
     for t, _, impulse in contacts:
         per_frame[t] = per_frame.get(t, 0.0) + impulse
     strongest = max(per_frame.values())
-    audible = [t for t, impulse in per_frame.items() if impulse >= AUDIBLE_CLICK_GAIN * strongest]
+    # The kit's law: louder with the square root of the impulse, never below a tenth.
+    audible = [t for t, impulse in per_frame.items()
+               if max(CLICK_MIN_GAIN, math.sqrt(impulse / strongest)) >= AUDIBLE_CLICK_GAIN]
     for t in audible:
         assert any(abs(onset - t) <= 1 / fps for onset in onsets), (lesson, t, onsets)
     # And nothing clicks where there is no contact.
     times = [t for t, _, _ in contacts]
     for onset in onsets:
         assert any(abs(onset - t) <= 1 / fps for t in times), (lesson, onset)
-    assert entry(rendered_repo, lesson)["audio"]["clicks"] >= len(audible)
+    # Every collision shown is heard: one click per frame that shows a contact.
+    assert entry(rendered_repo, lesson)["audio"]["clicks"] == len(per_frame)
 
 
 @pytest.fixture(scope="module")

@@ -8,6 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 SPEECH = Path(__file__).resolve().parents[2] / "scenes" / "speech"
 KIT = SPEECH.parent / "kit"
 
@@ -46,3 +48,15 @@ def test_the_drawing_kit_says_and_sounds_through_the_speech_package() -> None:
     assert {"scenes.speech.spoken", "scenes.speech.voice", "scenes.speech.soundtrack"} \
         <= _imported(KIT / "timeline.py")
     assert "scenes.speech.soundtrack" in _imported(KIT / "motion.py")
+
+
+def test_every_collision_shown_is_heard_louder_for_a_larger_impulse_never_silent() -> None:
+    from scenes.speech.soundtrack import CLICK_MIN_GAIN, clicks_from_contacts
+
+    # The energy-transfer replays: 0.01 kg, 1 kg and 100 kg hitting 1 kg at rest, 2 m/s.
+    contacts = [(10, 0.0396), (40, 2.0), (70, 3.96), (71, 0.0), (90, 1e-9)]
+    clicks = clicks_from_contacts(contacts, 30.0)
+    assert [c.time_s for c in clicks] == [10 / 30, 40 / 30, 70 / 30, 90 / 30]
+    gains = [c.gain for c in clicks]
+    assert gains[2] == 1.0 and gains[0] == pytest.approx(0.1, rel=1e-3)  # sqrt(0.01)
+    assert gains[0] < gains[1] < gains[2] and min(gains) == CLICK_MIN_GAIN
