@@ -45,6 +45,10 @@ PAGES = (
      Beat((("(3)",), ("(4)",)),
           "Put each ball's terms on its own side: equations (3) and (4).")),
     (Beat((("(3)",), ("(4)",))),
+     Beat((("a^2 - b^2",), ("(4) factorised",)),
+          "Equation (4) holds two differences of squares. Write each as a product: "
+          "a² − b² = (a − b)(a + b).")),
+    (Beat((("(3)",), ("(4) factorised",))),
      Beat((("(4)/(3)",),),
           "Divide equation (4) by equation (3): only the sums are left. We may divide, "
           "because u₁ ≠ v₁: the balls do collide."),

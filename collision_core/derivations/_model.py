@@ -72,6 +72,9 @@ F_floor = sympy.Symbol("F_floor", **_REAL)
 W = sympy.Symbol("W", **_POS)
 u0 = sympy.Symbol("u0", **_POS)
 H = sympy.Symbol("H", **_POS)
+# Any two numbers, for an identity of algebra a step uses (a^2 - b^2 = (a - b)(a + b)).
+a = sympy.Symbol("a", **_REAL)
+b = sympy.Symbol("b", **_REAL)
 # Mass ratios, shown inline as the ratio they abbreviate (see Derivation.notation).
 ratio_21 = sympy.Symbol("ratio_21", **_POS)
 ratio_12 = sympy.Symbol("ratio_12", **_POS)
@@ -102,6 +105,8 @@ SYMBOL_LATEX: Mapping[sympy.Symbol, str] = {
     K_f: r"K_{\mathrm{f}}",
     K_lost: r"\Delta K",
     # The impulse is the change of momentum, written so: J is the joule's letter.
+    a: "a",
+    b: "b",
     J: r"\Delta p",
     dt: r"\Delta t",
     F: "F",

@@ -82,7 +82,8 @@ def exact_decimal(x: Number, digits: int) -> decimal.Decimal | None:
     if x == 0.0:
         return decimal.Decimal(0)
     rounded = decimal.Decimal(f"{x:.{digits - 1}e}")
-    if abs(float(rounded) - x) <= EXACT_RELATIVE * abs(x):
+    binary = decimal.Decimal(x)  # the float's exact value: compared in decimal, not in floats
+    if abs(rounded - binary) <= decimal.Decimal(EXACT_RELATIVE) * abs(binary):
         return rounded.normalize()
     return None
 

@@ -16,7 +16,9 @@ from ._model import (
     K_2_after,
     Rule,
     Step,
+    a,
     add,
+    b,
     eq,
     frac,
     m1,
@@ -79,9 +81,19 @@ def elastic_velocities() -> Derivation:
             label="(4)", uses=("(2)",), eliminate=(v2,),
         ),
         Step.of(
+            eq(sub(power(a, 2), power(b, 2)), mul(sub(a, b), add(a, b))),
+            "a difference of two squares is a product: the algebra (4) needs",
+            key="a^2 - b^2", uses=(),
+        ),
+        Step.of(
+            eq(mul(m1, sub(u1, v1), add(u1, v1)), mul(m2, sub(v2, u2), add(v2, u2))),
+            "(4) with each difference of squares written as a product (a^2 - b^2 above)",
+            key="(4) factorised", uses=("(4)",), eliminate=(v2,),
+        ),
+        Step.of(
             eq(add(u1, v1), add(v2, u2)),
-            "divide (4) by (3), using a^2 - b^2 = (a - b)(a + b)",
-            key="(4)/(3)", uses=("(3)", "(4)"), eliminate=(v1, v2),
+            "divide (4), factorised, by (3)",
+            key="(4)/(3)", uses=("(3)", "(4) factorised"), eliminate=(v1, v2),
             conditions=(Condition(sympy.Ne(u1, v1), "the first body's velocity changes "
                                   "(u1 != v1), so we may divide by u1 - v1"),),
         ),

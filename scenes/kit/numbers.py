@@ -111,7 +111,8 @@ def _is_zero(x: float, scale: float | None) -> bool:
 def _short(x: float, sig: int) -> Decimal | None:
     """The decimal with at most ``sig`` significant figures that ``x`` is (rule 2), or None."""
     rounded = Decimal(f"{abs(x):.{sig - 1}e}")
-    if abs(float(rounded) - abs(x)) <= EXACT_RELATIVE * abs(x):
+    binary = Decimal(abs(x))  # the float's exact value: compared in decimal, not in floats
+    if abs(rounded - binary) <= Decimal(EXACT_RELATIVE) * binary:
         return rounded.normalize()
     return None
 

@@ -339,6 +339,9 @@ class _Speaker:
                 return
             # A bracket of prose holds only words; anything else is a group of a formula.
             prose = all(ch.isascii() and (ch.isalnum() or ch in " ,.;:'-") for ch in inside)
+            if self.i >= 2 and self.text[self.i - 2] == ")":
+                # "(a − b)(a + b)": a product of two groups, "a minus b, times a plus b".
+                self.out.extend([",", "times"])
             in_math = self.glued or bool(self.out and self.out[-1] in _ROOTS.values()) \
                 or not prose
             self.groups.append(in_math)

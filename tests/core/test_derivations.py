@@ -141,8 +141,11 @@ def test_the_only_premises_are_the_laws_and_hypotheses_of_the_lesson(name: str) 
     # Every other step is a definition of a new quantity or is derived from cited steps.
     for step in derivation(name):
         assert step.rule in (Rule.LAW, Rule.GIVEN, Rule.DEFINITION, Rule.DERIVED), step.key
-        if step.rule is Rule.DERIVED:
-            assert step.uses, step.key
+        if step.rule is Rule.DERIVED and not step.uses:
+            # A derived step that cites nothing is an identity of algebra, true as it stands
+            # (a^2 - b^2 = (a - b)(a + b)): never a hidden premise about the bodies.
+            assert sympy.expand(step.expr.lhs - step.expr.rhs) == 0, step.key
+            assert not step.expr.free_symbols & {m1, m2, u1, u2, v1, v2, e, g, h, hp}, step.key
 
 
 @pytest.mark.parametrize("name", sorted(DERIVATIONS))

@@ -87,8 +87,9 @@ def test_an_equation_number_never_stands_alone(
         for found in EQUATION_NUMBER.finditer(shown):
             before = shown[:found.start()].split()
             assert before and before[-1].strip(",:").lower() in EQUATION_WORDS, shown
-            assert f"equation {found[1]}" in said or f"and {found[1]}" in said or \
-                f"equations {found[1]}" in said, said
+            heard = said.lower()
+            assert f"equation {found[1]}" in heard or f"and {found[1]}" in heard or \
+                f"equations {found[1]}" in heard, said
 
 
 @BOTH

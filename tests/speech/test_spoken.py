@@ -33,6 +33,7 @@ THIN = "\u2009"
     ("m₁ and M", "m one and capital M"),
     (f"≈ 56{THIN}% of it", "about 56 percent of it"),
     ("ball 1's energy", "ball 1's energy"),
+    ("a² − b² = (a − b)(a + b)", "a squared minus b squared equals a minus b, times a plus b"),
     (f"1.23×10⁴{THIN}kg", "1.23 times ten to the power 4 kilograms"),
     ("4.5×10⁻³", "4.5 times ten to the power minus 3"),
     ("u₁ and m₂", "u one and m two"),
