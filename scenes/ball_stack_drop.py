@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from manim import DOWN, LEFT, RIGHT, UP, DashedLine, FadeIn, FadeOut, Line, VGroup
 
-from collision_core import Body, simulate
+from collision_core import Body, collide, landing_speed, simulate
 from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
@@ -57,6 +57,17 @@ class BallStackDropParams(LessonParams):
             raise self.fail("e", "less than 1 (the realistic column; the ideal one is e = 1)")
         if not self.e <= self.e_high <= 1:
             raise self.fail("e_high", f"in [e, 1] = [{self.e!r}, 1] (the top of the range)")
+
+    def claims(self) -> dict[str, bool]:
+        """How high the real tennis ball rises above the bounce, against the drop: the stack
+        lands at u0 = √(2gh), the basketball leaves the floor at e u0 and meets the tennis ball
+        still coming down at u0."""
+        u0 = landing_speed(self.h, self.g)
+        _, up = collide(self.M, self.m, self.e * u0, -u0, self.e)
+        rise = up * up / (2 * self.g)
+        same = abs(rise - self.h) <= 1e-9 * self.h
+        return {"higher": rise > self.h and not same, "as-high": same,
+                "lower": rise < self.h and not same}
 
     def expected_runs(self) -> list[ExpectedRun]:
         # drop_height: the heavy ball's bottom starts h above the floor (verify checks it).
@@ -217,6 +228,8 @@ class BallStackDrop(LessonScene):
         self.narrate(caption=f"A tennis ball of {quantity(p.m, 'kg', as_given=True)} rests on a "
                              f"basketball of {quantity(p.M, 'kg', as_given=True)}. They are "
                              "dropped together.")
+        self.ask(top=masses.get_bottom()[1] - ROW_GAP,
+                 x=PANEL_LEFT + PANEL_WIDTH / 2, width=PANEL_WIDTH)
         drop = self._drop_mark()
         self.narrate(FadeIn(drop), run_time=0.6,
                      caption=f"On the left the balls are perfectly elastic; on the right, "
@@ -238,6 +251,8 @@ class BallStackDrop(LessonScene):
         self.narrate(FadeIn(ideal_mark), run_time=0.6,
                      caption=f"The perfectly elastic one rises {marked(ideal, 'm')}.",
                      poster=True)
+        self.reveal(f"From a drop of {quantity(p.h, 'm', as_given=True)}, even the real tennis "
+                    f"ball rises {marked(real, 'm')} above the bounce.")
 
         d = self.derivation
         # Two pages on the right: the perfectly elastic balls, then the real ones.

@@ -18,12 +18,13 @@ from typing import ClassVar
 
 from manim import DOWN, FadeIn, FadeOut, VGroup
 
+from collision_core import collide
 from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
 from scenes.kit.derive import WHOLE_PAGE, Beat, as_given, play_pages, step_row
 from scenes.kit.numbers import SIG_FIGS, quantity, stated
-from scenes.kit.params import HeadOnParams
+from scenes.kit.params import HeadOnParams, motion_claims
 from scenes.kit.two_ball import TwoBallScene, outcome, plan_collision
 
 __all__ = ["ElasticCollisionFormulas", "ElasticCollisionFormulasParams", "numeric_steps"]
@@ -34,6 +35,11 @@ class ElasticCollisionFormulasParams(HeadOnParams):
     """Two balls colliding elastically: ball 1 on the left, each with its own velocity."""
 
     collision: ClassVar[str] = "the worked example"
+
+    def claims(self) -> dict[str, bool]:
+        """What ball 2 does in the collision."""
+        v1, v2 = collide(self.m1, self.m2, self.u1, self.u2)
+        return motion_claims(self.u2, v2, max(abs(self.u1), abs(self.u2), abs(v1), abs(v2)))
 
 
 #: The derivation as pages of beats (step keys of ``elastic_velocities``); a page starts with
@@ -104,11 +110,14 @@ class ElasticCollisionFormulas(TwoBallScene):
                              f"{quantity(p.u1, 'm/s', signed=True, as_given=True)} meets a "
                              f"{quantity(p.m2, 'kg', as_given=True)} ball at "
                              f"{quantity(p.u2, 'm/s', signed=True, as_given=True)}.")
+        # Asked where the numbers will go, before they are put in.
+        self.ask(top=given.get_bottom()[1] - GIVEN_GAP)
         self.narrate(FadeIn(rows[0]), run_time=1.0,
                      caption=f"Put the numbers into equation (7): {self._velocity(0)}.")
         self.narrate(FadeIn(rows[1]), run_time=1.0,
-                     caption=f"And into equation (8): {self._velocity(1)}. {self._does(1)}.",
-                     hold=0.5)
+                     caption=f"And into equation (8): {self._velocity(1)}.")
+        self.reveal(f"Equation (8) gives {self._velocity(1)}.")
+        self.finish_caption(extra=0.5)
         self.play(FadeOut(page), run_time=0.6)
 
     def _velocity(self, i: int) -> str:

@@ -78,6 +78,13 @@ class EnergyTransferParams(LessonParams):
         """The ratios the collision replays for: light on heavy, equal, heavy on light."""
         return (self.light_ratio, 1.0, self.heavy_ratio)
 
+    def claims(self) -> dict[str, bool]:
+        """Which of the three pairs hands over the largest share of the kinetic energy."""
+        shares = [float(energy_transfer_fraction(r, 1.0)) for r in self.ratios]
+        best = max(shares)
+        return {key: share == best for key, share in
+                zip(("light-on-heavy", "equal-masses", "heavy-on-light"), shares, strict=True)}
+
     def expected_runs(self) -> list[ExpectedRun]:
         return [ExpectedRun(f"the collision at m1/m2 = {r}", (r * self.m2, self.m2),
                             (self.u1, 0.0)) for r in self.ratios]
@@ -230,11 +237,15 @@ class EnergyTransfer(MarkerScene, TwoBallScene):
         line = curve(self.plot, self.curve_x, self.curve_y)
         dot = self.add_marker(KEY, self.plot, fraction_of_ratio, "energy_transfer_fraction",
                               self.lo, PLOT_REGION)
+        # Asked before the curve shows it, where the replays will play.
+        self.ask(top=STAGE_REGION[3])
         self.play(FadeIn(dot), run_time=0.5)
         self.move_marker(KEY, self.hi, SWEEP_S, also=[Create(line)],
                          subcaption=f"It depends only on m₁/m₂: here from {fmt(self.lo)} to "
                                     f"{fmt(self.hi)}, on a logarithmic axis.")
         self.finish_caption()
+        self.reveal(f"The curve is highest at m₁/m₂ = 1: equal masses hand over "
+                    f"{percent(fraction_of_ratio(1.0))} of it.")
         marks = [self._mark(light, ("light on", "heavy")),
                  self._mark(heavy, ("heavy on", "light"))]
         self.narrate(*[FadeIn(m) for m in marks],

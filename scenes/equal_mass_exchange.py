@@ -13,9 +13,10 @@ from dataclasses import dataclass
 
 from manim import DOWN, FadeIn, FadeOut
 
+from collision_core import collide
 from scenes.kit import theme
 from scenes.kit.numbers import quantity
-from scenes.kit.params import ExpectedRun, LessonParams, param
+from scenes.kit.params import ExpectedRun, LessonParams, motion_claims, param
 from scenes.kit.two_ball import TwoBallScene, moving, plan_collision, slowed_text
 
 __all__ = ["EqualMassExchange", "EqualMassExchangeParams"]
@@ -35,6 +36,11 @@ class EqualMassExchangeParams(LessonParams):
         self.require_positive("m")
         self.require_meeting("u1", "u2")
         self.require_meeting("second_u1", "second_u2")
+
+    def claims(self) -> dict[str, bool]:
+        """What ball 1 does in the first collision."""
+        v1, _ = collide(self.m, self.m, self.u1, self.u2)
+        return motion_claims(self.u1, v1, max(abs(self.u1), abs(self.u2), abs(v1)))
 
     def expected_runs(self) -> list[ExpectedRun]:
         return [ExpectedRun("the first collision", (self.m, self.m), (self.u1, self.u2)),
@@ -74,6 +80,7 @@ class EqualMassExchange(TwoBallScene):
             motion="Watch what each ball does when they touch.",
             after=f"Now ball 1 {moving(first.v[0], scale=s1)}, and ball 2 "
                   f"{moving(first.v[1], scale=s1)}. They have swapped velocities.",
+            answer="With equal masses, ball 1 takes ball 2's velocity.",
             agree="The total momentum and the total kinetic energy are the same before and "
                   "after.",
         )

@@ -26,6 +26,13 @@ __all__ = ["HeavyOnLightTwiceU", "HeavyOnLightTwiceUParams"]
 class HeavyOnLightTwiceUParams(OneBallOnAnotherParams):
     """A heavy ball on a light one at rest."""
 
+    def claims(self) -> dict[str, bool]:
+        """How fast the light ball moves off, against the speed the heavy ball came in with."""
+        _, v2 = collide(self.m1, self.m2, self.u1, 0.0)
+        k = v2 / self.u1
+        return {"slower": k < 0.95, "as-fast": 0.95 <= k <= 1.05,
+                "almost-twice": 1.5 <= k < 2.0, "more-than-twice": k >= 2.0}
+
     def __post_init__(self) -> None:
         super().__post_init__()
         if not self.m1 > self.m2:
@@ -56,6 +63,9 @@ class HeavyOnLightTwiceU(TwoBallScene):
                   f"{quantity(p.m2, 'kg', as_given=True)}, which is at rest. The collision is "
                   "elastic.",
             motion="Watch both balls after they touch.",
+            answer=f"It moves off at {marked(v2, 'm/s', signed=True, scale=s)}: "
+                   f"{marked(v2 / u1)} times the {quantity(u1, 'm/s', as_given=True)} the heavy "
+                   "ball came in with.",
             after=f"The heavy ball hardly slows down: {marked(v1, 'm/s', signed=True, scale=s)}. "
                   f"The light ball shoots off at {marked(v2, 'm/s', signed=True, scale=s)}.",
             agree="The total momentum and the total kinetic energy are the same before and "

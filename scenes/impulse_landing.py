@@ -52,6 +52,15 @@ class ImpulseLandingParams(LessonParams):
             raise self.fail("stiff_stop", f"less than bent_stop = {self.bent_stop!r} s "
                                           "(bending the knees makes the stop longer)")
 
+    def claims(self) -> dict[str, bool]:
+        """Which stop needs the larger net force: the same change of momentum in each."""
+        v = landing_speed(self.h, self.g)
+        stiff, bent = (average_force(self.m, -v, 0.0, dt) for dt in (self.stiff_stop,
+                                                                    self.bent_stop))
+        same = abs(stiff - bent) <= 1e-9 * max(stiff, bent)
+        return {"stiff-legs": stiff > bent and not same, "bent-knees": bent > stiff and not same,
+                "the-same": same}
+
     def expected_runs(self) -> list[ExpectedRun]:
         return [ExpectedRun("the jump down onto the floor", (math.inf, self.m), (0.0, 0.0),
                             e=0.0, gravity=self.g, drop_height=self.h)]
@@ -255,6 +264,9 @@ class ImpulseLanding(LessonScene):
         title = self.title_card()
         self.play(FadeIn(title), run_time=0.8)
         self._fall()
+        # Asked on the right, where the graphs will be.
+        self.ask(top=RIGHT_TOP, x=RIGHT_LEFT + RIGHT_WIDTH / 2,
+                 width=RIGHT_WIDTH)
         stiff, bent = self._graph(0), self._graph(1)
         f_stiff, f_bent = self.forces
         self.narrate(FadeIn(stiff[0]), FadeIn(bent[0]),
@@ -269,6 +281,9 @@ class ImpulseLanding(LessonScene):
                      caption=f"Suppose bending his knees makes the stop last {stops[1]}. Then "
                              f"F {relation(f_bent)} {quantity(f_bent, 'N')}, {weights[1]}.",
                      poster=True)
+        self.reveal("The same change of momentum in a tenth of the time needs ten times the "
+                    "force." if math.isclose(self.stops[1] / self.stops[0], 10) else
+                    "The same change of momentum in less time needs a larger force.")
         self.narrate(caption=f"The shaded areas are equal: force times time, "
                              f"{quantity(self.J, 'N·s')}, the impulse.")
         floor = VGroup(*[step_row([step], width=FLOOR_WIDTH, size=GRAPH_MATH)

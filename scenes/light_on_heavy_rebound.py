@@ -17,7 +17,7 @@ from manim import UP, FadeIn, FadeOut, VGroup
 from collision_core import collide, impulse, kinetic_energy
 from scenes.kit import theme
 from scenes.kit.numbers import marked, multiple, quantity, stated
-from scenes.kit.params import ExpectedRun, OneBallOnAnotherParams
+from scenes.kit.params import ExpectedRun, OneBallOnAnotherParams, motion_claims
 from scenes.kit.two_ball import TwoBallScene, grid, plan_collision
 
 __all__ = ["LightOnHeavyRebound", "LightOnHeavyReboundParams"]
@@ -31,6 +31,11 @@ class LightOnHeavyReboundParams(OneBallOnAnotherParams):
         super().__post_init__()
         if not self.m1 < self.m2:
             raise self.fail("m1", f"less than m2 = {self.m2!r} kg (a light ball on a heavy one)")
+
+    def claims(self) -> dict[str, bool]:
+        """What the light ball does when it hits the heavy one."""
+        v1, v2 = collide(self.m1, self.m2, self.u1, 0.0)
+        return motion_claims(self.u1, v1, max(abs(self.u1), abs(v1), abs(v2)))
 
     def expected_runs(self) -> list[ExpectedRun]:
         return [*super().expected_runs(),
@@ -90,6 +95,8 @@ class LightOnHeavyRebound(TwoBallScene):
                   f"{quantity(p.m2, 'kg', as_given=True)}, which is at rest. The collision is "
                   "elastic.",
             motion="Watch the light ball.",
+            answer="The heavy ball hardly moves, so the light ball comes back with almost its "
+                   f"own speed: {marked(v1, 'm/s', signed=True, scale=s)}.",
             after=f"It comes back at {marked(v1, 'm/s', signed=True, scale=s)}. The heavy "
                   f"ball moves off slowly, at {marked(v2, 'm/s', signed=True, scale=s)}.",
             agree="The total momentum and the total kinetic energy are the same before and "

@@ -67,6 +67,14 @@ class ReboundHeightDerivationParams(LessonParams):
                             e=math.sqrt(self.h_rebound / self.h), gravity=self.g,
                             drop_height=self.h)]
 
+    def claims(self) -> dict[str, bool]:
+        """How high the second bounce goes, against the first."""
+        e = restitution_from_heights(self.h, self.h_rebound)
+        first, second = (float(x) for x in bounce_schedule(self.h, e, self.g, 2).apex_heights)
+        same = abs(second - first) <= 1e-9 * first
+        return {"lower": second < first and not same, "as-high": same,
+                "higher": second > first and not same}
+
     def apexes(self) -> Apexes:
         return Apexes(self.h, self.h_rebound / self.h, self.bounces)
 
@@ -170,8 +178,9 @@ class ReboundHeightDerivation(LessonScene):
         unit.next_to(axis, UP, buff=0.1).align_to(axis, LEFT).shift(LEFT * 0.6)
         return VGroup(axis, ticks, unit)
 
-    def _apex_marks(self) -> list[VGroup]:
-        """Mark n = 0 (the drop height h) and the apexes e^(2n) h, n = 1 .. bounces."""
+    def _apex_marks(self, *, named: bool) -> list[VGroup]:
+        """Mark n = 0 (the drop height h) and the apexes, n = 1 .. bounces: with their names
+        e^(2n) h once the derivation has shown why (``named``), their heights alone before."""
         heights = [self.params.h, *self.schedule.apex_heights[: self.n]]
         marks = []
         label_y = math.inf
@@ -181,7 +190,9 @@ class ReboundHeightDerivation(LessonScene):
             name = "h" if n == 0 else f"{power}h"
             if n == 1:
                 name = f"h′ = {name}"
-            label = theme.text(stated(name, float(height), "m"), theme.SMALL)
+            shown = stated(name, float(height), "m") if named or n == 0 else \
+                ("h′ = " if n == 1 else "") + marked(float(height), "m")
+            label = theme.text(shown, theme.SMALL)
             label_y = min(y, label_y - LABEL_GAP)
             x0 = BALL_X + self.body.radius_scene + 0.15
             label.move_to((x0 + 0.45, label_y, 0.0), aligned_edge=LEFT)
@@ -199,23 +210,29 @@ class ReboundHeightDerivation(LessonScene):
         floor = theme.floor(FLOOR_Y, AXIS_X, PANEL_LEFT - 1.0)
         given = theme.slowed_label(f"g = {quantity(p.g, 'acceleration', as_given=True)}    "
                                    f"{slowed_text(SLOWDOWN)}")
-        marks = self._apex_marks()
+        marks = self.marks = self._apex_marks(named=False)
         # Marks go behind the ball: a dashed line never covers it.
         self.play(FadeIn(self._axis()), FadeIn(floor), FadeIn(marks[0]), FadeIn(ball),
                   FadeIn(given), run_time=1.0)
         self.narrate(caption=f"A ball dropped from h = {quantity(p.h, 'm', as_given=True)} "
                              f"bounces back up to h′ = {quantity(p.h_rebound, 'm', as_given=True)}"
                              ".")
+        # Asked in the empty right half, where the derivation will go.
+        self.ask(top=PANEL_TOP, x=PANEL_LEFT + PANEL_WIDTH / 2,
+                 width=PANEL_WIDTH)
         apex_times = self.schedule.apex_times[: self.n]
         for n, t_apex in enumerate(apex_times, start=1):
             self.advance("bounce", float(t_apex),
-                         subcaption="Each bounce is lower. The marks show the tops."
+                         subcaption="Watch the tops of the bounces: the marks show them."
                          if n == 1 else None)
             self.add(marks[n])
             self.bring_to_back(marks[n])
         self.advance("bounce", self.t_show)
         self.finish_caption()
         ratios = ", ".join(marked(x, "m") for x in self.schedule.apex_heights[: min(self.n, 3)])
+        first, second = (float(x) for x in self.schedule.apex_heights[:2])
+        self.reveal(f"The second top, {marked(second, 'm')}, is lower than the first, "
+                    f"{marked(first, 'm')}.")
         self.narrate(caption=f"The tops: {ratios}. Each is the same fraction of the one before. "
                              "Why?")
 
@@ -259,6 +276,14 @@ class ReboundHeightDerivation(LessonScene):
                 # The result stays, moved to the top; the steps before it make room for the
                 # takeaway.
                 kept = VGroup(*beats[-1], numbers)
+                # Now that the derivation says why, each top is named as a power of e.
+                named = self._apex_marks(named=True)
+                self.narrate(*[FadeOut(old[2]) for old in self.marks],
+                             *[FadeIn(new[2]) for new in named],
+                             caption="So the tops are h′ = e²h, then e⁴h, e⁶h and so on.")
+                for old, new in zip(self.marks, named, strict=True):
+                    old.remove(old[2])
+                    old.add(new[2])
                 earlier = [row for beat in beats[:-1] for row in beat]
                 self.play(*[FadeOut(row) for row in earlier],
                           kept.animate.shift(UP * (PANEL_TOP - kept.get_top()[1])), run_time=0.8)

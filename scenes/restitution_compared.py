@@ -61,6 +61,19 @@ class RestitutionComparedParams(HeadOnParams):
         """e of each lane, from the top."""
         return tuple(getattr(self, name) for name in LANE_KEYS)
 
+    def claims(self) -> dict[str, bool]:
+        """With which e the balls move apart fastest (the lanes' separation speeds)."""
+        apart = []
+        for e in self.restitutions:
+            v1, v2 = collide(self.m1, self.m2, self.u1, self.u2, e)
+            apart.append(v2 - v1)
+        fastest = max(apart)
+        same = max(apart) - min(apart) <= 1e-9 * max(abs(x) for x in apart)
+        largest = self.restitutions.index(max(self.restitutions))
+        smallest = self.restitutions.index(min(self.restitutions))
+        return {"largest-e": not same and apart[largest] == fastest,
+                "smallest-e": not same and apart[smallest] == fastest, "every-e": same}
+
     def expected_runs(self) -> list[ExpectedRun]:
         return [ExpectedRun(f"the lane with e = {e}", (self.m1, self.m2), (self.u1, self.u2),
                             e=e) for e in self.restitutions]
@@ -226,6 +239,8 @@ class RestitutionCompared(TwoBallScene):
         legend = self._legend()
         slowed = theme.slowed_label(slowed_text(self.slowdown))
         self.play(FadeIn(title), FadeIn(legend), run_time=0.8)
+        self.finish_caption()
+        self.ask(top=LEGEND_Y - 0.6)
         self.say("The same two balls, with the same velocities, collide in three lanes at once. "
                  "Only e is different.")
         rails = [theme.rail(LANE_Y[k], RAIL_X[0], RAIL_X[1]) for k in range(LANES)]
@@ -246,6 +261,8 @@ class RestitutionCompared(TwoBallScene):
         self.narrate(*[FadeOut(col) for col in columns], *[FadeIn(col) for col in separations],
                      caption=f"They separate at {', '.join(seps[:-1])} and {seps[-1]}: e times "
                              "the speed of approach.")
+        self.reveal("The speed of separation is e times the speed of approach, so the largest e "
+                    "separates them fastest.")
 
         formulas = self._formulas()
         self.narrate(*[FadeOut(col) for col in separations], *[FadeIn(f) for f in formulas],

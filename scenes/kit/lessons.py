@@ -10,6 +10,9 @@
     teaches = ["restitution"] # the ideas it teaches, and those it uses (optional): the order
     uses = ["momentum"]       # of the lessons teaches each idea before a lesson uses it
     notes = ["..."]           # for the teaching team, on the course page (optional)
+    [lessons.<name>.question] # asked before the lesson's key event (optional)
+    prompt = "What will ball 1 do?"
+    choices = { stops = "It stops", "bounces back" = "It bounces back" }
     [lessons.<name>.params]
     m = 1.0
 
@@ -58,6 +61,7 @@ __all__ = [
     "LESSON_ENV",
     "MANIM_FREE",
     "Lesson",
+    "Question",
     "SceneInfo",
     "check_order",
     "find_scenes",
@@ -77,11 +81,39 @@ MANIM_FREE = ("numpy", "collision_core", "scenes.kit.params", "scenes.kit.number
 
 _NAME = re.compile(r"^[A-Za-z0-9_-]+$")
 _LESSON_KEYS = ("scene", "title", "description", "section", "teaches", "uses", "notes",
-                "params")
+                "question", "params")
+_QUESTION_KEYS = ("prompt", "choices")
+#: A choice's key, as the course page and the LMS record it (collision_lessons.question).
+_CHOICE_KEY = re.compile(r"[A-Za-z0-9_.-]{1,64}")
 #: The module's sections a lesson follows: "7", or a range "8-9".
 _SECTION = re.compile(r"^(\d+)(?:-(\d+))?$")
 #: The package the scene files form (the lessons file's folder).
 _PACKAGE = "scenes"
+
+
+@dataclass(frozen=True)
+class Question:
+    """The question a lesson asks before its key event: the prompt, the choices (key, text) in
+    the file's order, and the key of the right one, worked out from the physics (the
+    parameter class's :meth:`~scenes.kit.params.LessonParams.claims`), never typed."""
+
+    prompt: str
+    choices: tuple[tuple[str, str], ...]
+    answer: str
+
+    def __post_init__(self) -> None:
+        if not self.prompt.strip():
+            raise ValueError("a question needs a prompt")
+        keys = [k for k, _ in self.choices]
+        if len(keys) < 2 or len(set(keys)) != len(keys):
+            raise ValueError(f"a question needs two or more distinct choices, got {keys}")
+        if self.answer not in keys:
+            raise ValueError(f"the answer {self.answer!r} is not a choice of {keys}")
+
+    @property
+    def answer_text(self) -> str:
+        """The right choice's text."""
+        return dict(self.choices)[self.answer]
 
 
 @dataclass(frozen=True)
@@ -102,6 +134,8 @@ class Lesson:
     #: The ideas the lesson teaches, and the ideas it uses that earlier lessons teach.
     teaches: tuple[str, ...] = ()
     uses: tuple[str, ...] = ()
+    #: The question it asks before its key event, if it asks one.
+    question: Question | None = None
 
     def __post_init__(self) -> None:
         if self.section is not None:
@@ -565,18 +599,67 @@ def _lesson(name: str, table: Any, scenes: Mapping[str, SceneInfo]) -> Lesson:
         cls = params_class(table["scene"], scenes=scenes)
     except LessonError as error:
         raise error.within(lesson=name) from None
+    made = make_params(cls, params, lesson=name, scene=table["scene"])
     return Lesson(
         name=name,
         scene=table["scene"],
         title=table["title"],
         description=table["description"],
-        params=make_params(cls, params, lesson=name, scene=table["scene"]),
+        params=made,
         values=dict(params),
         section=table.get("section"),
         notes=tuple(notes),
         teaches=tuple(ideas["teaches"]),
         uses=tuple(ideas["uses"]),
+        question=_question(table.get("question"), made, lesson=name, scene=table["scene"]),
     )
+
+
+def _question(table: Any, params: LessonParams, *, lesson: str, scene: str) -> Question | None:
+    """The lesson's question, its answer worked out from the parameters (see
+    :class:`Question`); a choice the physics cannot judge, or choices of which none or more
+    than one is right, are errors that say so."""
+    if table is None:
+        return None
+    if not isinstance(table, dict):
+        raise LessonError("[question] must be a table with prompt and choices", lesson=lesson,
+                          scene=scene)
+    for key in table:
+        if key not in _QUESTION_KEYS:
+            raise LessonError(f"unknown key {key!r} in [question]"
+                              f"{_did_you_mean(key, list(_QUESTION_KEYS))}; allowed keys: "
+                              f"{', '.join(_QUESTION_KEYS)}", lesson=lesson, scene=scene)
+    prompt, choices = table.get("prompt"), table.get("choices")
+    if not isinstance(prompt, str) or not prompt.strip():
+        raise LessonError("[question] prompt must be a non-empty string", lesson=lesson,
+                          scene=scene)
+    if not (isinstance(choices, dict) and len(choices) >= 2
+            and all(isinstance(t, str) and t.strip() for t in choices.values())):
+        raise LessonError("[question] choices must be a table of two or more choices, "
+                          "key = \"text\"", lesson=lesson, scene=scene)
+    try:
+        claims = params.claims()
+    except ValueError as error:
+        raise LessonError(f"the question's answer cannot be worked out: {error}",
+                          lesson=lesson, scene=scene) from error
+    for key in choices:
+        if not _CHOICE_KEY.fullmatch(key):
+            raise LessonError(f"the question's choice key {key!r} is not allowed: use letters, "
+                              "digits, '-', '_' and '.' (it names the answer in the course's "
+                              "records)", lesson=lesson, scene=scene)
+    unknown = [key for key in choices if key not in claims]
+    if unknown:
+        raise LessonError(
+            f"the question's choice {unknown[0]!r} is not one the physics of {scene} can "
+            f"judge; its choices may be {', '.join(repr(k) for k in claims) or 'none'}",
+            lesson=lesson, scene=scene)
+    right = [key for key in choices if claims[key]]
+    if len(right) != 1:
+        said = "none of them is" if not right else f"{' and '.join(map(repr, right))} all are"
+        raise LessonError(f"the question's choices {', '.join(map(repr, choices))}: with these "
+                          f"parameters {said} right; exactly one must be (change the choices, "
+                          "or the parameters)", lesson=lesson, scene=scene)
+    return Question(prompt, tuple(choices.items()), right[0])
 
 
 def load_lessons(path: str | os.PathLike[str] | None = None,

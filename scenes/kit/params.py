@@ -34,14 +34,31 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 __all__ = [
+    "MOTIONS",
     "Apexes",
     "ExpectedRun",
     "HeadOnParams",
     "LessonError",
     "LessonParams",
     "OneBallOnAnotherParams",
+    "motion_claims",
     "param",
 ]
+
+
+#: What a body may do in a collision, as a question's choices name it (:func:`motion_claims`).
+MOTIONS = ("stops", "bounces-back", "keeps-going", "stays-at-rest", "moves-off")
+#: A velocity this small beside the collision's others is a rounding residue: zero.
+_RESIDUE = 1e-9
+
+
+def motion_claims(u: float, v: float, scale: float) -> dict[str, bool]:
+    """Which of :data:`MOTIONS` a body does, moving at ``u`` before the collision and ``v``
+    after it (``scale``: the size of the collision's velocities): exactly one is true."""
+    before_zero, after_zero = abs(u) <= _RESIDUE * scale, abs(v) <= _RESIDUE * scale
+    does = ("stays-at-rest" if after_zero else "moves-off") if before_zero else \
+        "stops" if after_zero else "bounces-back" if (u > 0) != (v > 0) else "keeps-going"
+    return {motion: motion == does for motion in MOTIONS}
 
 
 class LessonError(ValueError):
@@ -168,6 +185,12 @@ class LessonParams:
     def apexes(self) -> Apexes | None:
         """The apexes of a bouncing ball the video marks, or None (no bouncing ball)."""
         return None
+
+    def claims(self) -> dict[str, bool]:
+        """What the lesson's question may offer as choices, by key, each true or false for
+        these parameters (worked out from the core): the lessons file's question names some
+        of them, and exactly one of those must be true (:mod:`scenes.kit.lessons`)."""
+        return {}
 
 
 def unit_of(cls: type, name: str) -> str:

@@ -49,6 +49,7 @@ from typing import Any, TypeVar
 
 from manim import (
     DOWN,
+    LEFT,
     RIGHT,
     Circle,
     Line,
@@ -110,6 +111,7 @@ __all__ = [
     "slowed_label",
     "text",
     "wall",
+    "wrapped",
 ]
 
 _Glyphs = TypeVar("_Glyphs", bound=Mobject)
@@ -319,5 +321,22 @@ def lines(content: Sequence[str], size: int = BODY, colour: str = TEXT,
     """Lines of text stacked and centred, shrunk only if one is wider than ``width``."""
     group = VGroup(*[text(line, size, colour) for line in content])
     group.arrange(DOWN, buff=0.18)
+    fit_width(group, width)
+    return group
+
+
+def wrapped(content: str, size: int = BODY, colour: str = TEXT,
+            width: float = TAKEAWAY_WIDTH) -> VGroup:
+    """``content`` broken into lines at spaces so that each line is at most ``width`` wide
+    (a word wider than that stands on a line of its own, shrunk), stacked and left-aligned."""
+    rows: list[str] = []
+    for word in content.split():
+        trial = f"{rows[-1]} {word}" if rows else word
+        if rows and text(trial, size, colour).width <= width:
+            rows[-1] = trial
+        else:
+            rows.append(word)
+    group = VGroup(*[text(row, size, colour) for row in rows])
+    group.arrange(DOWN, aligned_edge=LEFT, buff=0.18)
     fit_width(group, width)
     return group

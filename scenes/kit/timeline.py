@@ -38,7 +38,21 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar, cast
 
-from manim import Animation, FadeOut, ManimColor, Mobject, Scene, Text, Wait, config
+from manim import (
+    DOWN,
+    LEFT,
+    UP,
+    Animation,
+    FadeIn,
+    FadeOut,
+    ManimColor,
+    Mobject,
+    Scene,
+    Text,
+    VGroup,
+    Wait,
+    config,
+)
 from manim.camera.camera import Camera
 from manim.constants import RendererType
 from manim.mobject.opengl.opengl_mobject import OpenGLMobject
@@ -57,6 +71,7 @@ __all__ = [
     "CAPTION_MIN_S",
     "NARRATION_PAUSE_S",
     "READING_WORDS_PER_SECOND",
+    "THINK_S",
     "TimelineScene",
 ]
 
@@ -68,6 +83,8 @@ CAPTION_LEAD_S = 0.5
 CAPTION_MIN_S = 2.0
 #: Narrated: the picture holds this long after a caption's speech ends, before the next one.
 NARRATION_PAUSE_S = 0.6
+#: After a question is asked, the picture holds this long for the learner to think.
+THINK_S = 4.0
 
 
 class TimelineScene(Scene):
@@ -108,6 +125,10 @@ class TimelineScene(Scene):
         self._fps = float(config.frame_rate)
         #: Seconds into the video of a telling frame for the poster (read by the pipeline).
         self.poster_time: float | None = None
+        #: The question asked and answered, for the page (collision_lessons.question's shape);
+        #: None until :meth:`reveal`, and for a lesson that asks nothing.
+        self.question: dict[str, Any] | None = None
+        self._asked_at: float | None = None
         #: The voice (None: a silent video, today's captions paced for reading).
         self.narrator: Narrator | None = None
         if self.narration is not None:
@@ -307,6 +328,53 @@ class TimelineScene(Scene):
         if poster:
             self.mark_poster()
         self.finish_caption(extra=hold)
+
+    def ask(self, *, top: float = theme.READOUT_TOP, x: float = 0.0,
+            width: float = theme.TAKEAWAY_WIDTH) -> None:
+        """Ask the lesson's question (its table in the lessons file) before its key event: the
+        prompt and the choices on screen, under ``top``, centred on ``x`` and at most
+        ``width`` wide, said by the voice; the picture held :data:`THINK_S` for the learner
+        to think (the course page pauses here); then the question fades, for the event to
+        play. :meth:`reveal` says the answer after the event. A lesson without a question
+        table asks nothing."""
+        question = self.lesson.question
+        if question is None:
+            return
+        if self._asked_at is not None:
+            raise RuntimeError("a lesson asks its question once")
+        texts = [text for _, text in question.choices]
+        panel = VGroup(*theme.wrapped(question.prompt, theme.BODY, theme.HIGHLIGHT, width),
+                       *[theme.text(f"•  {text}", theme.BODY) for text in texts])
+        panel.arrange(DOWN, aligned_edge=LEFT, buff=0.18)
+        theme.fit_width(panel, width)
+        panel.move_to((x, top, 0.0), aligned_edge=UP)
+        options = ", ".join([texts[0], *(t[:1].lower() + t[1:] for t in texts[1:-1])])
+        last = texts[-1][:1].lower() + texts[-1][1:]
+        self.narrate(FadeIn(panel), caption=f"{question.prompt} {options}, or {last}? "
+                                            "Think before you watch.")
+        self._asked_at = self.video_duration
+        self.wait(THINK_S)
+        self.play(FadeOut(panel), run_time=0.6)
+
+    def reveal(self, why: str) -> None:
+        """Say the question's answer, now that the event has played: the right choice and
+        ``why``, in words a teacher would use."""
+        question = self.lesson.question
+        if question is None:
+            return
+        if self._asked_at is None:
+            raise RuntimeError("reveal() answers a question ask() asked")
+        answer_text = f"The answer: {question.answer_text[:1].lower()}" \
+                      f"{question.answer_text[1:]}. {why}"
+        start = self.video_duration if self.frames >= self._caption_end_frame \
+            else self._caption_end_frame / self.frame_rate
+        self.narrate(caption=answer_text)
+        self.question = {
+            "prompt": question.prompt,
+            "choices": [{"key": k, "text": t} for k, t in question.choices],
+            "answer": question.answer, "ask_s": round(self._asked_at, 3),
+            "reveal_s": round(start, 3), "answer_text": answer_text,
+        }
 
     def mark_poster(self) -> None:
         """Make the frame shown now the poster (the first call wins)."""

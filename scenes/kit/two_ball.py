@@ -320,6 +320,7 @@ class TwoBallScene(LessonScene):
         mass_names: Sequence[str] | None = None,
         before_names: Sequence[str | None] | None = None,
         after_names: Sequence[str | None] | None = None,
+        answer: str | None = None,
     ) -> Shown:
         """The standard sequence: balls, 'before' arrows and the 'before' bars; the motion
         through the collision; 'after' arrows and bars. Captions: ``intro`` (before),
@@ -327,7 +328,9 @@ class TwoBallScene(LessonScene):
         ``lost`` is the kinetic energy lost, for the energy bars to show it;
         ``mass_names`` replace m₁, m₂ under the bodies; ``before_names`` and ``after_names``
         replace u₁, u₂ and v₁, v₂ on the arrows (None: no arrow for that body, as for a dart
-        stuck in a block, which moves with it)."""
+        stuck in a block, which moves with it). With ``answer``, the lesson's question is
+        asked before the motion (:meth:`TimelineScene.ask`) and answered after it, ``answer``
+        saying why (:meth:`TimelineScene.reveal`)."""
         balls = self.balls_for(c)
         masses = self.mass_labels(c, balls, names=mass_names)
         per_mps = arrow_scale(*c.u, *c.v)
@@ -337,6 +340,10 @@ class TwoBallScene(LessonScene):
         self.play(*[FadeIn(m) for m in (*extra, *balls, *(m for m, _ in masses))], run_time=1.0)
         self.say(intro)
         self.play(FadeIn(arrows), run_time=0.8)
+        if answer is not None:
+            # Asked where the bars will be: they come once the learner has chosen.
+            self.finish_caption()
+            self.ask()
         charts = readout_charts(c, lost=lost) if readouts else None
         if charts is not None:
             self.play(*[FadeIn(m) for chart in charts for m in cast(TotalsChart, chart).first()],
@@ -350,6 +357,8 @@ class TwoBallScene(LessonScene):
         finite_v = [v for m, v in zip(c.masses, c.v, strict=True) if math.isfinite(m)]
         arrows = self.velocity_arrows(c, balls, finite_v, "v", per_mps, names=after_names)
         self.narrate(FadeIn(arrows), caption=after)
+        if answer is not None:
+            self.reveal(answer)
         if charts is not None:
             totals = [cast(TotalsChart, chart) for chart in charts]
             after_parts = [m for chart in totals for m in chart.rows[1:]]

@@ -37,7 +37,13 @@ def changed_lessons_file(tmp_path: Path) -> Path:
     for name, lesson in load_lessons().items():
         out += [f"[lessons.{name}]", f"scene = {json.dumps(lesson.scene)}",
                 f"title = {json.dumps(lesson.title)}",
-                f"description = {json.dumps(lesson.description)}", f"[lessons.{name}.params]"]
+                f"description = {json.dumps(lesson.description)}"]
+        if lesson.question is not None:  # its answer worked out again, for the new numbers
+            choices = ", ".join(f"{json.dumps(k)} = {json.dumps(t)}"
+                                for k, t in lesson.question.choices)
+            out += [f"[lessons.{name}.question]", f"prompt = {json.dumps(lesson.question.prompt)}",
+                    f"choices = {{ {choices} }}"]
+        out += [f"[lessons.{name}.params]"]
         out += [f"{k} = {v!r}" for k, v in changed_params(lesson).items()]
     path = tmp_path / "lessons.toml"
     path.write_text("\n".join(out) + "\n", encoding="utf-8")

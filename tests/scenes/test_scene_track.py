@@ -144,8 +144,9 @@ def test_each_lesson_is_short_and_its_slow_motion_is_stated(
     built: Callable[[Lesson], LessonScene], name: str
 ) -> None:
     scene = built(load_lessons()[name])
-    # Short: a lesson read silently takes a minute and a half at most.
-    assert 30.0 <= scene.video_duration <= 90.0
+    # Short: a lesson read silently, its question and the time to think included, takes two
+    # minutes at most.
+    assert 30.0 <= scene.video_duration <= 120.0
     texts = " ".join(t.original_text for t in scene.shown_texts if hasattr(t, "original_text"))
     for seg in scene.track_segments:
         pace = (seg.video_t1 - seg.video_t0) / (seg.phys_t1 - seg.phys_t0)

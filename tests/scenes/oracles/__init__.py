@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import re
 from dataclasses import dataclass, field
 from types import ModuleType
 from typing import Any
@@ -117,7 +118,8 @@ def shown(scene: LessonScene) -> Shown:
     texts = [t.original_text for t in scene.shown_texts if isinstance(t, Text)]
     tex = [t.tex_string for t in scene.shown_texts if type(t) is MathTex]
     captions = [c.content for c in scene.renderer.file_writer.subcaptions]
-    numbers = [n for t in texts for n in numbers_in(t)]
+    # "Ball 1" and "ball 2" (a question's prompt, a caption's twin) are names, not values.
+    numbers = [n for t in texts for n in numbers_in(re.sub(r"\b[Bb]all [12]\b", "ball", t))]
     return Shown(numbers, texts, tex, captions)
 
 

@@ -21,5 +21,6 @@ def expected(exp: Expected, p: Any) -> None:
     v1, v2, s = collision_readouts(exp, p.m1, p.m2, p.u1, 0.0)
     exp.add(fmt(p.m1 / p.m2), fmt(v1 / p.u1, signed=True), fmt(v2 / p.u1, signed=True),
             required=True)
+    exp.add(fmt(v2 / p.u1), fmt(p.u1))  # the answer: v2 as a multiple of the u1 given
     lim1, lim2 = collide(math.inf, p.m2, p.u1, 0.0)
     exp.add(fmt(lim1, signed=True, scale=s), fmt(lim2, signed=True, scale=s), required=True)
