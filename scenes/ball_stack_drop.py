@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from manim import DOWN, LEFT, RIGHT, UP, DashedLine, FadeIn, FadeOut, Line, VGroup
 
-from collision_core import Body, collide, landing_speed, simulate
+from collision_core import Body, simulate
 from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
@@ -62,6 +62,7 @@ class BallStackDropParams(LessonParams):
         """How high the real tennis ball rises above the bounce, against the drop: the stack
         lands at u0 = √(2gh), the basketball leaves the floor at e u0 and meets the tennis ball
         still coming down at u0."""
+        from collision_core import collide, landing_speed
         u0 = landing_speed(self.h, self.g)
         _, up = collide(self.M, self.m, self.e * u0, -u0, self.e)
         rise = up * up / (2 * self.g)

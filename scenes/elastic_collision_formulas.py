@@ -18,7 +18,6 @@ from typing import ClassVar
 
 from manim import DOWN, FadeIn, FadeOut, VGroup
 
-from collision_core import collide
 from collision_core.derivations import derivation, substitute
 from collision_core.derivations import symbols as sym
 from scenes.kit import theme
@@ -38,6 +37,7 @@ class ElasticCollisionFormulasParams(HeadOnParams):
 
     def claims(self) -> dict[str, bool]:
         """What ball 2 does in the collision."""
+        from collision_core import collide
         v1, v2 = collide(self.m1, self.m2, self.u1, self.u2)
         return motion_claims(self.u2, v2, max(abs(self.u1), abs(self.u2), abs(v1), abs(v2)))
 

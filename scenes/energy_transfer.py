@@ -80,6 +80,7 @@ class EnergyTransferParams(LessonParams):
 
     def claims(self) -> dict[str, bool]:
         """Which of the three pairs hands over the largest share of the kinetic energy."""
+        from collision_core import energy_transfer_fraction
         shares = [float(energy_transfer_fraction(r, 1.0)) for r in self.ratios]
         best = max(shares)
         return {key: share == best for key, share in

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 from manim import DOWN, FadeIn, FadeOut
 
-from collision_core import collide
 from scenes.kit import theme
 from scenes.kit.numbers import quantity
 from scenes.kit.params import ExpectedRun, LessonParams, motion_claims, param
@@ -39,6 +38,7 @@ class EqualMassExchangeParams(LessonParams):
 
     def claims(self) -> dict[str, bool]:
         """What ball 1 does in the first collision."""
+        from collision_core import collide
         v1, _ = collide(self.m, self.m, self.u1, self.u2)
         return motion_claims(self.u1, v1, max(abs(self.u1), abs(self.u2), abs(v1)))
 

@@ -28,6 +28,7 @@ class HeavyOnLightTwiceUParams(OneBallOnAnotherParams):
 
     def claims(self) -> dict[str, bool]:
         """How fast the light ball moves off, against the speed the heavy ball came in with."""
+        from collision_core import collide
         _, v2 = collide(self.m1, self.m2, self.u1, 0.0)
         k = v2 / self.u1
         return {"slower": k < 0.95, "as-fast": 0.95 <= k <= 1.05,

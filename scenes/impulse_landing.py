@@ -54,6 +54,7 @@ class ImpulseLandingParams(LessonParams):
 
     def claims(self) -> dict[str, bool]:
         """Which stop needs the larger net force: the same change of momentum in each."""
+        from collision_core import average_force, landing_speed
         v = landing_speed(self.h, self.g)
         stiff, bent = (average_force(self.m, -v, 0.0, dt) for dt in (self.stiff_stop,
                                                                     self.bent_stop))

@@ -34,6 +34,7 @@ class LightOnHeavyReboundParams(OneBallOnAnotherParams):
 
     def claims(self) -> dict[str, bool]:
         """What the light ball does when it hits the heavy one."""
+        from collision_core import collide
         v1, v2 = collide(self.m1, self.m2, self.u1, 0.0)
         return motion_claims(self.u1, v1, max(abs(self.u1), abs(v1), abs(v2)))
 

@@ -69,6 +69,7 @@ class ReboundHeightDerivationParams(LessonParams):
 
     def claims(self) -> dict[str, bool]:
         """How high the second bounce goes, against the first."""
+        from collision_core import bounce_schedule, restitution_from_heights
         e = restitution_from_heights(self.h, self.h_rebound)
         first, second = (float(x) for x in bounce_schedule(self.h, e, self.g, 2).apex_heights)
         same = abs(second - first) <= 1e-9 * first

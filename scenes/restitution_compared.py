@@ -63,6 +63,7 @@ class RestitutionComparedParams(HeadOnParams):
 
     def claims(self) -> dict[str, bool]:
         """With which e the balls move apart fastest (the lanes' separation speeds)."""
+        from collision_core import collide
         apart = []
         for e in self.restitutions:
             v1, v2 = collide(self.m1, self.m2, self.u1, self.u2, e)

@@ -76,12 +76,14 @@ def build(lesson: Any, media_dir: Path, recorder: CallRecorder | None = None) ->
         return to_svg(expression, *args, **kwargs)
 
     cls = getattr(importlib.import_module(scene_modules()[lesson.scene]), lesson.scene)
+    # The scene is made inside the recording: its set-up runs lesson code too (the answer to
+    # its question, from the core).
     with tempconfig({**LOW, "media_dir": str(media_dir), "dry_run": True}), \
             patch.object(LessonScene, "advance_together", spy_advance), \
-            patch.object(tex_mobject, "tex_to_svg_file", spy_tex):
+            patch.object(tex_mobject, "tex_to_svg_file", spy_tex), \
+            contextlib.nullcontext() if recorder is None else recorder.recording():
         scene = cls(lesson=lesson, skip_animations=True)
-        with contextlib.nullcontext() if recorder is None else recorder.recording():
-            scene.render()
+        scene.render()
     scene.test_advances = advances  # type: ignore[attr-defined]
     scene.test_tex_calls = len(tex_calls)  # type: ignore[attr-defined]
     return scene

@@ -93,13 +93,13 @@ _PACKAGE = "scenes"
 
 @dataclass(frozen=True)
 class Question:
-    """The question a lesson asks before its key event: the prompt, the choices (key, text) in
-    the file's order, and the key of the right one, worked out from the physics (the
-    parameter class's :meth:`~scenes.kit.params.LessonParams.claims`), never typed."""
+    """The question a lesson asks before its key event: the prompt and the choices (key, text)
+    in the file's order. Which choice is right is worked out from the physics
+    (:meth:`answer_for`, from the parameter class's
+    :meth:`~scenes.kit.params.LessonParams.claims`), never typed."""
 
     prompt: str
     choices: tuple[tuple[str, str], ...]
-    answer: str
 
     def __post_init__(self) -> None:
         if not self.prompt.strip():
@@ -107,13 +107,41 @@ class Question:
         keys = [k for k, _ in self.choices]
         if len(keys) < 2 or len(set(keys)) != len(keys):
             raise ValueError(f"a question needs two or more distinct choices, got {keys}")
-        if self.answer not in keys:
-            raise ValueError(f"the answer {self.answer!r} is not a choice of {keys}")
 
-    @property
-    def answer_text(self) -> str:
-        """The right choice's text."""
-        return dict(self.choices)[self.answer]
+    def text_of(self, key: str) -> str:
+        """The text of choice ``key``."""
+        return dict(self.choices)[key]
+
+    def answer_for(self, params: LessonParams, *, lesson: str | None = None,
+                   scene: str | None = None) -> str:
+        """The key of the one choice the physics makes right for ``params``.
+
+        Raises
+        ------
+        LessonError
+            If a choice is not one the parameter class can judge, or if none or more than one
+            of the choices is right: the lesson cannot ask this question with these numbers.
+        """
+        choices = [k for k, _ in self.choices]
+        try:
+            claims = params.claims()
+        except ValueError as error:
+            raise LessonError(f"the question's answer cannot be worked out: {error}",
+                              lesson=lesson, scene=scene) from error
+        unknown = [key for key in choices if key not in claims]
+        if unknown:
+            raise LessonError(
+                f"the question's choice {unknown[0]!r} is not one the physics of {scene} can "
+                f"judge; its choices may be {', '.join(repr(k) for k in claims) or 'none'}",
+                lesson=lesson, scene=scene)
+        right = [key for key in choices if claims[key]]
+        if len(right) != 1:
+            said = "none of them is" if not right else \
+                f"{' and '.join(map(repr, right))} all are"
+            raise LessonError(f"the question's choices {', '.join(map(repr, choices))}: with "
+                              f"these parameters {said} right; exactly one must be (change the "
+                              "choices, or the parameters)", lesson=lesson, scene=scene)
+        return right[0]
 
 
 @dataclass(frozen=True)
@@ -611,14 +639,13 @@ def _lesson(name: str, table: Any, scenes: Mapping[str, SceneInfo]) -> Lesson:
         notes=tuple(notes),
         teaches=tuple(ideas["teaches"]),
         uses=tuple(ideas["uses"]),
-        question=_question(table.get("question"), made, lesson=name, scene=table["scene"]),
+        question=_question(table.get("question"), lesson=name, scene=table["scene"]),
     )
 
 
-def _question(table: Any, params: LessonParams, *, lesson: str, scene: str) -> Question | None:
-    """The lesson's question, its answer worked out from the parameters (see
-    :class:`Question`); a choice the physics cannot judge, or choices of which none or more
-    than one is right, are errors that say so."""
+def _question(table: Any, *, lesson: str, scene: str) -> Question | None:
+    """The lesson's question as the file writes it (its answer is worked out where the lesson
+    renders: :meth:`Question.answer_for`, which needs the core)."""
     if table is None:
         return None
     if not isinstance(table, dict):
@@ -637,29 +664,12 @@ def _question(table: Any, params: LessonParams, *, lesson: str, scene: str) -> Q
             and all(isinstance(t, str) and t.strip() for t in choices.values())):
         raise LessonError("[question] choices must be a table of two or more choices, "
                           "key = \"text\"", lesson=lesson, scene=scene)
-    try:
-        claims = params.claims()
-    except ValueError as error:
-        raise LessonError(f"the question's answer cannot be worked out: {error}",
-                          lesson=lesson, scene=scene) from error
     for key in choices:
         if not _CHOICE_KEY.fullmatch(key):
             raise LessonError(f"the question's choice key {key!r} is not allowed: use letters, "
                               "digits, '-', '_' and '.' (it names the answer in the course's "
                               "records)", lesson=lesson, scene=scene)
-    unknown = [key for key in choices if key not in claims]
-    if unknown:
-        raise LessonError(
-            f"the question's choice {unknown[0]!r} is not one the physics of {scene} can "
-            f"judge; its choices may be {', '.join(repr(k) for k in claims) or 'none'}",
-            lesson=lesson, scene=scene)
-    right = [key for key in choices if claims[key]]
-    if len(right) != 1:
-        said = "none of them is" if not right else f"{' and '.join(map(repr, right))} all are"
-        raise LessonError(f"the question's choices {', '.join(map(repr, choices))}: with these "
-                          f"parameters {said} right; exactly one must be (change the choices, "
-                          "or the parameters)", lesson=lesson, scene=scene)
-    return Question(prompt, tuple(choices.items()), right[0])
+    return Question(prompt, tuple(choices.items()))
 
 
 def load_lessons(path: str | os.PathLike[str] | None = None,

@@ -189,7 +189,11 @@ class LessonParams:
     def claims(self) -> dict[str, bool]:
         """What the lesson's question may offer as choices, by key, each true or false for
         these parameters (worked out from the core): the lessons file's question names some
-        of them, and exactly one of those must be true (:mod:`scenes.kit.lessons`)."""
+        of them, and exactly one of those must be true (:mod:`scenes.kit.lessons`).
+
+        A subclass imports the core functions it calls inside this method, not at the top of
+        its file: the lessons file is read, and a render with nothing changed decided, without
+        importing the core (the loader runs only what a parameter class's definition needs)."""
         return {}
 
 

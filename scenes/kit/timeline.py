@@ -107,6 +107,10 @@ class TimelineScene(Scene):
                               lesson=self.lesson.name, scene=name)
         self.params = make_params(type(self).Params, self.lesson.values,
                                   lesson=self.lesson.name, scene=name)
+        #: The key of the right choice of the lesson's question, from the physics (a question
+        #: the numbers contradict fails here, before the first frame).
+        self.answer = None if self.lesson.question is None else \
+            self.lesson.question.answer_for(self.params, lesson=self.lesson.name, scene=name)
         #: The voice's files and cache (None: a silent video, captions paced for reading).
         self.narration = narration
         if "renderer" not in kwargs and config.renderer == RendererType.CAIRO:
@@ -364,15 +368,16 @@ class TimelineScene(Scene):
             return
         if self._asked_at is None:
             raise RuntimeError("reveal() answers a question ask() asked")
-        answer_text = f"The answer: {question.answer_text[:1].lower()}" \
-                      f"{question.answer_text[1:]}. {why}"
+        assert self.answer is not None  # worked out with the question, in __init__
+        right = question.text_of(self.answer)
+        answer_text = f"The answer: {right[:1].lower()}{right[1:]}. {why}"
         start = self.video_duration if self.frames >= self._caption_end_frame \
             else self._caption_end_frame / self.frame_rate
         self.narrate(caption=answer_text)
         self.question = {
             "prompt": question.prompt,
             "choices": [{"key": k, "text": t} for k, t in question.choices],
-            "answer": question.answer, "ask_s": round(self._asked_at, 3),
+            "answer": self.answer, "ask_s": round(self._asked_at, 3),
             "reveal_s": round(start, 3), "answer_text": answer_text,
         }
 

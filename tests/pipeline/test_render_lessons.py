@@ -39,8 +39,9 @@ def test_every_lesson_renders_a_web_ready_video_with_captions_poster_and_track(
         rendered_repo: Path, lesson: str) -> None:
     folder = rendered_repo / "media" / "lessons" / lesson / "preview"
     names = {p.name for p in folder.iterdir()}
+    asks = load_lessons(rendered_repo / "scenes" / "lessons.toml")[lesson].question is not None
     assert names == {f"{lesson}{s}" for s in (".mp4", ".srt", ".vtt", ".png", ".track.json",
-                                              ".transcript.txt")}
+                                              ".transcript.txt", *[".question.json"] * asks)}
     info = probe(folder / f"{lesson}.mp4")
     assert problems(info) == []
     # Narrated (tests/pipeline/test_narration.py measures the sound).

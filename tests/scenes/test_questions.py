@@ -7,14 +7,15 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 from scene_support import changed_lessons_file
 
-from scenes.kit.lessons import Lesson, load_lessons
+from scenes.kit.lessons import Lesson, Question, load_lessons
 from scenes.kit.motion import LessonScene
-from scenes.kit.params import LessonError
+from scenes.kit.params import LessonError, LessonParams
 from scenes.kit.timeline import THINK_S
 
 ASKING = [name for name, lesson in load_lessons().items() if lesson.question is not None]
@@ -39,7 +40,7 @@ def test_the_question_is_asked_then_the_picture_holds_then_the_answer_is_said(
     scene = built(lesson)
     asked = scene.question
     assert asked is not None and lesson.question is not None
-    assert asked["answer"] == lesson.question.answer
+    assert asked["answer"] == lesson.question.answer_for(lesson.params)
     assert [c["key"] for c in asked["choices"]] == [k for k, _ in lesson.question.choices]
     # The voice asks: the prompt is a caption, the choices said with it, before ask_s.
     shown = [text for text, _ in scene.captions]
@@ -54,7 +55,7 @@ def test_the_question_is_asked_then_the_picture_holds_then_the_answer_is_said(
     # The answer comes after the hold and says the right choice.
     assert asked["reveal_s"] >= think_end - 1 / fps
     assert asked["answer_text"].lower().startswith(
-        f"the answer: {lesson.question.answer_text.lower()}")
+        f"the answer: {lesson.question.text_of(asked['answer']).lower()}")
     assert any(text == asked["answer_text"] for text in shown[asking + 1:])
     # The event plays between the hold and the answer (a collision, the numbers put in, the
     # curve drawn): the answer is not said as soon as the hold ends.
@@ -67,41 +68,57 @@ def _table(question: str) -> str:
             "second_u2 = 0.0\n")
 
 
-def test_choices_the_physics_contradicts_fail_saying_so(tmp_path: Path) -> None:
-    # Ball 2 comes in at -1 m/s: equal masses swap, so ball 1 bounces back; neither choice is
-    # right.
+def _question_lesson(tmp_path: Path, choices: str, *, u2: float = -1.0) -> Lesson:
     path = tmp_path / "lessons.toml"
-    path.write_text(_table('[lessons.x.question]\nprompt = "What will ball 1 do?"\n'
-                           'choices = { stops = "It stops", "keeps-going" = "It keeps going" }'),
-                    encoding="utf-8")
+    table = _table(f'[lessons.x.question]\nprompt = "What will ball 1 do?"\n{choices}')
+    path.write_text(table.replace("u2 = -1.0", f"u2 = {u2!r}"), encoding="utf-8")
+    return load_lessons(path)["x"]
+
+
+def test_choices_the_physics_contradicts_fail_the_scene_before_its_first_frame(
+        tmp_path: Path) -> None:
+    # Ball 2 comes in at -1 m/s: equal masses swap, so ball 1 bounces back; neither choice is
+    # right. The file reads (its answer needs the core, which reading it does not import); the
+    # scene refuses to start.
+    from scenes.equal_mass_exchange import EqualMassExchange
+
+    lesson = _question_lesson(
+        tmp_path, 'choices = { stops = "It stops", "keeps-going" = "It keeps going" }')
     with pytest.raises(LessonError, match=r"lesson 'x' / scene EqualMassExchange: the "
                                           r"question's choices 'stops', 'keeps-going': with "
                                           r"these parameters none of them is right"):
-        load_lessons(path)
+        EqualMassExchange(lesson=lesson)
+
+
+@dataclass(frozen=True)
+class _TwoTrue(LessonParams):
+    def claims(self) -> dict[str, bool]:
+        return {"a": True, "b": True, "c": False}
+
+
+def test_choices_of_which_two_are_right_fail_naming_both() -> None:
+    question = Question("Which?", (("a", "A"), ("b", "B"), ("c", "C")))
+    with pytest.raises(LessonError, match=r"'a' and 'b' all are right; exactly one must be"):
+        question.answer_for(_TwoTrue())
 
 
 def test_a_choice_the_physics_cannot_judge_is_refused_naming_those_it_can(
         tmp_path: Path) -> None:
-    path = tmp_path / "lessons.toml"
-    path.write_text(_table('[lessons.x.question]\nprompt = "What will ball 1 do?"\n'
-                           'choices = { stops = "It stops", explodes = "It explodes" }'),
-                    encoding="utf-8")
+    lesson = _question_lesson(tmp_path,
+                              'choices = { stops = "It stops", explodes = "It explodes" }')
+    assert lesson.question is not None
     with pytest.raises(LessonError, match=re.escape(
             "the question's choice 'explodes' is not one the physics of EqualMassExchange can "
             "judge; its choices may be 'stops', 'bounces-back', 'keeps-going', "
             "'stays-at-rest', 'moves-off'")):
-        load_lessons(path)
+        lesson.question.answer_for(lesson.params, lesson="x", scene=lesson.scene)
 
 
 def test_the_answer_follows_the_parameters_not_the_file(tmp_path: Path) -> None:
-    path = tmp_path / "lessons.toml"
     choices = ('choices = { stops = "It stops", "bounces-back" = "It bounces back", '
                '"keeps-going" = "It keeps going" }')
-    path.write_text(_table(f'[lessons.x.question]\nprompt = "What will ball 1 do?"\n{choices}'),
-                    encoding="utf-8")
-    question = load_lessons(path)["x"].question
-    assert question is not None and question.answer == "bounces-back"
-    at_rest = path.read_text(encoding="utf-8").replace("u2 = -1.0", "u2 = 0.0")
-    path.write_text(at_rest, encoding="utf-8")
-    question = load_lessons(path)["x"].question
-    assert question is not None and question.answer == "stops"
+    coming_back = _question_lesson(tmp_path, choices, u2=-1.0)
+    at_rest = _question_lesson(tmp_path, choices, u2=0.0)
+    assert coming_back.question is not None and at_rest.question is not None
+    assert coming_back.question.answer_for(coming_back.params) == "bounces-back"
+    assert at_rest.question.answer_for(at_rest.params) == "stops"
