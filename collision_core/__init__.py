@@ -11,6 +11,11 @@ units (kg, m, s). Every number and every motion a lesson video shows comes from 
 - :mod:`collision_core.spring_dashpot`: inside one contact, a linear spring and dashpot between
   the surfaces in closed form (:func:`contact`): overlap, force, velocities and energies during
   the squeeze, ending when the force (not the overlap) falls to zero.
+- :mod:`collision_core.contact_run`: a contact that lasts, as a run (:func:`contact_run`): free
+  flight, the spring-dashpot contact, free flight again.
+- :mod:`collision_core.pendulum`: the ballistic pendulum (:func:`swing_height`,
+  :func:`ballistic_speed`) and a hanging pair's exact swing at any amplitude (:func:`swing`,
+  :func:`swing_run`).
 - :mod:`collision_core.simulate`: many bodies on a line, event by event, with exact collision
   times (:func:`simulate`).
 - :mod:`collision_core.derivations`: the symbolic derivations behind the formulas. It needs
@@ -30,6 +35,8 @@ from .bounce import (
     rebound_height,
     restitution_from_heights,
 )
+from .contact_run import ContactRun, contact_run
+from .pendulum import Swing, SwingRun, ballistic_speed, swing, swing_height, swing_run
 from .simulate import Body, ContactBeyondFloatRange, Event, MaxEventsExceeded, Run, simulate
 from .spring_dashpot import Contact, contact
 from .two_body import (
@@ -50,14 +57,19 @@ __all__ = [
     "BounceSchedule",
     "Contact",
     "ContactBeyondFloatRange",
+    "ContactRun",
     "Event",
     "MaxEventsExceeded",
     "Run",
+    "Swing",
+    "SwingRun",
     "average_force",
+    "ballistic_speed",
     "bounce_schedule",
     "bounce_totals",
     "collide",
     "contact",
+    "contact_run",
     "energy_transfer_fraction",
     "fractional_energy_loss",
     "impulse",
@@ -70,4 +82,7 @@ __all__ = [
     "restitution",
     "restitution_from_heights",
     "simulate",
+    "swing",
+    "swing_height",
+    "swing_run",
 ]

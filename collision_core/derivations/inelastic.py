@@ -1,7 +1,9 @@
 """Collisions that lose kinetic energy: any restitution e, and the dart stuck in a block.
 
 The lesson's dart-and-block example stops before its answer; the fraction of kinetic energy
-lost when a dart sticks in a block at rest is M/(m + M).
+lost when a dart sticks in a block at rest is M/(m + M). Its block hangs from a string: the
+pair swings up to H = V^2/(2g), so the dart's speed follows from the height,
+v = ((m + M)/m) sqrt(2 g H) (the ballistic pendulum).
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ import sympy
 from ._model import (
     Condition,
     Derivation,
+    H,
     K_f,
     K_i,
     K_lost,
@@ -22,6 +25,7 @@ from ._model import (
     e,
     eq,
     frac,
+    g,
     m,
     m1,
     m2,
@@ -29,6 +33,7 @@ from ._model import (
     mul,
     power,
     ratio_21,
+    root,
     sub,
     u1,
     u2,
@@ -92,7 +97,9 @@ def restitution_general() -> Derivation:
 
 def dart_and_block() -> Derivation:
     """A dart of mass m at speed v sticks in a block of mass M at rest: V = m v/(m + M), and
-    the fraction of kinetic energy lost is M/(m + M)."""
+    the fraction of kinetic energy lost is M/(m + M). The block hangs from a string: in the
+    swing the string does no work, so the pair rises to H = V^2/(2g), and the dart's speed
+    follows from the height, v = ((m + M)/m) sqrt(2 g H)."""
     loss_fraction = frac(K_lost, K_i)
     steps = (
         Step.of(eq(mul(m, v), mul(add(m, M), V)),
@@ -114,6 +121,15 @@ def dart_and_block() -> Derivation:
         Step.of(eq(loss_fraction, frac(M, add(m, M))),
                 "the fraction of kinetic energy lost; a heavy block takes nearly all of it",
                 key="answer", uses=("fraction",), eliminate=(K_lost,)),
+        Step.of(eq(mul(HALF, add(m, M), power(V, 2)), mul(add(m, M), g, H)),
+                "in the swing the string does no work: the kinetic energy after the sticking "
+                "becomes potential energy at the top", key="swing", rule=Rule.LAW),
+        Step.of(eq(H, frac(power(V, 2), mul(2, g))), "the height of the swing", key="H",
+                uses=("swing",), eliminate=(H,)),
+        Step.of(eq(v, mul(frac(add(m, M), m), root(mul(2, g, H)))),
+                "the dart's speed from the height: V from the swing, then v from the momentum",
+                key="v from H", uses=("momentum", "swing"), eliminate=(v, V),
+                conditions=(Condition(sympy.Gt(V, 0), "the block swings off forwards, V > 0"),)),
     )
     return Derivation(
         "dart_and_block", "A dart sticks in a block at rest: the kinetic energy lost", steps,

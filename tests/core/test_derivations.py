@@ -88,7 +88,8 @@ PREMISES = {
         "rise": sympy.Eq(m1 * v1**2 / 2, m1 * g * hp),
     },
     "energy_transfer": {"at rest": sympy.Eq(u2, 0), "equal masses": sympy.Eq(m1, m2)},
-    "dart_and_block": {"momentum": sympy.Eq(m * v, (m + M) * V)},
+    "dart_and_block": {"momentum": sympy.Eq(m * v, (m + M) * V),
+                       "swing": sympy.Eq((m + M) * V**2 / 2, (m + M) * g * S.H)},
     "restitution_general": {
         "(1)": sympy.Eq(m1 * u1 + m2 * u2, m1 * v1 + m2 * v2),
         "e": sympy.Eq(e, (v2 - v1) / (u1 - u2)),
@@ -118,6 +119,7 @@ CONDITIONS = {
     ("rebound_height", "u1"): [sympy.Lt(u1, 0)],
     ("rebound_height", "v1"): [sympy.Gt(v1, 0)],
     ("landing", "v"): [sympy.Gt(v, 0)],
+    ("dart_and_block", "v from H"): [sympy.Gt(V, 0)],
 }
 ASSUMPTIONS = {
     "elastic_velocities": [],
@@ -288,6 +290,18 @@ def test_dart_and_block_loses_M_over_m_plus_M() -> None:
     assert derivation("dart_and_block").step("answer").latex == (
         r"\frac{\Delta K}{K_{\mathrm{i}}} = \frac{M}{m + M}"
     )
+
+
+def test_the_hanging_block_swings_up_to_V_squared_over_2g_and_gives_the_darts_speed() -> None:
+    assert same(rhs("dart_and_block", "H"), V**2 / (2 * g))
+    assert same(rhs("dart_and_block", "v from H"), (m + M) / m * sympy.sqrt(2 * g * S.H))
+    d = derivation("dart_and_block")
+    assert d.step("v from H").latex == r"v = \frac{m + M}{m} \sqrt{2 g H}"
+    # Without the condition V > 0 the swing's other root (V < 0) would give a dart flying
+    # backwards, and the step could not claim the positive root alone.
+    bare = restated(d.step("v from H"), d.step("v from H").expr, conditions=())
+    with pytest.raises(DerivationError, match="does not follow"):
+        check(replace_step(d, "v from H", bare))
 
 
 def test_landing_gives_the_net_force_the_floors_push_and_the_force_in_weights() -> None:
