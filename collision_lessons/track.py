@@ -35,23 +35,47 @@ the scene drew it beside others): verify looks for a run's bodies inside its reg
 that lanes drawn at once may reuse the ball colours. Regions of runs shown in the same frame
 must not overlap.
 
+Which model a run is
+--------------------
+A run is one of three closed forms of the core, named by its ``model``:
+
+* ``"simulate"``: :func:`collision_core.simulate`, every collision instantaneous;
+* ``"contact"``: :func:`collision_core.contact_run`, two bodies whose one contact lasts (a
+  spring and dashpot between the surfaces, ``contact`` gives its stiffness and the restitution
+  asked for): free flight, the contact, free flight; its one event is the touch, with the
+  velocities before and after the whole contact;
+* ``"swing"``: :func:`collision_core.swing_run`, a dart that sticks in a hanging block at
+  ``t = 0`` and the pair's exact swing on strings of ``swing.length``; a body's ``x`` is its
+  horizontal position and its drawing maps it onto the circle (``hang``, ``rest``).
+
 Format (``FORMAT``, checked by :func:`check_format` against :data:`SCHEMA`)
 --------------------------------------------------------------------------
 One JSON object::
 
-    format, lesson, scene            "collision-lessons-track/3", the lesson, the scene class
+    format, lesson, scene            "collision-lessons-track/4", the lesson, the scene class
     width, height, fps, n_frames     the render: pixels, frames per second, frames in all
     background                       the background colour
     runs: {key: {                    every Run the scene drew, by its key
+        model                        "simulate", "contact" or "swing" (above)
         bodies: [{name, mass, x, v, radius}]   the bodies at t = 0 (mass "inf": a wall)
         restitution: [e, ...]        e of each neighbour pair (k, k + 1), in pair order
         gravity, t_end, t_final      g (m/s^2), the stop time asked for (or null), the end
-        events: [{time, i, j, u_i, u_j, v_i, v_j}]}}   every collision
+        events: [{time, i, j, u_i, u_j, v_i, v_j}]   every collision
+        contact: null or {stiffness, t_touch, t_part, duration, max_overlap}
+                                     a contact run's spring (N/m), when the surfaces touch and
+                                     part (s), and the largest squeeze (m)
+        swing: null or {length, speed, t_apex, height}}}
+                                     a swing run's strings (m), the speed after the sticking
+                                     (m/s), the time of the apex (s) and its height (m)
     bodies: {key: [{name, mass, radius, colour, index, origin, axis, scale, radius_px,
-                    shape, across_px}]}
+                    shape, across_px, bumper_px, hang, rest}]}
                                      every body drawn, its world-to-scene mapping, its shape
                                      ("disc", or "block" with half-size across_px across its
-                                     line; a disc's across_px is its radius_px)
+                                     line; a disc's across_px is its radius_px); bumper_px the
+                                     spring bumper at each end of a block (its coloured faces
+                                     are radius_px - bumper_px from its centre; 0: none); hang
+                                     the strings' length of a hanging body (m; 0: it moves on
+                                     its line) and rest the x of the bottom of its swing
     regions: {key: [x0, y0, x1, y1]} where each run is drawn, in pixels (x0 < x1, y0 < y1)
     faces: {key: [{index, neighbour, x, colour, px, py}]}   walls and floors as drawn
     pixels_per_unit, frame_center    the scene-to-pixel mapping
@@ -87,7 +111,9 @@ import numpy as np
 
 __all__ = [
     "FORMAT",
+    "MODELS",
     "SCHEMA",
+    "Nullable",
     "Track",
     "build_track",
     "check_format",
@@ -96,12 +122,13 @@ __all__ = [
     "marker_x",
     "plot_record",
     "read_track",
+    "run_model",
     "track_path",
     "write_artefact",
     "write_track",
 ]
 
-FORMAT = "collision-lessons-track/3"
+FORMAT = "collision-lessons-track/4"
 
 
 _NUM = (int, float)
@@ -112,18 +139,33 @@ _MASS = (int, float, str)
 _BODY = {"name": str, "mass": _MASS, "radius": _NUM, "colour": str, "x": _NUM, "v": _NUM,
          "px": _NUM, "py": _NUM}
 _SHOWN = {"run": str, "kind": str, "t_phys": _NUM, "bodies": [_BODY]}
+MODELS = ("simulate", "contact", "swing")
+
+
+@dataclass(frozen=True)
+class Nullable:
+    """In :data:`SCHEMA`: null, or a value of ``schema``."""
+
+    schema: Any
+
+
 SCHEMA: dict[str, Any] = {
     "format": str, "lesson": str, "scene": str, "width": int, "height": int, "fps": _NUM,
     "n_frames": int, "background": str,
     "runs": {"*": {
+        "model": str,
         "bodies": [{"name": str, "mass": _MASS, "x": _NUM, "v": _NUM, "radius": _NUM}],
         "restitution": [_NUM], "gravity": _NUM, "t_end": (int, float, type(None)),
         "t_final": _NUM,
         "events": [{"time": _NUM, "i": int, "j": int, "u_i": _NUM, "u_j": _NUM, "v_i": _NUM,
-                    "v_j": _NUM}]}},
+                    "v_j": _NUM}],
+        "contact": Nullable({"stiffness": _NUM, "t_touch": _NUM, "t_part": _NUM,
+                             "duration": _NUM, "max_overlap": _NUM}),
+        "swing": Nullable({"length": _NUM, "speed": _NUM, "t_apex": _NUM, "height": _NUM})}},
     "bodies": {"*": [{"name": str, "mass": _MASS, "radius": _NUM, "colour": str, "index": int,
                       "origin": [_NUM], "axis": [_NUM], "scale": _NUM, "radius_px": _NUM,
-                      "shape": str, "across_px": _NUM}]},
+                      "shape": str, "across_px": _NUM, "bumper_px": _NUM, "hang": _NUM,
+                      "rest": _NUM}]},
     "regions": {"*": [_NUM]},
     "faces": {"*": [{"index": int, "neighbour": str, "x": _NUM, "colour": str, "px": _NUM,
                      "py": _NUM}]},
@@ -141,6 +183,10 @@ SCHEMA: dict[str, Any] = {
 def check_format(data: Any, schema: Any = None, where: str = "track") -> None:
     """Raise ValueError naming the first place where ``data`` is not the documented format."""
     schema = SCHEMA if schema is None else schema
+    if isinstance(schema, Nullable):
+        if data is not None:
+            check_format(data, schema.schema, where)
+        return
     if isinstance(schema, dict):
         if not isinstance(data, dict):
             raise ValueError(f"{where} must be an object, got {type(data).__name__}")
@@ -195,15 +241,36 @@ def frame_times(segment: Any, holds: bool, fps: float, n_frames: int
                              for k in frames])
 
 
+def run_model(run: Any) -> str:
+    """Which closed form of the core ``run`` is (the module docstring): a contact run carries
+    its ``contact``, a swing run its ``swing``."""
+    if getattr(run, "contact", None) is not None:
+        return "contact"
+    if getattr(run, "swing", None) is not None:
+        return "swing"
+    return "simulate"
+
+
 def _run_record(run: Any) -> dict[str, Any]:
     bodies = [{"name": b.name, "mass": _num(b.mass), "x": float(b.x), "v": float(b.v),
                "radius": float(b.radius)} for b in run.bodies]
     events = [{"time": float(e.time), "i": int(e.i), "j": int(e.j), "u_i": float(e.u_i),
                "u_j": float(e.u_j), "v_i": float(e.v_i), "v_j": float(e.v_j)}
               for e in run.events]
-    return {"bodies": bodies, "restitution": [float(e) for e in run.restitution],
+    model = run_model(run)
+    contact = swing = None
+    if model == "contact":
+        c = run.contact
+        contact = {"stiffness": float(c.stiffness), "t_touch": float(run.t_touch),
+                   "t_part": float(run.t_part), "duration": float(c.duration),
+                   "max_overlap": float(c.max_overlap)}
+    elif model == "swing":
+        sw = run.swing
+        swing = {"length": float(run.length), "speed": float(sw.speed),
+                 "t_apex": float(sw.t_apex), "height": float(sw.height)}
+    return {"model": model, "bodies": bodies, "restitution": [float(e) for e in run.restitution],
             "gravity": float(run.gravity), "t_end": None if run.t_end is None else float(run.t_end),
-            "t_final": float(run.t_final), "events": events}
+            "t_final": float(run.t_final), "events": events, "contact": contact, "swing": swing}
 
 
 def _faces(scene: Any, key: str) -> list[dict[str, Any]]:
@@ -316,7 +383,10 @@ def build_track(scene: Any, *, lesson: str | None = None) -> dict[str, Any]:
                           "radius_px": float(b.radius * b.scale * px_per_unit),
                           "shape": str(getattr(b, "shape", "disc")),
                           "across_px": float(getattr(b, "half_across", b.radius) * b.scale
-                                             * px_per_unit)}
+                                             * px_per_unit),
+                          "bumper_px": float(getattr(b, "bumper", 0.0) * b.scale * px_per_unit),
+                          "hang": float(getattr(b, "hang", 0.0)),
+                          "rest": float(getattr(b, "rest", 0.0))}
                          for b in bodies]
                    for key, bodies in scene.track_bodies.items()},
         "regions": {**{key: _region_px(scene, key) for key in scene.track_runs},
@@ -404,6 +474,16 @@ def read_track(path: str | os.PathLike[str]) -> Track:
                          f"(got {data.get('format')!r}); render the lesson again")
     try:
         check_format(data)
+        for key, run in data["runs"].items():
+            model = run["model"]
+            if model not in MODELS:
+                raise ValueError(f"track.runs[{key!r}].model must be one of {MODELS}, got "
+                                 f"{model!r}")
+            for part in ("contact", "swing"):
+                if (run[part] is not None) != (model == part):
+                    raise ValueError(f"track.runs[{key!r}].{part} must be "
+                                     f"{'an object' if model == part else 'null'} for a "
+                                     f"{model} run")
     except ValueError as error:
         raise ValueError(f"{path} is not a valid frame track ({error}); render the lesson "
                          "again") from None

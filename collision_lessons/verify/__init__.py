@@ -4,8 +4,10 @@ Every render writes a frame track beside its MP4 (:mod:`collision_lessons.track`
 ``Run`` the scene sampled). :func:`verify_lessons` decodes each MP4, finds every tracked ball in
 every tracked frame from the pixels alone (:mod:`collision_lessons.verify.detect`), and compares
 (:mod:`collision_lessons.verify.compare`): seen against tracked positions, the frame each collision
-is shown in, the gap or overlap at contact; the bounce lesson's apex heights against
-``e^(2n) h`` (:mod:`collision_lessons.verify.apex`); and it checks that the track is
+is shown in, the gap or overlap at contact; a contact that lasts, frame by frame, by the squeeze
+of the surfaces (:mod:`collision_lessons.verify.squeeze`); the bounce lesson's apex heights
+against ``e^(2n) h`` (:mod:`collision_lessons.verify.apex`) and a hanging block's apex against
+``V^2/(2 g)`` (:mod:`collision_lessons.verify.swing`); and it checks that the track is
 ``collision_core``'s trajectory for the lesson's parameters
 (:mod:`collision_lessons.verify.physics`). Bounds and the text report:
 :mod:`collision_lessons.verify.report`.
@@ -40,6 +42,8 @@ def verify_lesson(video: Path, track_file: Path, *, lesson: str, quality: str,
     from collision_lessons.verify.compare import collision_checks, position_stats
     from collision_lessons.verify.measure import observe, region_conflicts
     from collision_lessons.verify.physics import check_physics
+    from collision_lessons.verify.squeeze import squeeze_checks
+    from collision_lessons.verify.swing import swing_checks
 
     started = time.perf_counter()
     result = LessonResult(lesson, quality)
@@ -73,8 +77,10 @@ def verify_lesson(video: Path, track_file: Path, *, lesson: str, quality: str,
     obs, faces = observe(video, track)
     result.positions = position_stats(obs)
     result.collisions = collision_checks(track, obs, faces)
+    result.squeezes = squeeze_checks(track, obs)
     if scene is not None and params is not None:
         result.physics = check_physics(track, scene, params)
+        result.swings = swing_checks(track, obs, params.swings())
         bounce = params.apexes()
         if bounce is not None:
             result.marked_apexes = bounce.marked

@@ -226,7 +226,9 @@ def collision_checks(track: Track, obs: Sequence[Observation],
     out = []
     for run, record in track.data["runs"].items():
         events = record["events"]
-        if not events:
+        # A contact that lasts has no instant to time (verify/squeeze.py checks it frame by
+        # frame); a swing's one event, the sticking, starts its run before its first frame.
+        if not events or record.get("model", "simulate") != "simulate":
             continue
         tracked = {b["index"]: b["name"] for b in track.data["bodies"].get(run, [])}
         deg = 2 if float(record.get("gravity", 0.0)) > 0 else 1

@@ -10,6 +10,8 @@ frame their run is drawn. Runs shown in one frame must have regions that do not 
 (:func:`region_conflicts`), so that no ball can be taken for another lane's. A marker (a dot on
 a plot) is found the same way, as a disc of its colour inside its plot's region; its
 observation has ``kind`` "marker", its plot's key as ``run`` and no metres (``px_per_m`` NaN).
+A block with spring bumpers (``bumper_px``) is looked for by its coloured faces, and its seen
+radius is the faces' half-length plus the bumper: the physics surface, the bumper's tip.
 """
 
 from __future__ import annotations
@@ -172,18 +174,22 @@ def _detect(img: np.ndarray, bodies: list[dict[str, Any]], meta: dict[str, dict[
         for b in blocks:
             m = meta[b["name"]]
             along_x = abs(float(m["axis"][0])) >= abs(float(m["axis"][1]))
-            half = (m["radius_px"], m["across_px"]) if along_x else (m["across_px"],
-                                                                     m["radius_px"])
-            specs_b.append(BlockSpec(b["name"], hex_to_rgb(b["colour"]), *half,
-                                     along_x=along_x, skip=(skip or {}).get(b["name"])))
+            # The coloured block's own half-length: its bumpers, if any, lie beyond its faces.
+            face = float(m["radius_px"]) - float(m["bumper_px"])
+            half = (face, m["across_px"]) if along_x else (m["across_px"], face)
+            specs_b.append(BlockSpec(b["name"], hex_to_rgb(b["colour"]), float(half[0]),
+                                     float(half[1]), along_x=along_x,
+                                     skip=(skip or {}).get(b["name"])))
         for seen in detect_blocks(crop, specs_b):
             found[seen.name] = seen
     out = []
     for b in bodies:
         seen = found[b["name"]]
         if seen.status == "seen":
-            seen = Sighting(seen.name, seen.status, seen.x + dx, seen.y + dy, seen.radius,
-                            seen.edge_fraction, seen.rms_px)
+            # A block's radius is its physics surface: the seen faces plus its bumper.
+            bumper = float(meta[b["name"]]["bumper_px"])
+            seen = Sighting(seen.name, seen.status, seen.x + dx, seen.y + dy,
+                            seen.radius + bumper, seen.edge_fraction, seen.rms_px)
         out.append(seen)
     return out
 

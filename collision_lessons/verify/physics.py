@@ -8,10 +8,14 @@ Two checks, both independent of the scene's code:
    track's runs: masses and velocities exactly (they are passed through, never computed), ``e``
    (the run's recorded restitution, and the one its collisions show,
    ``e = (v_j - v_i) / (u_i - u_j)``) and the drop height to ``PARAM_RTOL``.
-2. **The track's positions are ``collision_core``'s.** Each run is simulated again with
-   :func:`collision_core.simulate` from the bodies and restitution recorded in the track, and
-   the positions and velocities at every tracked frame's physical time are compared with the
-   track's: they must agree to ``POSITION_TOL_M`` (1e-9 m).
+2. **The track's positions are ``collision_core``'s.** Each run is made again by the core from
+   the bodies and restitution recorded in the track, with the closed form its ``model`` names
+   (:func:`collision_core.simulate`; :func:`collision_core.contact_run` with the recorded
+   stiffness; :func:`collision_core.swing_run` with the recorded strings and g), and the
+   positions and velocities at every tracked frame's physical time are compared with the
+   track's: they must agree to ``POSITION_TOL_M`` (1e-9 m). A contact run's touch, parting and
+   largest squeeze, and a swing run's speed, apex time and height, must be the core's to
+   ``PARAM_RTOL``.
 3. **A marker is on its curve.** Each marker's ``y`` in each frame is the core function its plot
    names (``PLOT_FUNCTIONS``) at its ``x``, to ``MARKER_RTOL``, and its pixel centre is where the
    plot's recorded axes put ``(x, y)``, to ``MARKER_PX``.
@@ -26,7 +30,13 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from collision_core import Body, energy_transfer_fraction, simulate
+from collision_core import (
+    Body,
+    contact_run,
+    energy_transfer_fraction,
+    simulate,
+    swing_run,
+)
 from collision_lessons.track import Track
 from collision_lessons.verify.bounds import POSITION_TOL_M
 
@@ -125,6 +135,15 @@ def _matches(want: ExpectedRun, record: dict[str, Any]) -> str | None:
             return f"body {i} starts at {b['v']} m/s, the lesson says {w} m/s"
     if not math.isclose(float(record.get("gravity", 0.0)), want.gravity, rel_tol=PARAM_RTOL):
         return f"g = {record.get('gravity')} m/s², the lesson says {want.gravity}"
+    stiffness = getattr(want, "stiffness", None)
+    contact = record.get("contact")
+    if (stiffness is None) != (contact is None):
+        return ("a contact that lasts (a spring between the bodies), the lesson describes an "
+                "instant collision" if stiffness is None else
+                "an instant collision, the lesson describes a contact that lasts")
+    if contact is not None and stiffness is not None and not math.isclose(
+            float(contact["stiffness"]), float(stiffness), rel_tol=PARAM_RTOL):
+        return f"a spring of {contact['stiffness']} N/m, the lesson says {stiffness} N/m"
     shown = _pair_e(record)
     for pair, e in _recorded_e(record).items():
         if not math.isclose(e, want.e, rel_tol=PARAM_RTOL, abs_tol=1e-15):
@@ -142,6 +161,37 @@ def _matches(want: ExpectedRun, record: dict[str, Any]) -> str | None:
         if not math.isclose(h, want.drop_height, rel_tol=PARAM_RTOL):
             return f"drop height {h} m, the lesson says {want.drop_height} m"
     return None
+
+
+def _core_run(record: dict[str, Any]) -> tuple[Any, list[str]]:
+    """The run made again by the core from the track's record (its model's closed form), and
+    what of the record's own figures differs from the core's."""
+    t_end = record.get("t_end")
+    t_end = None if t_end is None else float(t_end)
+    model = record.get("model", "simulate")
+    bodies = _bodies(record)
+    gravity = float(record.get("gravity", 0.0))
+    problems = []
+    run: Any
+    if model == "contact":
+        spring = record["contact"]
+        run = contact_run(bodies, stiffness=float(spring["stiffness"]),
+                          restitution=float(record["restitution"][0]), t_end=t_end)
+        figures = {"t_touch": run.t_touch, "t_part": run.t_part,
+                   "duration": run.contact.duration, "max_overlap": run.contact.max_overlap}
+    elif model == "swing":
+        hang = record["swing"]
+        run = swing_run(bodies, length=float(hang["length"]), gravity=gravity, t_end=t_end)
+        figures = {"speed": run.swing.speed, "t_apex": run.swing.t_apex,
+                   "height": run.swing.height}
+    else:
+        run = simulate(bodies, restitution=_recorded_e(record), gravity=gravity, t_end=t_end)
+        figures = {}
+    recorded = record.get(model, {}) or {}
+    for name, value in figures.items():
+        if not math.isclose(float(recorded[name]), value, rel_tol=PARAM_RTOL, abs_tol=1e-300):
+            problems.append(f"its {name} is {recorded[name]}, the core's {value}")
+    return run, problems
 
 
 def check_physics(track: Track, scene: str, params: Any) -> PhysicsCheck:
@@ -164,10 +214,15 @@ def check_physics(track: Track, scene: str, params: Any) -> PhysicsCheck:
         frames = [entry for _, entry in track.shown(key)]
         if not frames:
             continue
-        t_end = record.get("t_end")
-        run = simulate(_bodies(record), restitution=_recorded_e(record),
-                       gravity=float(record.get("gravity", 0.0)),
-                       t_end=None if t_end is None else float(t_end))
+        run, mismatch = _core_run(record)
+        problems.extend(f"run {key}: {why}" for why in mismatch)
+        for tb in track.data["bodies"][key]:
+            hang = float(tb["hang"])
+            swing = record.get("swing")
+            length = float(swing["length"]) if swing else 0.0
+            if hang != length:
+                problems.append(f"run {key}: {tb['name']} is drawn hanging from strings of "
+                                f"{hang} m, the run swings on {length} m")
         times = np.array([f["t_phys"] for f in frames], dtype=float)
         x, v = run.positions(times), run.velocities(times)
         for row, f in enumerate(frames):

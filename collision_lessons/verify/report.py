@@ -13,6 +13,8 @@ if TYPE_CHECKING:  # importing the measuring modules costs NumPy, SciPy and PyAV
     from collision_lessons.verify.apex import ApexCheck
     from collision_lessons.verify.compare import CollisionCheck, PositionStats
     from collision_lessons.verify.physics import PhysicsCheck
+    from collision_lessons.verify.squeeze import SqueezeCheck
+    from collision_lessons.verify.swing import SwingCheck
 
 __all__ = ["LessonResult", "format_result"]
 
@@ -31,6 +33,8 @@ class LessonResult:
     positions: PositionStats | None = None
     collisions: list[CollisionCheck] = field(default_factory=list)
     apexes: list[ApexCheck] = field(default_factory=list)
+    squeezes: list[SqueezeCheck] = field(default_factory=list)
+    swings: list[SwingCheck] = field(default_factory=list)
     physics: PhysicsCheck | None = None
     failures: list[str] = field(default_factory=list)
     seconds: float = 0.0
@@ -81,6 +85,22 @@ class LessonResult:
             if abs(a.diff_px) > b.apex_px:
                 fail(f"apex {a.n} is {a.diff_px:+.3f} px from e^(2n) h = {a.expected_m:.4g} m; "
                      f"allowed {b.apex_px:.3f} px")
+        for q in self.squeezes:
+            if q.worst_px is None or q.max_offset_px is None:
+                fail(f"contact {q.run}: the squeeze could not be measured: {q.note}")
+                continue
+            if abs(q.worst_px) > b.contact_px:
+                fail(f"contact {q.run}: the squeeze seen in frame {q.worst_frame} is "
+                     f"{q.worst_px:+.3f} px from the track's; allowed {b.contact_px:.3f} px")
+            if abs(q.max_offset_px) > b.contact_px:
+                fail(f"contact {q.run}: the largest squeeze seen is {q.max_offset_px:+.3f} px "
+                     f"from the track's {q.max_track_px:.3f} px; allowed {b.contact_px:.3f} px")
+        for w in self.swings:
+            if w.diff_px is None:
+                fail(f"swing of {w.what}: its apex could not be read: {w.note}")
+            elif abs(w.diff_px) > b.apex_px:
+                fail(f"swing of {w.what}: its apex is {w.diff_px:+.3f} px from V^2/(2g) = "
+                     f"{w.expected_m:.4g} m; allowed {b.apex_px:.3f} px")
         if self.physics is not None:
             self.failures.extend(self.physics.problems)
 
@@ -139,6 +159,21 @@ def format_result(r: LessonResult) -> str:
         why = "; ".join(sorted({a.note for a in unread if "seen frames" not in a.note}))
         lines.append(f"  {len(unread)} apex(es) not read, from apex {unread[0].n} on: too few "
                      f"seen frames in the flight to fit{'; ' + why if why else ''}")
+    for q in r.squeezes:
+        if q.worst_px is not None and q.max_seen_px is not None:
+            lines.append(
+                f"  contact {q.run} {q.bodies[0]}-{q.bodies[1]}: squeeze seen in {q.n_frames} "
+                f"frames, at most {_f(abs(q.worst_px), '.3f')} px from the track's (frame "
+                f"{q.worst_frame}); largest {q.max_seen_px:.3f} px "
+                f"({q.max_seen_px / q.px_per_m * 100:.3f} cm) against the track's "
+                f"{q.max_track_px:.3f} px in those frames, the core's {q.max_core_px:.3f} px"
+                + (f" [bound {b.contact_px:.3f} px]" if b else ""))
+    for w in r.swings:
+        if w.diff_px is not None:
+            lines.append(f"  swing of {w.what}: V^2/(2g) = {w.expected_m:.4f} m, seen "
+                         f"{_f(w.seen_m, '.4f')} m ({_f(w.angle_deg, '.2f')} degrees) from "
+                         f"{w.n_frames} frames, off by {w.diff_px:+.3f} px"
+                         + (f" [bound {b.apex_px:.3f} px]" if b else ""))
     if r.physics is not None:
         lines.append(f"  physics: track positions = collision_core's to {r.physics.max_dx_m:.2e} m"
                      f" over {r.physics.n_compared} body-frames [bound {POSITION_TOL_M:g} m]")

@@ -2,7 +2,9 @@
 track.
 
 * Motion: a ``ValueTracker`` holds physical time; during :meth:`LessonScene.advance` each
-  ball's updater places it at ``Run.positions([t])`` through its :class:`DrawnBody` mapping.
+  ball's updater places it at ``Run.positions([t])`` through its :class:`DrawnBody` mapping
+  (any run with ``Run``'s interface: ``simulate``'s, a contact that lasts, a swing), and each
+  watcher redraws what follows the same physical time (a graph, a squeezed spring, strings).
   The core's trajectory is closed-form, so nothing is stepped. Updaters exist only during
   ``advance``; a wait with an updater attached is refused, so every wait is one frozen frame.
   :meth:`LessonScene.advance_together` moves several runs in one play (lanes side by side),
@@ -35,8 +37,9 @@ After ``construct`` (or during it) a scene exposes:
 ``track_bodies``
     ``run_key -> tuple[DrawnBody, ...]``, every finite-mass body drawn: name, mass, radius (the
     physics radius in metres, equal to the drawn radius / scale), colour, shape (a disc, or a
-    block with its half-size across the line), its column in ``Run.positions`` and its
-    world-to-scene mapping.
+    block with its half-size across the line, and the spring bumpers beyond its faces), its
+    column in ``Run.positions`` and its world-to-scene mapping (a line, or the circle of a body
+    hanging from strings).
 ``track_regions``
     ``run_key -> (x0, y0, x1, y1)`` in scene units, or None for the whole frame: where the
     run's bodies are drawn.
@@ -103,6 +106,16 @@ class DrawnBody:
     vertical drop) and ``scale`` the scene units per metre. ``shape`` is ``"disc"`` (a ball of
     radius ``radius``) or ``"block"`` (half-length ``radius`` along the line, half-size
     ``across`` metres across it; 0 means ``radius``).
+
+    Two additions, both 0 for a plain body:
+
+    * ``bumper``: metres of spring bumper on each end of a block along its line, drawn beside
+      the coloured block and included in ``radius`` (the physics surface is the bumper's tip);
+      the coloured block's own half-length is ``radius - bumper`` (:attr:`face`).
+    * ``hang``: a body hanging from strings of this length (m) swings on a circle: world
+      position ``x`` (its horizontal position) is drawn ``hang - sqrt(hang^2 - (x - rest)^2)``
+      above the line, on the circle of radius ``hang`` below its pivot, ``rest`` the world
+      position of the bottom of the swing.
     """
 
     name: str
@@ -115,6 +128,9 @@ class DrawnBody:
     scale: float
     shape: str = "disc"
     across: float = 0.0
+    bumper: float = 0.0
+    hang: float = 0.0
+    rest: float = 0.0
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.mass) and self.mass > 0):
@@ -129,11 +145,22 @@ class DrawnBody:
             raise ValueError("a disc is as wide across the line as along it: leave across 0")
         if not (math.isfinite(self.across) and self.across >= 0):
             raise ValueError(f"across must be >= 0 m, got {self.across!r}")
+        if not (0.0 <= self.bumper < self.radius) or (self.bumper and self.shape != "block"):
+            raise ValueError(f"bumper must be >= 0 m and less than the radius, on a block only, "
+                             f"got {self.bumper!r} on a {self.shape} of radius {self.radius!r}")
+        if not (math.isfinite(self.hang) and self.hang >= 0 and math.isfinite(self.rest)):
+            raise ValueError(f"hang must be >= 0 m and rest finite, got {self.hang!r}, "
+                             f"{self.rest!r}")
 
     @property
     def half_across(self) -> float:
         """Half the body's size across its line, m."""
         return self.across or self.radius
+
+    @property
+    def face(self) -> float:
+        """Half the coloured block's length along the line, m: the radius less the bumper."""
+        return self.radius - self.bumper
 
     @property
     def radius_scene(self) -> float:
@@ -143,8 +170,17 @@ class DrawnBody:
     def to_scene(self, x: float | np.ndarray) -> np.ndarray:
         """Scene point(s) of world position(s) ``x`` (metres): shape ``(3,)`` or ``(n, 3)``."""
         x = np.asarray(x, dtype=float)
-        out: np.ndarray = np.asarray(self.origin) + np.multiply.outer(
-            x, np.asarray(self.axis)) * self.scale
+        axis = np.asarray(self.axis)
+        out: np.ndarray = np.asarray(self.origin) + np.multiply.outer(x, axis) * self.scale
+        if self.hang:
+            side = x - self.rest
+            if np.any(np.abs(side) > self.hang):
+                raise ValueError(f"{self.name}: x = {x!r} m is farther than the strings' length "
+                                 f"{self.hang!r} m from the bottom of the swing at {self.rest!r}")
+            # sqrt(L^2 - s^2) written so as not to cancel near the bottom.
+            rise = side * side / (self.hang + np.sqrt((self.hang - side) * (self.hang + side)))
+            normal = np.array([-axis[1], axis[0], 0.0])
+            out = out + np.multiply.outer(rise, normal) * self.scale
         return out
 
 
@@ -249,6 +285,7 @@ class LessonScene(TimelineScene):
         phys_t1: float,
         *,
         followers: Iterable[tuple[Mobject, int, np.ndarray]] = (),
+        watchers: Iterable[tuple[Mobject, Callable[[Mobject, float], None]]] = (),
         subcaption: str | None = None,
         spoken: str | None = None,
     ) -> float:
@@ -257,11 +294,14 @@ class LessonScene(TimelineScene):
         The play lasts ``(phys_t1 - t0) * slowdown`` of video, rounded to whole frames; the end
         time is moved onto the frame lattice so consecutive advances keep one steady pace.
         ``followers`` are ``(mobject, body position, offset)``: labels that ride with a body.
+        ``watchers`` are ``(mobject, draw)``: ``draw(mobject, t)`` redraws the mobject (already
+        on screen) for the physical time ``t`` each frame shows (a graph growing with the
+        motion, a spring squeezed between the bodies), and once more at the end.
         Returns the physical time reached.
         """
         return self.advance_together(
             [key], phys_t1, followers=[(m, key, i, off) for m, i, off in followers],
-            subcaption=subcaption, spoken=spoken)
+            watchers=watchers, subcaption=subcaption, spoken=spoken)
 
     def advance_together(
         self,
@@ -269,13 +309,15 @@ class LessonScene(TimelineScene):
         phys_t1: float,
         *,
         followers: Iterable[tuple[Mobject, str, int, np.ndarray]] = (),
+        watchers: Iterable[tuple[Mobject, Callable[[Mobject, float], None]]] = (),
         subcaption: str | None = None,
         spoken: str | None = None,
     ) -> float:
         """Move the bodies of every run in ``keys`` in one play, from their common physical
         time to about ``phys_t1`` (lanes side by side; they must share a pace).
 
-        As :meth:`advance`; ``followers`` are ``(mobject, run key, body position, offset)``.
+        As :meth:`advance`; ``followers`` are ``(mobject, run key, body position, offset)``,
+        ``watchers`` ``(mobject, draw)`` called with the physical time of the first run.
         Returns the physical time reached.
         """
         if not keys or len(set(keys)) != len(keys):
@@ -324,6 +366,15 @@ class LessonScene(TimelineScene):
         riders = [(m, k, i, np.asarray(off, dtype=float)) for m, k, i, off in followers]
         for mobject, key, index, offset in riders:
             mobject.add_updater(ride(key, index, offset))
+        watched = list(watchers)
+
+        def watch(draw: Callable[[Mobject, float], None]) -> Callable[[Mobject], None]:
+            def updater(mobject: Mobject) -> None:
+                draw(mobject, tracker.get_value())
+            return updater
+
+        for mobject, draw in watched:
+            mobject.add_updater(watch(draw))
         frame0 = self.frames
         # Scene.play itself: the frames of an advance are counted here, and they are a
         # segment of the track, not a hold.
@@ -334,11 +385,15 @@ class LessonScene(TimelineScene):
                 mobject.clear_updaters()
         for mobject, *_ in riders:
             mobject.clear_updaters()
+        for mobject, _ in watched:
+            mobject.clear_updaters()
         self.remove(tracker)
         for key in keys:
             self.place(key, t1)
         for mobject, key, index, offset in riders:
             mobject.move_to(self.track_mobjects[key][index].get_center() + offset)
+        for mobject, draw in watched:
+            draw(mobject, t1)
         for key in keys:
             self.track_segments.append(
                 TrackSegment(frame0 / fps, self.frames / fps, t0, t1, key))

@@ -40,6 +40,7 @@ __all__ = [
     "LessonError",
     "LessonParams",
     "OneBallOnAnotherParams",
+    "SwingApex",
     "param",
 ]
 
@@ -94,6 +95,8 @@ class ExpectedRun:
     e: float = 1.0
     gravity: float = 0.0
     drop_height: float | None = None
+    #: A contact that lasts (a spring bumper between the bodies): its spring constant, N/m.
+    stiffness: float | None = None
 
 
 @dataclass(frozen=True)
@@ -104,6 +107,20 @@ class Apexes:
     h: float
     e2: float
     marked: int
+
+
+@dataclass(frozen=True)
+class SwingApex:
+    """A ballistic pendulum the lesson swings, for ``verify``: a dart of mass ``m`` (kg) at
+    ``v`` (m/s) sticks in a block of mass ``M`` hanging at rest, and the pair swings up; verify
+    reads the apex from the video against ``H = V^2/(2 g)`` with ``V = m v/(m + M)``, worked out
+    by the core from these values alone."""
+
+    what: str
+    m: float
+    v: float
+    M: float
+    g: float
 
 
 class LessonParams:
@@ -168,6 +185,10 @@ class LessonParams:
     def apexes(self) -> Apexes | None:
         """The apexes of a bouncing ball the video marks, or None (no bouncing ball)."""
         return None
+
+    def swings(self) -> list[SwingApex]:
+        """The ballistic pendulums the video swings to their apex (for verify)."""
+        return []
 
 
 def unit_of(cls: type, name: str) -> str:

@@ -94,9 +94,10 @@ def _centroid(frame: np.ndarray, colour: str, region: list[float]) -> tuple[np.n
 
 
 def _area(body: dict[str, Any]) -> float:
-    """Drawn area in pixels of a tracked body: a disc, or a block."""
+    """Drawn area in pixels of a tracked body: a disc, or a block (its coloured faces: a
+    bumper beyond them is not of its colour)."""
     if body["shape"] == "block":
-        return 4.0 * body["radius_px"] * body["across_px"]
+        return 4.0 * (body["radius_px"] - body["bumper_px"]) * body["across_px"]
     return float(np.pi * body["radius_px"] ** 2)
 
 
