@@ -424,7 +424,7 @@ class DartAndBlock(TwoBallScene):
                      caption=f"So the fraction lost is M / (m + M): {percent(self.lost)} "
                              "here.")
         self.narrate(FadeIn(rise), caption=f"It then swings up only "
-                     f"{quantity(self.rise * 1000, 'mm')}: too little to see.")
+                     f"{marked(self.rise * 1000, 'mm')}: too little to see.")
         self.play(FadeOut(page), run_time=0.6)
         # The second example: a pellet swings its block up visibly.
         pace = self.pace(pellet.slowdown)

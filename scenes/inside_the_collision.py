@@ -42,7 +42,7 @@ from collision_core import (
 from collision_core.spring_dashpot import RESTITUTION_MIN
 from scenes.kit import theme
 from scenes.kit.motion import DrawnBody
-from scenes.kit.numbers import fmt, given, quantity, stated
+from scenes.kit.numbers import fmt, given, marked, quantity, stated
 from scenes.kit.params import ExpectedRun, HeadOnParams, param
 from scenes.kit.plot import PlotAxes
 from scenes.kit.two_ball import SLOWDOWNS, Collision, TwoBallScene, slowed_text
@@ -298,7 +298,7 @@ class InsideTheCollision(TwoBallScene):
             parts.add(tick, label)
         end = g.point(c.duration, 0.0)
         tick = Line(end + DOWN * 0.06, end + UP * 0.06, color=theme.MUTED, stroke_width=3)
-        label = theme.text(quantity(c.duration, "s"), theme.SMALL, theme.MUTED)
+        label = theme.text(marked(c.duration, "s"), theme.SMALL, theme.MUTED)
         label.next_to(tick, DOWN, buff=0.08).align_to(tick, LEFT)
         header = theme.text("force / N", theme.SMALL, theme.MUTED)
         header.move_to((theme.FRAME_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
@@ -355,7 +355,7 @@ class InsideTheCollision(TwoBallScene):
         header = theme.text("momentum / kg·m/s", theme.SMALL, theme.MUTED)
         header.move_to((MOMENTUM_LEFT - 0.1, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
         # The total is the same at every instant: written once, beside its bar.
-        total = theme.text(quantity(self.P0, "momentum", signed=True), theme.SMALL,
+        total = theme.text(marked(self.P0, "momentum", signed=True), theme.SMALL,
                            theme.HIGHLIGHT)
         total.move_to((xs[2] + BAR_WIDTH / 2, zero_y + self.p_hi * per + LABEL_GAP, 0.0),
                       aligned_edge=DOWN)
@@ -389,7 +389,7 @@ class InsideTheCollision(TwoBallScene):
             name.move_to((ENERGY_LEFT + ENERGY_WIDTH + 0.2, bottom + 0.25 + n * 0.6, 0.0),
                          aligned_edge=LEFT)
             names.add(name)
-        header = theme.text(f"energy: {quantity(self.E0, 'J')} in all", theme.SMALL,
+        header = theme.text(f"energy: {marked(self.E0, 'J')} in all", theme.SMALL,
                             theme.MUTED)
         header.move_to((ENERGY_LEFT - 0.1, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
         draw(parts, 0.0)
@@ -452,12 +452,12 @@ class InsideTheCollision(TwoBallScene):
                      followers=[(m, i, off) for i, (m, off) in enumerate(masses)],
                      watchers=[(self._bumper, self.squeezed(c)), (curves, draw_curves),
                                (bars, draw_bars), (column, draw_column)],
-                     subcaption=f"The contact lasts only {quantity(elastic.duration, 's')}. "
+                     subcaption=f"The contact lasts only {marked(elastic.duration, 's')}. "
                                 f"Slowed {given(self.slowdown)} times, it lasts "
-                                f"{quantity(video_s, 's')} here.")
+                                f"{marked(video_s, 's')} here.")
         self.finish_caption()
         after = self.arrows(c, drawn, c.v, "v")
-        squeeze = theme.text(f"largest squeeze {quantity(elastic.max_overlap * 100, 'cm')}",
+        squeeze = theme.text(f"largest squeeze {marked(elastic.max_overlap * 100, 'cm')}",
                              theme.SMALL, theme.MUTED)
         squeeze.move_to((theme.FRAME_RIGHT, theme.SLOWED_Y - 0.42, 0.0), aligned_edge=RIGHT)
         names = self._force_names()
@@ -467,12 +467,12 @@ class InsideTheCollision(TwoBallScene):
         areas = self._impulses("elastic")
         self.narrate(FadeIn(areas), caption="The areas under them, the impulses, are equal and "
                      "opposite, so the total momentum stays "
-                     f"{quantity(self.P0, 'momentum')} all through.", poster=True)
+                     f"{marked(self.P0, 'momentum')} all through.", poster=True)
         stored = self.energy("elastic", self.runs["elastic"].t_touch
                              + elastic.t_max_overlap).stored
         self.narrate(FadeIn(squeeze),
                      caption=f"The kinetic energy dips: at the largest squeeze "
-                             f"{quantity(stored, 'J')} is in the spring. It all comes back: "
+                             f"{marked(stored, 'J')} is in the spring. It all comes back: "
                              "a perfectly elastic collision, e = 1.")
         # The inelastic bumper.
         inelastic_bumper = self.bumper_text(p.e)
@@ -486,14 +486,14 @@ class InsideTheCollision(TwoBallScene):
         shown = self.contact_part(
             "inelastic", graph=True, readouts=[(bars, draw_bars), (column, draw_column)],
             motion=f"Now a bumper that loses energy, e = {given(p.e)}. The total momentum still "
-                   f"stays {quantity(self.P0, 'momentum')}.")
+                   f"stays {marked(self.P0, 'momentum')}.")
         kept = self.energy("inelastic", c.t_end).kinetic
         self.narrate(FadeIn(self._impulses("inelastic")),
-                     caption=f"Only {quantity(kept, 'J')} of the {quantity(self.E0, 'J')} comes "
+                     caption=f"Only {marked(kept, 'J')} of the {marked(self.E0, 'J')} comes "
                              "back as kinetic energy: an inelastic collision. The rest becomes "
                              "heat and sound.")
         left = self.energy("inelastic", self.runs["inelastic"].t_part).stored
-        self.narrate(caption=f"As they part, the bumper still holds {quantity(left, 'J')}. "
+        self.narrate(caption=f"As they part, the bumper still holds {marked(left, 'J')}. "
                              "Springing back, it loses that as heat too.")
         # Sticking: a latch, not a spring.
         self.play(*[FadeOut(m) for m in (*shown, bars, column, axes, names, self._last_areas,
@@ -508,7 +508,7 @@ class InsideTheCollision(TwoBallScene):
             "stick", graph=False, readouts=[(bars, draw_bars), (column, draw_column)],
             names=(None, "V"),
             motion=f"With a latch they stick, and move on together at "
-                   f"{quantity(V, 'm/s', signed=True, scale=c.closing_scale)}: a perfectly "
+                   f"{marked(V, 'm/s', signed=True, scale=c.closing_scale)}: a perfectly "
                    "inelastic collision.")
         takeaway = theme.lines(["Momentum is conserved in every collision: the forces are",
                                 "equal and opposite. Kinetic energy only when e = 1."],
@@ -552,8 +552,8 @@ class InsideTheCollision(TwoBallScene):
         g = self.graph
         c = self.contacts[key]
         scale = c.impulse
-        upper = theme.text(quantity(c.impulse, "N·s", signed=True, scale=scale), theme.SMALL)
-        lower = theme.text(quantity(-c.impulse, "N·s", signed=True, scale=scale), theme.SMALL)
+        upper = theme.text(marked(c.impulse, "N·s", signed=True, scale=scale), theme.SMALL)
+        lower = theme.text(marked(-c.impulse, "N·s", signed=True, scale=scale), theme.SMALL)
         upper.move_to(g.point(c.duration / 2, 0.4 * self.f_top))
         lower.move_to(g.point(c.duration / 2, -0.4 * self.f_top))
         self._last_areas = VGroup(upper, lower)
