@@ -64,6 +64,7 @@ __all__ = [
     "Question",
     "SceneInfo",
     "check_order",
+    "check_with_core",
     "find_scenes",
     "lesson_for_scene",
     "load_lessons",
@@ -670,6 +671,24 @@ def _question(table: Any, *, lesson: str, scene: str) -> Question | None:
                               "digits, '-', '_' and '.' (it names the answer in the course's "
                               "records)", lesson=lesson, scene=scene)
     return Question(prompt, tuple(choices.items()))
+
+
+def check_with_core(params: LessonParams, question: Question | None, *,
+                    lesson: str | None = None, scene: str | None = None) -> str | None:
+    """The checks of a lesson that need the core, made before its first frame: its
+    parameters' :meth:`~scenes.kit.params.LessonParams.check_physics`, then its question's
+    answer, returned (None: it asks nothing).
+
+    Raises
+    ------
+    LessonError
+        Naming the lesson, the scene and the parameter or the question's choices.
+    """
+    try:
+        params.check_physics()
+    except LessonError as error:
+        raise error.within(lesson=lesson, scene=scene) from None
+    return None if question is None else question.answer_for(params, lesson=lesson, scene=scene)
 
 
 def load_lessons(path: str | os.PathLike[str] | None = None,

@@ -41,6 +41,7 @@ __all__ = [
     "LessonError",
     "LessonParams",
     "OneBallOnAnotherParams",
+    "SwingApex",
     "motion_claims",
     "param",
 ]
@@ -111,6 +112,8 @@ class ExpectedRun:
     e: float = 1.0
     gravity: float = 0.0
     drop_height: float | None = None
+    #: A contact that lasts (a spring bumper between the bodies): its spring constant, N/m.
+    stiffness: float | None = None
 
 
 @dataclass(frozen=True)
@@ -121,6 +124,20 @@ class Apexes:
     h: float
     e2: float
     marked: int
+
+
+@dataclass(frozen=True)
+class SwingApex:
+    """A ballistic pendulum the lesson swings, for ``verify``: a dart of mass ``m`` (kg) at
+    ``v`` (m/s) sticks in a block of mass ``M`` hanging at rest, and the pair swings up; verify
+    reads the apex from the video against ``H = V^2/(2 g)`` with ``V = m v/(m + M)``, worked out
+    by the core from these values alone."""
+
+    what: str
+    m: float
+    v: float
+    M: float
+    g: float
 
 
 class LessonParams:
@@ -195,6 +212,17 @@ class LessonParams:
         its file: the lessons file is read, and a render with nothing changed decided, without
         importing the core (the loader runs only what a parameter class's definition needs)."""
         return {}
+
+    def check_physics(self) -> None:
+        """The checks of these parameters that need the core's physics (raise
+        :meth:`fail` naming the parameter). They run where the lesson renders, before its first
+        frame (:func:`scenes.kit.lessons.check_with_core`), not when the lessons file is read;
+        as in :meth:`claims`, a subclass imports the core functions it calls inside this
+        method."""
+
+    def swings(self) -> list[SwingApex]:
+        """The ballistic pendulums the video swings to their apex (for verify)."""
+        return []
 
 
 def unit_of(cls: type, name: str) -> str:

@@ -59,7 +59,7 @@ from manim.mobject.opengl.opengl_mobject import OpenGLMobject
 from manim.mobject.text.tex_mobject import SingleStringMathTex
 
 from scenes.kit import theme
-from scenes.kit.lessons import Lesson, lesson_for_scene, make_params
+from scenes.kit.lessons import Lesson, check_with_core, lesson_for_scene, make_params
 from scenes.kit.params import LessonError
 from scenes.kit.skipping import SkippingRenderer
 from scenes.speech.soundtrack import NarratedLine, Soundtrack, SpokenCue
@@ -107,10 +107,10 @@ class TimelineScene(Scene):
                               lesson=self.lesson.name, scene=name)
         self.params = make_params(type(self).Params, self.lesson.values,
                                   lesson=self.lesson.name, scene=name)
-        #: The key of the right choice of the lesson's question, from the physics (a question
-        #: the numbers contradict fails here, before the first frame).
-        self.answer = None if self.lesson.question is None else \
-            self.lesson.question.answer_for(self.params, lesson=self.lesson.name, scene=name)
+        #: The key of the right choice of the lesson's question, from the physics (parameters
+        #: the core refuses, or a question the numbers contradict, fail here).
+        self.answer = check_with_core(self.params, self.lesson.question,
+                                      lesson=self.lesson.name, scene=name)
         #: The voice's files and cache (None: a silent video, captions paced for reading).
         self.narration = narration
         if "renderer" not in kwargs and config.renderer == RendererType.CAIRO:

@@ -23,6 +23,7 @@ from scenes.kit.lessons import (
     LESSONS_FILE_ENV,
     Lesson,
     check_order,
+    check_with_core,
     find_scenes,
     lesson_for_scene,
     load_lessons,
@@ -231,7 +232,9 @@ def test_a_bad_value_names_lesson_scene_parameter_value_and_range(
     path.write_text(f'[lessons.bad]\nscene = "{scene}"\ntitle = "T"\ndescription = "D"\n'
                     f"[lessons.bad.params]\n{text}\n", encoding="utf-8")
     with pytest.raises(LessonError) as info:
-        load_lessons(path)
+        # Checks that need the core are made before the first frame, not when the file is read.
+        lesson = load_lessons(path)["bad"]
+        check_with_core(lesson.params, lesson.question, lesson="bad", scene=scene)
     message = str(info.value)
     assert message.startswith(f"lesson 'bad' / scene {scene}: parameter {parameter} = ")
     assert allowed in message
