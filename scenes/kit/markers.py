@@ -115,6 +115,10 @@ class MarkerScene(LessonScene):
         self._marker_x[key] = x
         return dot
 
+    def layout_bodies(self) -> list[Mobject]:
+        """The runs' bodies and the markers' dots: no text may cover one."""
+        return [*super().layout_bodies(), *self._marker_dots.values()]
+
     def marker_x(self, key: str) -> float:
         """Where marker ``key`` is now (its x)."""
         return self._marker_x[key]
@@ -140,6 +144,7 @@ class MarkerScene(LessonScene):
         self.track_marker_moves.append(MarkerMove(frame0 / fps, self.frames / fps, x0, x1, key))
         # The runs and the other markers on screen rest meanwhile.
         self._record_holds(frame0, {id(m) for a in (move, *also) for m in a.mobject.get_family()})
+        self.check_layout()
         if subcaption:
             self.say(subcaption, at_frame=frame0)
 

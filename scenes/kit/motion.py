@@ -208,6 +208,10 @@ class LessonScene(TimelineScene):
             else:
                 self.track_holds.append(TrackHold(t0, t1, phys, key))
 
+    def layout_bodies(self) -> list[Mobject]:
+        """Every drawn body of every run: no text may cover one (the layout check)."""
+        return [m for drawn in self.track_mobjects.values() for m in drawn]
+
     # -- runs and motion -------------------------------------------------------------------
 
     def add_run(self, key: str, run: Any, bodies: Sequence[DrawnBody],
@@ -344,6 +348,7 @@ class LessonScene(TimelineScene):
                 TrackSegment(frame0 / fps, self.frames / fps, t0, t1, key))
         # The runs on screen that did not move were held at rest meanwhile.
         self._record_holds(frame0, set(), moved=keys)
+        self.check_layout()
         if subcaption:
             self.say(subcaption, at_frame=frame0, spoken=spoken)
         return t1

@@ -21,6 +21,11 @@
   (the pipeline publishes only finished renders, so nothing half-made is shown). The scene
   ends with a :class:`scenes.speech.soundtrack.Soundtrack` in ``self.soundtrack`` (None when
   silent).
+* Layout: after every ``play`` and ``wait`` the frame's texts and formulas are checked
+  (:mod:`scenes.kit.layout`: inside the usable frame, clear of each other and of the drawn
+  bodies); a frame that breaks it fails the lesson there, naming both texts and the time, as an
+  unsayable caption does. An overlap that is meant is declared where it is made
+  (:meth:`TimelineScene.allow_overlap`).
 * Narrating: :meth:`TimelineScene.narrate` plays animations while the voice says a caption,
   then holds the picture until the voice is done: the one call a lesson's story is told with.
 * Set-up: the constructor takes what the pipeline passes (``lesson``, ``narration``), checks
@@ -35,6 +40,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar, cast
 
@@ -44,7 +50,7 @@ from manim.constants import RendererType
 from manim.mobject.opengl.opengl_mobject import OpenGLMobject
 from manim.mobject.text.tex_mobject import SingleStringMathTex
 
-from scenes.kit import theme
+from scenes.kit import layout, theme
 from scenes.kit.lessons import Lesson, lesson_for_scene, make_params
 from scenes.kit.params import LessonError
 from scenes.kit.skipping import SkippingRenderer
@@ -57,6 +63,7 @@ __all__ = [
     "CAPTION_MIN_S",
     "NARRATION_PAUSE_S",
     "READING_WORDS_PER_SECOND",
+    "DeclaredOverlap",
     "TimelineScene",
 ]
 
@@ -68,6 +75,17 @@ CAPTION_LEAD_S = 0.5
 CAPTION_MIN_S = 2.0
 #: Narrated: the picture holds this long after a caption's speech ends, before the next one.
 NARRATION_PAUSE_S = 0.6
+
+
+@dataclass(frozen=True)
+class DeclaredOverlap:
+    """An overlap a scene declared (:meth:`TimelineScene.allow_overlap`): the two mobjects named,
+    why, and the pairs of texts (or text and body) it allows, by id."""
+
+    first: Mobject
+    second: Mobject
+    why: str
+    pairs: frozenset[frozenset[int]]
 
 
 class TimelineScene(Scene):
@@ -124,6 +142,13 @@ class TimelineScene(Scene):
         #: Every caption, as shown and as the voice says it (what a narrated render speaks,
         #: known also to a silent build).
         self.captions: list[tuple[str, str]] = []
+        #: Layout faults of a lesson in ``layout.LAYOUT_PENDING`` (any other fails at once),
+        #: each the first frame it was seen in.
+        self.layout_violations: list[layout.Violation] = []
+        self._layout_seen: set[tuple[str, int, int, str]] = set()
+        self._declared: list[DeclaredOverlap] = []
+        self._allowed: set[frozenset[int]] = set()
+        self._allowed_used: set[frozenset[int]] = set()
         camera = cast(Camera, self.camera)  # the Cairo camera: the renderer this kit uses
         camera.background_color = ManimColor(theme.BACKGROUND)
         camera.init_background()
@@ -140,6 +165,7 @@ class TimelineScene(Scene):
         """Compute the scene's physics from ``self.params`` (no drawing)."""
 
     def tear_down(self) -> None:
+        self._check_declarations()
         if self.narrator is not None:
             # A scene that ends on a caption still being spoken holds its last frame until the
             # voice is done: the video never cuts a sentence short.
@@ -187,10 +213,20 @@ class TimelineScene(Scene):
                 raise RuntimeError(f"FadeOut of {anim.mobject!r}, which is not on screen")
         n = self._n_frames(run_time)
         frame0 = self.frames
+        animations = [a for a in args if isinstance(a, Animation)]
+        # Where the texts that fade out were, before the play moves anything.
+        leaving = [g for g in (layout.glyphs_of(t) for t in layout.texts_in(
+            [cast(Mobject, a.mobject) for a in animations if a.is_remover()])) if g is not None]
         # Manim draws the frames t in arange(0, run_time, 1/fps): n - 1/2 frames give exactly n.
         super().play(*args, run_time=(n - 0.5) / self.frame_rate, **kwargs)
         self.frames = frame0 + n
-        self.after_frames(frame0, [a for a in args if isinstance(a, Animation)])
+        self.after_frames(frame0, animations)
+        if leaving:
+            arriving = list(layout.texts_in([cast(Mobject, a.mobject) for a in animations
+                                             if a.is_introducer()]))
+            self._layout_faults(layout.crossings(leaving, arriving, frame0 / self.frame_rate,
+                                                 self.video_duration))
+        self.check_layout()
         if subcaption:
             self.say(subcaption, at_frame=frame0, spoken=spoken)
 
@@ -214,10 +250,74 @@ class TimelineScene(Scene):
         Scene.play(self, Wait(run_time=(n + 0.5) / self.frame_rate, frozen_frame=True))
         self.frames = frame0 + n
         self.after_frames(frame0, [])
+        self.check_layout()
 
     def after_frames(self, frame0: int, animations: Sequence[Animation]) -> None:
         """Called after each ``play`` or ``wait`` drew frames ``frame0 .. self.frames - 1``, with
         the animations it played (none for a wait). The motion kit records rest holds here."""
+
+    # -- the layout check --------------------------------------------------------------------
+
+    def layout_bodies(self) -> list[Mobject]:
+        """The drawn bodies no text may cover (balls, blocks, markers: the motion kit's)."""
+        return []
+
+    def check_layout(self) -> None:
+        """Check the frame shown now (:mod:`scenes.kit.layout`): a fault fails the lesson,
+        unless the lesson is one of ``layout.LAYOUT_PENDING``, whose faults are recorded."""
+        texts = list(layout.texts_in(self.mobjects))
+        bodies = [b for b in self.layout_bodies() if self._on_screen(b)]
+        self._layout_faults(layout.violations(texts, bodies, self.video_duration))
+
+    def _layout_faults(self, faults: Sequence[layout.Violation]) -> None:
+        """Fail on the first fault not declared (record them all, for a pending lesson)."""
+        for fault in faults:
+            if fault.pair in self._allowed:
+                self._allowed_used.add(fault.pair)
+                continue
+            if self.lesson.name not in layout.LAYOUT_PENDING:
+                raise layout.LayoutError(fault.message(), lesson=self.lesson.name,
+                                         scene=type(self).__name__)
+            if fault.key not in self._layout_seen:
+                self._layout_seen.add(fault.key)
+                self.layout_violations.append(fault)
+
+    def _on_screen(self, mobject: Mobject) -> bool:
+        # Bodies are added whole, at the top level: the family search is the rare case.
+        return any(m is mobject for m in self.mobjects) or self.shows(mobject)
+
+    def allow_overlap(self, a: Mobject, b: Mobject, *, why: str) -> None:
+        """Declare that the texts and formulas of ``a`` may overlap those of ``b`` (or a drawn
+        body ``b``) from now on: an overlap that is meant, such as a cross-fade, declared where
+        it is made. Each must hold a text, a formula or be a drawn body; a declaration no frame
+        needed fails the lesson at its end."""
+        if not why.strip():
+            raise ValueError("allow_overlap needs why=...: say why the overlap is meant")
+        bodies = self.layout_bodies()
+        parties = []
+        for name, mobject in (("a", a), ("b", b)):
+            found = [mobject] if any(mobject is body for body in bodies) else \
+                list(layout.texts_in([mobject]))
+            if not found:
+                raise layout.LayoutError(
+                    f"allow_overlap({name}={mobject!r}) names no text, formula or drawn body: "
+                    "name the mobjects whose overlap is meant", lesson=self.lesson.name,
+                    scene=type(self).__name__)
+            parties.append(found)
+        pairs = frozenset(frozenset((id(x), id(y))) for x in parties[0] for y in parties[1]
+                          if x is not y)
+        self._declared.append(DeclaredOverlap(a, b, why, pairs))
+        self._allowed |= pairs
+
+    def _check_declarations(self) -> None:
+        """Every declared overlap was needed by some frame (a stale one is removed)."""
+        for declared in self._declared:
+            if not declared.pairs & self._allowed_used:
+                raise layout.LayoutError(
+                    f"the overlap declared between {layout.describe(declared.first)} and "
+                    f"{layout.describe(declared.second)} ({declared.why}) never happened: "
+                    "remove the allow_overlap call", lesson=self.lesson.name,
+                    scene=type(self).__name__)
 
     # -- what is shown ---------------------------------------------------------------------
 
