@@ -1,12 +1,14 @@
 """Bars for a total before and after a collision: momentum and kinetic energy as pictures.
 
-A totals chart is a small chart with a header and one row per moment ("before", "after"). Each row
-draws the bodies' shares of the total tip to tail on one axis, ball 1's share on the upper
-sub-row and ball 2's on the lower one starting where ball 1's ends, so that a negative share
-(a ball moving left) points back; a green tick across the row marks where the shares end, the
-total, written in the column on the right. Totals that are equal line up; kinetic energy
-lost in a collision is the grey gap between the "after" total and the "before" one, and its
-amount is written at the right end of the header.
+A totals chart is a small chart with a header and one row per moment ("before", "after"). In
+each row every body's share is its own bar from the zero line, ball 1's on top, ball 2's under
+it, each in its ball's share colour; under them the total, the sum, is a bar of its own in the
+highlight colour, from the same zero, and its value is written beside the row, in the column on
+the right. A share of the other sign (a ball moving left) points the other way from zero, so
+opposite momenta are seen as such instead of being added tip to tail, and totals that are
+equal have bars of one length. Kinetic energy lost in a collision is the grey rest of the
+"after" total's bar, up to where the "before" total ended, and its amount is written at the
+right end of the header.
 
 Every number comes from the caller (the core's momentum and kinetic energy) and is written by
 :mod:`scenes.kit.numbers`; the bars only draw them.
@@ -26,25 +28,27 @@ from scenes.kit.numbers import fmt, marked
 __all__ = [
     "BAR_HEIGHT",
     "CHART_WIDTH",
+    "MIN_BAR",
     "TotalsChart",
     "TotalsRow",
     "kept_bar",
     "totals_chart",
 ]
 
-#: Height of one share's bar, the gap between the two sub-rows and between rows (scene units).
-BAR_HEIGHT = 0.17
-SUB_ROW_GAP = 0.05
-ROW_GAP = 0.2
+#: Height of one bar, the gap between the bars of a row, and between rows (scene units).
+BAR_HEIGHT = 0.14
+SUB_ROW_GAP = 0.04
+ROW_GAP = 0.22
 HEADER_GAP = 0.14
 #: Width of a whole chart, and of its row-label column.
 CHART_WIDTH = 6.7
-LABEL_WIDTH = 1.25
+LABEL_WIDTH = 1.5
 COLUMN_GAP = 0.2
-#: The total's tick sticks out this far above and below the row.
+#: The zero line sticks out this far above and below the bars.
 TICK_OVERHANG = 0.06
-TICK_STROKE = 5
 ZERO_STROKE = 2
+#: A bar shorter than this (scene units) is not drawn: its share is zero on screen.
+MIN_BAR = 1e-3
 
 
 @dataclass(frozen=True)
@@ -100,13 +104,8 @@ def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bo
     bar_width = width - LABEL_WIDTH - total_width - 2 * COLUMN_GAP
     if bar_width <= 1.0:
         raise ValueError(f"chart {title!r} is too narrow for its totals")
-    # The axis covers 0 and every partial sum of every row.
-    ends = [0.0]
-    for r in rows:
-        running = 0.0
-        for x in r.shares:
-            running += x
-            ends.append(running)
+    # The axis covers 0, every share and every total: each bar starts at zero.
+    ends = [0.0, *(x for r in rows for x in r.shares), *totals]
     lo, hi = min(ends), max(ends)
     per_unit = bar_width / (hi - lo) if hi > lo else 0.0
     x_zero = LABEL_WIDTH + COLUMN_GAP - lo * per_unit
@@ -114,32 +113,32 @@ def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bo
 
     header = theme.text(title, theme.SMALL, theme.MUTED)
     header.move_to((0.0, 0.0, 0.0), aligned_edge=UP + LEFT)
-    row_height = n_bodies * BAR_HEIGHT + (n_bodies - 1) * SUB_ROW_GAP
+    # One bar per body, then the total's.
+    n_bars = n_bodies + 1
+    bars_height = n_bars * BAR_HEIGHT + (n_bars - 1) * SUB_ROW_GAP
+    labels = [theme.text(r.label, theme.SMALL) for r in rows]
+    texts_height = max(m.height for m in (*labels, *(theme.text(w, theme.SMALL)
+                                                     for w in written)))
+    row_height = max(bars_height, texts_height)
     top = -header.height - HEADER_GAP
     drawn_rows = []
-    centres = []
-    for k, (r, total_text) in enumerate(zip(rows, written, strict=True)):
-        y_top = top - k * (row_height + ROW_GAP)
-        centre = y_top - row_height / 2
-        centres.append(centre)
+    total_ys = []
+    for k, (r, label, total_text) in enumerate(zip(rows, labels, written, strict=True)):
+        centre = top - k * (row_height + ROW_GAP) - row_height / 2
+        y_first = centre + bars_height / 2 - BAR_HEIGHT / 2
         parts: list[VMobject] = []
-        label = theme.text(r.label, theme.SMALL)
         label.move_to((0.0, centre, 0.0), aligned_edge=LEFT)
         parts.append(label)
-        running = 0.0
-        for i, x in enumerate(r.shares):
-            y = y_top - i * (BAR_HEIGHT + SUB_ROW_GAP) - BAR_HEIGHT / 2
-            if abs(x) * per_unit > 1e-3:
+        values = [*r.shares, r.total]
+        colours = [*theme.BALL_SHARE_COLOURS[:n_bodies], theme.HIGHLIGHT]
+        for i, (x, colour) in enumerate(zip(values, colours, strict=True)):
+            y = y_first - i * (BAR_HEIGHT + SUB_ROW_GAP)
+            if abs(x) * per_unit > MIN_BAR:
                 bar = Rectangle(width=abs(x) * per_unit, height=BAR_HEIGHT, stroke_width=0,
-                                fill_color=theme.BALL_SHARE_COLOURS[i], fill_opacity=1.0)
-                bar.move_to((x_zero + (running + x / 2) * per_unit, y, 0.0))
+                                fill_color=colour, fill_opacity=1.0)
+                bar.move_to((x_zero + x / 2 * per_unit, y, 0.0))
                 parts.append(bar)
-            running += x
-        x_end = x_zero + running * per_unit
-        tick = Line((x_end, y_top + TICK_OVERHANG, 0.0),
-                    (x_end, y_top - row_height - TICK_OVERHANG, 0.0),
-                    color=theme.HIGHLIGHT, stroke_width=TICK_STROKE)
-        parts.append(tick)
+        total_ys.append(y_first - n_bodies * (BAR_HEIGHT + SUB_ROW_GAP))
         total = theme.text(total_text, theme.SMALL, theme.HIGHLIGHT)
         total.move_to((x_total, centre, 0.0), aligned_edge=LEFT)
         parts.append(total)
@@ -151,9 +150,9 @@ def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bo
     if lost_text is not None:
         x_after = x_zero + totals[-1] * per_unit
         x_before = x_zero + totals[0] * per_unit
-        gap = Rectangle(width=abs(x_before - x_after), height=row_height, stroke_width=0,
+        gap = Rectangle(width=abs(x_before - x_after), height=BAR_HEIGHT, stroke_width=0,
                         fill_color=theme.LOST, fill_opacity=1.0)
-        gap.move_to(((x_before + x_after) / 2, centres[-1], 0.0))
+        gap.move_to(((x_before + x_after) / 2, total_ys[-1], 0.0))
         # At the end of the header, in the gap's grey: the difference of the two totals.
         words = theme.text(lost_text, theme.SMALL, theme.MUTED)
         words.move_to((width, 0.0, 0.0), aligned_edge=UP + RIGHT)
