@@ -200,6 +200,11 @@ def glyphs_of(text: Mobject) -> Glyphs | None:
     starts = np.cumsum([0] + [len(p) for p in parts[:-1]])
     lows = np.minimum.reduceat(points, starts, axis=0)
     highs = np.maximum.reduceat(points, starts, axis=0)
+    # A text set without ligatures keeps an empty dot for each space: no glyph.
+    drawn = np.any(highs > lows, axis=1)
+    if not drawn.any():
+        return None
+    lows, highs = lows[drawn], highs[drawn]
     boxes = np.concatenate([lows, highs], axis=1)
     box = np.array([*lows.min(axis=0), *highs.max(axis=0)])
     return Glyphs(text, boxes, box)

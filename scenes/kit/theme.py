@@ -38,12 +38,32 @@ The ball colours (``BALL_COLOURS``) and the plot marker's colour (``MARKER``) ar
 nothing else. A bar standing for a ball's share of a total uses a dimmed ball colour
 (``BALL_SHARE_COLOURS``), far enough from the ball's own (more than 100 in 8-bit RGB, against the
 checker's tolerance of 40) never to be taken for it.
+
+Text colours
+------------
+Every text and formula is drawn in one of ``TEXT_COLOURS``, each at least ``MIN_CONTRAST``
+(4.5:1, WCAG 2.1 AA for text) against ``BACKGROUND`` (tests/scenes/test_theme_colours.py).
+``HIGHLIGHT`` writes the numbers put into formulas, in the thin strokes of TeX's digits: it is
+Okabe and Ito's bluish green made lighter, to 7:1 (AAA), because at 5.4:1 it read as dim.
+
+Symbols carry their body's colour
+---------------------------------
+The symbols of body 1 and body 2 (m₁, u₁, v₁ and m₂, u₂, v₂; in LaTeX ``m_1``, ``u_1^{2}``, ...)
+are drawn in ``SYMBOL_COLOURS``, in every text (:func:`text`) and formula (:func:`formula`), by
+the kit: each is its ball's hue made lighter, so that a learner ties the symbol to its ball,
+more than 100 in 8-bit RGB from the ball's own colour (as the share colours) so that verify
+never takes a symbol for a ball. Only the colour changes, never the glyphs' layout: a formula
+is typeset once with the symbols marked as groups (Manim's ``substrings_to_isolate``, which
+adds no box), and a text's glyphs are coloured one by one after Pango laid them out.
+Capital M and a bare m name different bodies in different lessons (the dart, the tennis
+ball), so they are a lesson's to colour, not the kit's.
 """
 
 from __future__ import annotations
 
 import functools
 import math
+import re
 from collections.abc import Sequence
 from typing import Any, TypeVar
 
@@ -81,6 +101,7 @@ __all__ = [
     "LOST",
     "MARKER",
     "MATH",
+    "MIN_CONTRAST",
     "MUTED",
     "RAIL",
     "RAIL_HALF_WIDTH",
@@ -90,10 +111,12 @@ __all__ = [
     "SMALL",
     "STAGE_BOTTOM",
     "STAGE_TOP",
+    "SYMBOL_COLOURS",
     "TAKEAWAY_WIDTH",
     "TAKEAWAY_Y",
     "TEXT",
     "TEXT_CACHE_SIZE",
+    "TEXT_COLOURS",
     "TITLE",
     "TITLE_BOTTOM",
     "TITLE_Y",
@@ -108,6 +131,8 @@ __all__ = [
     "lines",
     "rail",
     "slowed_label",
+    "symbol_spans",
+    "tex_symbols",
     "text",
     "wall",
 ]
@@ -137,8 +162,16 @@ MARKER = VERMILLION
 # White arrows: their antialiased and chroma-subsampled edges stay grey, never ball-coloured
 # (yellow edges decode close to orange in H.264).
 ARROW = TEXT
-HIGHLIGHT = BLUISH_GREEN
+#: Okabe-Ito bluish green, lighter: the numbers put into formulas (see "Text colours").
+HIGHLIGHT = "#00BA88"
 LIMIT = REDDISH_PURPLE
+#: The symbols of ball 1 and ball 2 in texts and formulas: each ball's hue, lighter (RGB
+#: distance 135 and 117 from the ball colours; see "Symbols carry their body's colour").
+SYMBOL_COLOURS = ("#FFD27A", "#BDE6FF")
+#: Every colour a text or formula may be drawn in.
+TEXT_COLOURS = (TEXT, MUTED, HIGHLIGHT, LIMIT, *SYMBOL_COLOURS)
+#: Least contrast of a text colour against the background (WCAG 2.1 AA for text).
+MIN_CONTRAST = 4.5
 RAIL = "#6E7681"
 FLOOR = "#8B949E"
 WALL_FILL = "#262C33"
@@ -228,15 +261,68 @@ def _without_svg_paths(glyphs: _Glyphs) -> _Glyphs:
     return glyphs
 
 
+#: A body's symbol in a text: m, u or v with the subscript 1 or 2, not inside a word.
+_TEXT_SYMBOL = re.compile(r"(?<![^\W\d_])[muv]([₁₂])")
+#: The same in LaTeX as the derivations print it (``m_1``, ``u_{2}``), with its power if it has
+#: one (``u_1^{2}``: the power is typeset with the symbol, so it is marked with it).
+_TEX_SYMBOL = re.compile(r"(?<![\\A-Za-z])[muv]_(?:\{([12])\}|([12]))(?:\^(?:\{[^{}]*\}|[0-9]))?")
+
+
+def symbol_spans(content: str) -> list[tuple[int, int, int]]:
+    """``(start, end, body)`` of each body's symbol in a text (body 0 or 1)."""
+    return [(m.start(), m.end(), "₁₂".index(m[1])) for m in _TEXT_SYMBOL.finditer(content)]
+
+
+def tex_symbols(latex: str) -> dict[str, int]:
+    r"""Each body's symbol in a formula's LaTeX, as written there, and its body (0 or 1).
+
+    Manim finds what it isolates by plain search, earliest and longest first; a symbol's
+    letters inside something else (``\mu_1``) would be coloured too, so that is refused."""
+    found = {m[0]: int(m[1] or m[2]) - 1 for m in _TEX_SYMBOL.finditer(latex)}
+    spans = [(m.start(), m.end()) for m in _TEX_SYMBOL.finditer(latex)]
+    # Manim's search (MathTex._locate_first_match), replayed: it must find exactly those.
+    searched, at = [], 0
+    while found:
+        hits = [(latex.find(k, at), -len(k)) for k in found if latex.find(k, at) >= 0]
+        if not hits:
+            break
+        start, length = min(hits)
+        searched.append((start, start - length))
+        at = start - length
+    if searched != spans:
+        raise ValueError(f"formula {latex!r}: a body's symbol's letters also stand inside "
+                         "another symbol; colouring them would colour that one too")
+    return found
+
+
+def _coloured_symbols(made: Text, content: str) -> Text:
+    """``made`` with each body's symbol in its colour, glyph by glyph: a text's glyphs are its
+    characters other than spaces, in order, when nothing is set as a ligature (and with
+    ligatures off Manim keeps an empty placeholder for each space, so one per character)."""
+    if len(made.submobjects) == len(content):
+        index = {k: k for k in range(len(content))}
+    else:
+        index = {k: n for n, k in enumerate(k for k, ch in enumerate(content)
+                                            if not ch.isspace())}
+    for start, end, body in symbol_spans(content):
+        for k in range(start, end):
+            made.submobjects[index[k]].set_color(SYMBOL_COLOURS[body])
+    return made
+
+
 @functools.lru_cache(maxsize=TEXT_CACHE_SIZE)
 def _made_text(content: str, size: int, colour: str, options: tuple[tuple[str, Any], ...]
                ) -> Text:
-    return _without_svg_paths(
-        Text(content, font=FONT, font_size=size, color=colour, **dict(options)))
+    made = Text(content, font=FONT, font_size=size, color=colour, **dict(options))
+    if symbol_spans(content) and len(made.submobjects) != len(made.text):
+        # Pango set letters as one glyph ("fi"): apart, each glyph is one character again.
+        made = Text(content, font=FONT, font_size=size, color=colour,
+                    **{**dict(options), "disable_ligatures": True})
+    return _without_svg_paths(_coloured_symbols(made, content))
 
 
 def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -> Text:
-    """Text in the lesson font (Pango, no LaTeX).
+    """Text in the lesson font (Pango, no LaTeX); each body's symbol in its colour.
 
     Each distinct text is made once per process and copied (as Manim's own SVG cache does for
     formulas): parsing Pango's SVG is most of the cost, a copy a tenth of it, and many texts
@@ -253,11 +339,18 @@ def text(content: str, size: int = BODY, colour: str = TEXT, **kwargs: object) -
 def _made_formula(latex: str, colour: str, size: int) -> MathTex:
     # Not in Manim's own SVG cache: this function's cache holds each formula once already, and
     # Manim's would first deep-copy the new glyphs with their parsed paths (0.1 s a formula).
-    return _without_svg_paths(MathTex(latex, font_size=size, color=colour, use_svg_cache=False))
+    # The symbols are isolated (marked groups in the one compile, no box of their own) and
+    # coloured; tex_string stays the derivation's LaTeX.
+    symbols = tex_symbols(latex)
+    return _without_svg_paths(MathTex(
+        latex, font_size=size, color=colour, use_svg_cache=False,
+        substrings_to_isolate=list(symbols),
+        tex_to_color_map={symbol: SYMBOL_COLOURS[body] for symbol, body in symbols.items()}))
 
 
 def formula(latex: str, colour: str = TEXT, size: int = MATH) -> MathTex:
-    """A formula: the LaTeX of a checked derivation step (never typed in a scene).
+    """A formula: the LaTeX of a checked derivation step (never typed in a scene); each
+    body's symbol in its colour.
 
     Made once per process and copied, as :func:`text` is: Manim's own SVG cache would copy its
     glyphs with their parsed paths each time (see :func:`_without_svg_paths`)."""

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import colorsys
 import math
 
 import pytest
@@ -161,7 +162,13 @@ def test_the_ball_colours_are_okabe_ito_and_reserved_for_balls() -> None:
     others = {theme.ARROW, theme.HIGHLIGHT, theme.LIMIT, theme.TEXT, theme.MUTED, theme.RAIL,
               theme.FLOOR, theme.WALL_FILL, theme.BACKGROUND}
     assert not set(theme.BALL_COLOURS) & others
-    assert {theme.HIGHLIGHT, theme.LIMIT} <= okabe_ito
+    assert theme.LIMIT in okabe_ito
+    # The highlight is Okabe and Ito's bluish green, lighter (tests/scenes/test_theme_colours.py:
+    # its contrast): the same hue.
+    (hue, lightness), (okabe_hue, okabe_lightness) = (
+        colorsys.rgb_to_hls(*(int(c.lstrip("#")[k:k + 2], 16) / 255 for k in (0, 2, 4)))[:2]
+        for c in (theme.HIGHLIGHT, "#009E73"))
+    assert abs(hue - okabe_hue) * 360 < 2 and lightness > okabe_lightness
 
 
 def test_a_drawn_ball_has_no_outline_so_its_edge_is_its_radius() -> None:
