@@ -1,14 +1,14 @@
 """Bars for a total before and after a collision: momentum and kinetic energy as pictures.
 
-A totals chart is a small chart with a header and one row per moment ("before", "after"). In
-each row every body's share is its own bar from the zero line, ball 1's on top, ball 2's under
-it, each in its ball's share colour; under them the total, the sum, is a bar of its own in the
-highlight colour, from the same zero, and its value is written beside the row, in the column on
-the right. A share of the other sign (a ball moving left) points the other way from zero, so
-opposite momenta are seen as such instead of being added tip to tail, and totals that are
-equal have bars of one length. Kinetic energy lost in a collision is the grey rest of the
-"after" total's bar, up to where the "before" total ended, and its amount is written at the
-right end of the header.
+A totals chart is a small chart with a header (the quantity and its unit) and one row per
+moment ("before", "after"). In each row every body's share is its own bar from the zero line,
+ball 1's on top, ball 2's under it, each in its ball's share colour; under them the total, the
+sum, is a bar of its own in the highlight colour, from the same zero, and its value is written
+beside the row, in the column on the right. A share of the other sign (a ball moving left)
+points the other way from zero, so opposite momenta are seen as such instead of being added
+tip to tail, and totals that are equal have bars of one length. Kinetic energy lost in a
+collision is a last row, "lost": one grey bar from the same zero, as long as the "before" total
+is longer than the "after" one, its amount beside it.
 
 Every number comes from the caller (the core's momentum and kinetic energy) and is written by
 :mod:`scenes.kit.numbers`; the bars only draw them.
@@ -20,10 +20,10 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from manim import DOWN, LEFT, RIGHT, UP, Line, Mobject, Rectangle, VGroup, VMobject
+from manim import DOWN, LEFT, UP, Line, Mobject, Rectangle, VGroup, VMobject
 
 from scenes.kit import theme
-from scenes.kit.numbers import fmt, marked
+from scenes.kit.numbers import UNITS, fmt, marked
 
 __all__ = [
     "BAR_HEIGHT",
@@ -38,11 +38,11 @@ __all__ = [
 #: Height of one bar, the gap between the bars of a row, and between rows (scene units).
 BAR_HEIGHT = 0.14
 SUB_ROW_GAP = 0.04
-ROW_GAP = 0.22
-HEADER_GAP = 0.14
-#: Width of a whole chart, and of its row-label column.
+ROW_GAP = 0.15
+HEADER_GAP = 0.1
+#: Width of a whole chart, and of its row-label column ("before" at ``theme.SMALL``).
 CHART_WIDTH = 6.7
-LABEL_WIDTH = 1.5
+LABEL_WIDTH = 1.9
 COLUMN_GAP = 0.2
 #: The zero line sticks out this far above and below the bars.
 TICK_OVERHANG = 0.06
@@ -65,7 +65,7 @@ class TotalsRow:
 
 class TotalsChart(VGroup):
     """A chart as drawn: ``header`` and one group per row in ``rows`` (fade them in one by
-    one); ``lost`` is the grey bar of what the last row lacks of the first, if drawn."""
+    one); ``lost`` is the row of what the last row lacks of the first, if drawn."""
 
     def __init__(self, header: VMobject, rows: Sequence[VGroup], zero: VMobject,
                  lost: VGroup | None) -> None:
@@ -84,9 +84,10 @@ def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bo
                  lost: float | None = None, width: float = CHART_WIDTH) -> TotalsChart:
     """A chart of ``rows`` (see the module docstring), its top-left corner at the origin.
 
-    ``unit`` is a key of :data:`scenes.kit.numbers.UNITS`; ``signed`` writes the totals with
-    their sign (momentum). With ``lost`` (the core's kinetic energy lost) the last row shows in
-    grey how much less its total is than the first row's, and the header writes it.
+    ``title`` names the quantity and ``unit`` (a key of :data:`scenes.kit.numbers.UNITS`) is
+    written after it, once: the totals are numbers in it, so that the bars keep the width.
+    ``signed`` writes the totals with their sign (momentum). With ``lost`` (the core's kinetic
+    energy lost) a last row shows it, in grey.
     """
     if not rows or any(len(r.shares) != len(rows[0].shares) for r in rows):
         raise ValueError("a chart needs rows with one share per body each")
@@ -96,11 +97,14 @@ def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bo
     # Values smaller than a billionth of the largest are rounding residue (numbers rule 4).
     scale = max(max(abs(x) for r in rows for x in r.shares), 1e-300)
     totals = [r.total for r in rows]
-    written = [marked(t, unit, signed=signed, scale=scale) for t in totals]
+    written = [marked(t, signed=signed, scale=scale) for t in totals]
     lost_text = None
     if lost is not None and fmt(lost, scale=scale) != "0":
-        lost_text = f"lost {marked(lost, unit, scale=scale)}"
-    total_width = max(theme.text(w, theme.SMALL).width for w in written)
+        lost_text = marked(lost, scale=scale)
+    numbers = [theme.text(w, theme.SMALL, theme.HIGHLIGHT) for w in written]
+    total_width = max(m.width for m in numbers)
+    if lost_text is not None:
+        total_width = max(total_width, theme.text(lost_text, theme.SMALL).width)
     bar_width = width - LABEL_WIDTH - total_width - 2 * COLUMN_GAP
     if bar_width <= 1.0:
         raise ValueError(f"chart {title!r} is too narrow for its totals")
@@ -111,19 +115,16 @@ def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bo
     x_zero = LABEL_WIDTH + COLUMN_GAP - lo * per_unit
     x_total = LABEL_WIDTH + bar_width + 2 * COLUMN_GAP
 
-    header = theme.text(title, theme.SMALL, theme.MUTED)
+    header = theme.text(f"{title}, {UNITS[unit]}", theme.SMALL, theme.MUTED)
     header.move_to((0.0, 0.0, 0.0), aligned_edge=UP + LEFT)
-    # One bar per body, then the total's.
+    # One bar per body, then the total's; a row as tall as its words.
     n_bars = n_bodies + 1
     bars_height = n_bars * BAR_HEIGHT + (n_bars - 1) * SUB_ROW_GAP
     labels = [theme.text(r.label, theme.SMALL) for r in rows]
-    texts_height = max(m.height for m in (*labels, *(theme.text(w, theme.SMALL)
-                                                     for w in written)))
-    row_height = max(bars_height, texts_height)
+    row_height = max(bars_height, *(m.height for m in (*labels, *numbers)))
     top = -header.height - HEADER_GAP
     drawn_rows = []
-    total_ys = []
-    for k, (r, label, total_text) in enumerate(zip(rows, labels, written, strict=True)):
+    for k, (r, label, total) in enumerate(zip(rows, labels, numbers, strict=True)):
         centre = top - k * (row_height + ROW_GAP) - row_height / 2
         y_first = centre + bars_height / 2 - BAR_HEIGHT / 2
         parts: list[VMobject] = []
@@ -138,28 +139,30 @@ def totals_chart(title: str, rows: Sequence[TotalsRow], unit: str, *, signed: bo
                                 fill_color=colour, fill_opacity=1.0)
                 bar.move_to((x_zero + x / 2 * per_unit, y, 0.0))
                 parts.append(bar)
-        total_ys.append(y_first - n_bodies * (BAR_HEIGHT + SUB_ROW_GAP))
-        total = theme.text(total_text, theme.SMALL, theme.HIGHLIGHT)
         total.move_to((x_total, centre, 0.0), aligned_edge=LEFT)
         parts.append(total)
         drawn_rows.append(VGroup(*parts))
-    bottom = top - len(rows) * row_height - (len(rows) - 1) * ROW_GAP
+    n_rows = len(rows) + (lost_text is not None)
+    bottom = top - n_rows * row_height - (n_rows - 1) * ROW_GAP
     zero = Line((x_zero, top + TICK_OVERHANG, 0.0), (x_zero, bottom - TICK_OVERHANG, 0.0),
                 color=theme.MUTED, stroke_width=ZERO_STROKE)
-    lost_bar = None
-    if lost_text is not None:
-        x_after = x_zero + totals[-1] * per_unit
-        x_before = x_zero + totals[0] * per_unit
-        gap = Rectangle(width=abs(x_before - x_after), height=BAR_HEIGHT, stroke_width=0,
-                        fill_color=theme.LOST, fill_opacity=1.0)
-        gap.move_to(((x_before + x_after) / 2, total_ys[-1], 0.0))
-        # At the end of the header, in the gap's grey: the difference of the two totals.
-        words = theme.text(lost_text, theme.SMALL, theme.MUTED)
-        words.move_to((width, 0.0, 0.0), aligned_edge=UP + RIGHT)
-        if words.get_left()[0] < header.get_right()[0] + COLUMN_GAP:
-            raise ValueError(f"chart {title!r}: no room for {lost_text!r} beside the header")
-        lost_bar = VGroup(gap, words)
-    return TotalsChart(header, drawn_rows, zero, lost_bar)
+    lost_row = None
+    if lost_text is not None and lost is not None:
+        centre = bottom + row_height / 2
+        name = theme.text("lost", theme.SMALL, theme.MUTED)
+        name.move_to((0.0, centre, 0.0), aligned_edge=LEFT)
+        lost_parts: list[VMobject] = [name]
+        # As long as the first total is longer than the last (the core's amount, the same).
+        if lost * per_unit > MIN_BAR:
+            grey = Rectangle(width=lost * per_unit, height=BAR_HEIGHT, stroke_width=0,
+                             fill_color=theme.LOST, fill_opacity=1.0)
+            grey.move_to((x_zero + lost / 2 * per_unit, centre, 0.0))
+            lost_parts.append(grey)
+        amount = theme.text(lost_text, theme.SMALL, theme.MUTED)
+        amount.move_to((x_total, centre, 0.0), aligned_edge=LEFT)
+        lost_parts.append(amount)
+        lost_row = VGroup(*lost_parts)
+    return TotalsChart(header, drawn_rows, zero, lost_row)
 
 
 def kept_bar(before: float, after: float, unit: str, *, width: float,

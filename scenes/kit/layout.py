@@ -11,6 +11,9 @@ is geometry: no pixel is drawn). What it asks of every ``Text`` and ``MathTex`` 
   controls.
 * **Clear of every other text and formula**, and **of every drawn body** (a ball, a block, a
   plot's marker: what verify finds by its colour, and what a label covering it would hide).
+* **Not smaller than legible**: a text drawn at least at ``theme.SMALL``, a formula at least at
+  ``theme.MATH_SMALLEST`` (a lowercase x-height of 14 px in a 640 px wide player), however it
+  was shrunk to fit.
 * **No cross-fade of texts over each other** unless declared: a play that fades a text out
   where it fades another in shows both, half drawn, one over the other (:func:`crossings`:
   the leaving text where it was against the arriving one where it ends). A text replaced by
@@ -44,14 +47,19 @@ violations are recorded, not raised.
 
 from __future__ import annotations
 
+import functools
+import tomllib
+import weakref
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from manim import Circle, Mobject, Text, config
 from manim.mobject.text.tex_mobject import SingleStringMathTex
 
 from scenes.kit import theme
+from scenes.kit.lessons import DEFAULT_LESSONS_FILE
 from scenes.kit.params import LessonError
 
 __all__ = [
@@ -59,12 +67,14 @@ __all__ = [
     "EDGE_SLACK",
     "LAYOUT_PENDING",
     "SHOWN_CHARS",
+    "SIZE_SLACK",
     "Glyphs",
     "LayoutError",
     "Violation",
     "crossings",
     "describe",
     "glyphs_of",
+    "is_pending",
     "texts_in",
     "violations",
 ]
@@ -79,17 +89,37 @@ CLEARANCE = 0.05
 EDGE_SLACK = 1e-6
 #: A text is named in a message by its first characters.
 SHOWN_CHARS = 40
+#: How much under its least size a text may be drawn: rounding only.
+SIZE_SLACK = 1e-3
 
 #: Lessons whose frames are known to break the layout check: their violations are recorded in
 #: ``scene.layout_violations`` instead of failing the render, so that the suite stays green
-#: while their layouts are redone (tests/scenes/test_layout.py lists what each still breaks,
-#: and fails when a listed lesson passes, so that it leaves this set). This set must end
-#: empty: it is the list of lessons still to fix, not an exemption.
+#: while their layouts are redone (``python tests/layout_report.py`` lists what each still
+#: breaks; tests/scenes/test_layout.py fails when a listed lesson passes, so that it leaves
+#: this set). A scene that draws a pending lesson's scene (a subclass of it) is pending too,
+#: whatever its lesson. This set must end empty: it is the list of lessons still to fix, not an
+#: exemption.
 LAYOUT_PENDING: frozenset[str] = frozenset({
     "ball-stack-drop", "dart-and-block", "elastic-collision-formulas", "energy-transfer",
     "equal-mass-exchange", "heavy-on-light-twice-u", "impulse-landing", "light-on-heavy-rebound",
     "rebound-height-derivation", "restitution-compared",
 })
+
+
+def is_pending(lesson: str, scene: type) -> bool:
+    """Whether faults of ``lesson`` drawn by ``scene`` are recorded instead of raised: the
+    lesson is in :data:`LAYOUT_PENDING`, or ``scene`` draws a pending lesson's scene."""
+    if lesson in LAYOUT_PENDING:
+        return True
+    drawn = {k.__name__ for k in scene.__mro__}
+    return bool(drawn & _scenes_of(LAYOUT_PENDING))
+
+
+@functools.lru_cache(maxsize=4)
+def _scenes_of(lessons: frozenset[str]) -> frozenset[str]:
+    """The scenes of ``lessons`` in the lessons file (its tables read, nothing checked)."""
+    tables = tomllib.loads(DEFAULT_LESSONS_FILE.read_text(encoding="utf-8"))["lessons"]
+    return frozenset(tables[name]["scene"] for name in lessons if name in tables)
 
 
 class LayoutError(LessonError):
@@ -111,10 +141,10 @@ class Glyphs:
 class Violation:
     """One broken rule in one frame: ``kind`` is "overlap" (``first`` and ``second`` texts),
     "crossfade" (``first`` fades out over ``second`` fading in, in the same play; ``edge`` says
-    from when to when), "body" (``first`` a text, ``second`` a drawn body) or "edge" (``first``
-    a text, ``edge`` the band it leaves); ``where`` is the scene point of the overlap or of the
-    glyph farthest out; ``detail`` says by how much; ``at_s`` is the time in the video (a
-    cross-fade's start)."""
+    from when to when), "body" (``first`` a text, ``second`` a drawn body), "edge" (``first``
+    a text, ``edge`` the band it leaves) or "size" (``first`` drawn too small); ``where`` is
+    the scene point of the overlap or of the glyph farthest out; ``detail`` says by how much;
+    ``at_s`` is the time in the video (a cross-fade's start)."""
 
     kind: str
     first: Mobject
@@ -146,7 +176,10 @@ class Violation:
                     "where it is made: self.allow_overlap(a, b, why=...)")
         if self.kind == "edge":
             return (f"{when}, {describe(self.first)} leaves the usable frame: {self.detail} "
-                    f"({place}); move or shrink it")
+                    f"({place}); move it, or give it room")
+        if self.kind == "size":
+            return (f"{when}, {describe(self.first)} is too small to read on a phone "
+                    f"({place}): {self.detail}; give it room instead of shrinking it")
         what = "the drawn body " + repr(self.second) if self.kind == "body" else \
             describe(self.second) if self.second is not None else "?"
         return (f"{when}, {describe(self.first)} overlaps {what} {place}: {self.detail}; move "
@@ -159,10 +192,10 @@ def is_text(mobject: Mobject) -> bool:
     return isinstance(mobject, Text | SingleStringMathTex)
 
 
-def texts_in(mobjects: Iterable[Mobject]) -> Iterator[Mobject]:
+def texts_in(mobjects: Iterable[Mobject], seen: set[int] | None = None) -> Iterator[Mobject]:
     """The texts and formulas in ``mobjects`` and their families, outermost only (a formula's
-    parts are the formula), each once."""
-    seen: set[int] = set()
+    parts are the formula), each once; ``seen`` collects the ids of every other mobject met."""
+    seen = set() if seen is None else seen
     stack = list(mobjects)[::-1]
     while stack:
         mobject = stack.pop()
@@ -191,9 +224,34 @@ def describe(mobject: Mobject | None) -> str:
     return f"{kind} {content!r}"
 
 
+#: The glyphs of each text last measured, with the point arrays they were measured from:
+#: Manim replaces a mobject's point array whenever it moves or scales it, so the same arrays
+#: mean the same glyphs (the check runs after every play, on texts that mostly stay put).
+_MEASURED: weakref.WeakKeyDictionary[Mobject, tuple[tuple[np.ndarray, ...], Glyphs | None]] = \
+    weakref.WeakKeyDictionary()
+
+
 def glyphs_of(text: Mobject) -> Glyphs | None:
     """The glyph boxes of ``text`` (None if it has no glyph with points)."""
-    parts = [m.points for m in text.get_family() if len(m.points)]
+    # The family walked by hand: Manim's get_family also removes repeats, which a text has
+    # none of, at several times the cost.
+    parts, stack = [], [text]
+    while stack:
+        part = stack.pop()
+        if len(part.points):
+            parts.append(part.points)
+        stack.extend(reversed(part.submobjects))
+    known = _MEASURED.get(text)
+    if known is not None and len(known[0]) == len(parts) and \
+            all(a is b for a, b in zip(known[0], parts, strict=True)):
+        return known[1]
+    measured = _measure(text, parts)
+    _MEASURED[text] = (tuple(parts), measured)
+    return measured
+
+
+def _measure(text: Mobject, parts: list[np.ndarray]) -> Glyphs | None:
+    """The glyph boxes of ``text`` from the point arrays of its family."""
     if not parts:
         return None
     points = np.concatenate(parts)[:, :2]
@@ -251,18 +309,21 @@ def _overlap_between(a: Glyphs, b: Glyphs) -> tuple[tuple[float, float], str] | 
     return ((x0 + x1) / 2, (y0 + y1) / 2), detail
 
 
-def _body_shape(body: Mobject) -> tuple[str, np.ndarray]:
-    """("disc", [cx, cy, r]) for a ball or marker, ("box", [x0, y0, x1, y1]) for a block."""
+def _body_shape(body: Mobject) -> tuple[str, np.ndarray, np.ndarray]:
+    """("disc", [cx, cy, r], box) for a ball or marker, ("box", box, box) for a block; box is
+    [x0, y0, x1, y1]."""
+    points = body.points[:, :2]
+    box = np.array([*points.min(axis=0), *points.max(axis=0)])
     if isinstance(body, Circle):
-        centre = body.get_center()
-        return "disc", np.array([centre[0], centre[1], body.width / 2])
-    return "box", np.array([*body.get_corner(np.array([-1.0, -1.0, 0.0]))[:2],
-                            *body.get_corner(np.array([1.0, 1.0, 0.0]))[:2]])
+        return "disc", np.array([(box[0] + box[2]) / 2, (box[1] + box[3]) / 2,
+                                 (box[2] - box[0]) / 2]), box
+    return "box", box, box
 
 
-def _on_body(text: Glyphs, body: Mobject) -> tuple[tuple[float, float], str] | None:
-    """Where a glyph of ``text`` comes closer than the clearance to ``body``, if it does."""
-    shape, geometry = _body_shape(body)
+def _on_body(text: Glyphs, shape: str, geometry: np.ndarray
+             ) -> tuple[tuple[float, float], str] | None:
+    """Where a glyph of ``text`` comes closer than the clearance to a body (``_body_shape``),
+    if it does."""
     if shape == "box":
         hit = _box_overlaps(_grown(text.boxes, CLEARANCE), geometry[None, :])[:, 0]
         if not hit.any():
@@ -302,6 +363,30 @@ def _edges(text: Glyphs) -> Iterator[tuple[str, tuple[float, float], str]]:
                f"and controls (y < {theme.CAPTION_SAFE_Y:.2f})")
 
 
+#: Each text's size per scene unit of its glyphs' height (a text's size is its height times
+#: this, however it is scaled), measured once per text and its copies.
+_SIZE_PER_HEIGHT: weakref.WeakKeyDictionary[Mobject, float] = weakref.WeakKeyDictionary()
+
+
+def _too_small(glyphs: Glyphs) -> str | None:
+    """How much smaller than legible a text is drawn, if it is."""
+    text = glyphs.mobject
+    height = float(glyphs.box[3] - glyphs.box[1])
+    if text not in _SIZE_PER_HEIGHT:
+        # As drawn: its made size times every scaling since (both kinds keep their first
+        # height); Manim measures it from the whole family, once.
+        _SIZE_PER_HEIGHT[text] = float(cast(Text | SingleStringMathTex, text).font_size) / height
+    size = _SIZE_PER_HEIGHT[text] * height
+    if isinstance(text, Text):
+        least, what = theme.SMALL, "text"
+    else:
+        least, what = theme.MATH_SMALLEST, "formula"
+    if size >= least * (1 - SIZE_SLACK):
+        return None
+    return (f"drawn at size {size:.1f}, under the smallest legible {what} size {least} "
+            "(an x-height of 14 px in a 640 px wide player)")
+
+
 def violations(texts: Sequence[Mobject], bodies: Sequence[Mobject], at_s: float
                ) -> list[Violation]:
     """Every broken rule of a frame showing ``texts`` and ``bodies`` (see the module
@@ -310,6 +395,11 @@ def violations(texts: Sequence[Mobject], bodies: Sequence[Mobject], at_s: float
     found: list[Violation] = []
     shown = [g for g in (glyphs_of(t) for t in texts) if g is not None]
     for g in shown:
+        small = _too_small(g)
+        if small is not None:
+            x0, y0, x1, y1 = g.box
+            found.append(Violation("size", g.mobject, None, "", ((x0 + x1) / 2, (y0 + y1) / 2),
+                                   small, at_s))
         for edge, where, detail in _edges(g):
             if _visible(g.mobject):
                 found.append(Violation("edge", g.mobject, None, edge, where, detail, at_s))
@@ -322,9 +412,13 @@ def violations(texts: Sequence[Mobject], bodies: Sequence[Mobject], at_s: float
             if hit is not None and _visible(a.mobject) and _visible(b.mobject):
                 found.append(Violation("overlap", a.mobject, b.mobject, "", hit[0], hit[1],
                                        at_s))
-    for body in bodies:
-        for g in shown:
-            hit = _on_body(g, body)
+    if bodies and shown:
+        shapes = [_body_shape(body) for body in bodies]
+        near = _box_overlaps(_grown(np.array([g.box for g in shown]), CLEARANCE),
+                             np.array([box for _, _, box in shapes]))
+        for i, k in np.argwhere(near):
+            g, body = shown[i], bodies[k]
+            hit = _on_body(g, shapes[k][0], shapes[k][1])
             if hit is not None and _visible(g.mobject):
                 found.append(Violation("body", g.mobject, body, "", hit[0], hit[1], at_s))
     return found

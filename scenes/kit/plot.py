@@ -25,8 +25,8 @@ AXIS_STROKE = 3
 CURVE_STROKE = 6
 TICK = 0.1
 TICK_GAP = 0.1
-#: The x axis's name sits under its tick labels.
-X_LABEL_GAP = 0.6
+#: The x axis's name sits this far under its tick labels.
+X_LABEL_GAP = 0.1
 
 
 @dataclass(frozen=True)
@@ -86,6 +86,7 @@ class PlotAxes:
         y_axis = Line((x0, y0, 0.0), (x0, y0 + self.height, 0.0), color=theme.MUTED,
                       stroke_width=AXIS_STROKE)
         group = VGroup(x_axis, y_axis)
+        under_x = VGroup(x_axis)
         for x in x_ticks:
             px = self.point(x, self.y_min)[0]
             tick = Line((px, y0, 0.0), (px, y0 - TICK, 0.0), color=theme.MUTED,
@@ -93,6 +94,7 @@ class PlotAxes:
             label = theme.text(fmt(x), theme.SMALL, theme.MUTED)
             label.next_to(tick, DOWN, buff=TICK_GAP)
             group.add(tick, label)
+            under_x.add(label)
         for y in y_ticks:
             py = self.point(self.x_min, y)[1]
             tick = Line((x0, py, 0.0), (x0 - TICK, py, 0.0), color=theme.MUTED,
@@ -101,7 +103,7 @@ class PlotAxes:
             label.next_to(tick, LEFT, buff=TICK_GAP)
             group.add(tick, label)
         xl = theme.text(x_label, theme.SMALL, theme.MUTED)
-        xl.next_to(x_axis, DOWN, buff=X_LABEL_GAP).align_to(x_axis, RIGHT)
+        xl.next_to(under_x, DOWN, buff=X_LABEL_GAP).align_to(x_axis, RIGHT)
         yl = theme.text(y_label, theme.SMALL, theme.MUTED)
         yl.next_to(y_axis, UP, buff=TICK_GAP).align_to(y_axis, LEFT)
         group.add(xl, yl)

@@ -9,9 +9,14 @@ the other colours.
 
 Sizes
 -----
-The frame is Manim's 14.2 x 8 units. At 854 x 480 one unit is 60 px. A learner watches on a phone
-at 360-480p, so the smallest text (``SMALL``, 28) has capitals 17 px and a lowercase x-height of
-13 px high at 480p (measured with DejaVu Sans), and formulas are set at ``MATH`` (56).
+The frame is Manim's 14.2 x 8 units. A learner watches the course page's player on a phone: about
+640 px wide held sideways (one unit is 45 px there), 330 px held upright. The smallest text
+(``SMALL``, 42) has a lowercase x-height of 14 px in the 640 px player (7 px in the 330 px one),
+and a formula at ``MATH`` (84; TeX's glyphs are smaller than Pango's at one size) 18 px, and
+14 px at ``MATH_SMALLEST`` (66), the least a formula shrunk to fit may keep: the rows
+of a 640 x 360 render at least half covered by a line of x's, in DejaVu Sans and in TeX's
+Computer Modern (tests/scenes/test_theme_sizes.py measures them). These sizes are 1.5 times the
+first ones (28 and 56), whose smallest text had an x-height of 10 px there, 5 px upright.
 
 Layout bands (scene units, top to bottom), the same in every lesson:
 
@@ -101,6 +106,7 @@ __all__ = [
     "LOST",
     "MARKER",
     "MATH",
+    "MATH_SMALLEST",
     "MIN_CONTRAST",
     "MUTED",
     "RAIL",
@@ -179,19 +185,21 @@ WALL_FILL = "#262C33"
 LOST = "#4A4F57"
 
 FONT = "DejaVu Sans"
-TITLE = 40
-BODY = 32
-LABEL = 30
-SMALL = 28
-MATH = 56
+TITLE = 60
+BODY = 48
+LABEL = 45
+SMALL = 42
+MATH = 84
+#: The smallest a formula may be drawn, shrunk to fit its room: the x-height of ``SMALL`` text.
+MATH_SMALLEST = 66
 
-TITLE_Y = 3.5
+TITLE_Y = 3.55
 TITLE_BOTTOM = 3.15
-SLOWED_Y = 2.9
+SLOWED_Y = 2.85
 STAGE_TOP = 3.1
 RAIL_Y = 0.9
-STAGE_BOTTOM = -0.85
-READOUT_TOP = -0.95
+STAGE_BOTTOM = -0.65
+READOUT_TOP = -0.75
 #: The bottom sixth of the frame (y from -4 to -4 + 8/6): the player's captions and controls.
 CAPTION_SAFE_Y = -4.0 + 8.0 / 6.0
 TAKEAWAY_Y = -1.75

@@ -146,6 +146,7 @@ class TimelineScene(Scene):
         #: each the first frame it was seen in.
         self.layout_violations: list[layout.Violation] = []
         self._layout_seen: set[tuple[str, int, int, str]] = set()
+        self._layout_pending = layout.is_pending(self.lesson.name, type(self))
         self._declared: list[DeclaredOverlap] = []
         self._allowed: set[frozenset[int]] = set()
         self._allowed_used: set[frozenset[int]] = set()
@@ -264,9 +265,10 @@ class TimelineScene(Scene):
 
     def check_layout(self) -> None:
         """Check the frame shown now (:mod:`scenes.kit.layout`): a fault fails the lesson,
-        unless the lesson is one of ``layout.LAYOUT_PENDING``, whose faults are recorded."""
-        texts = list(layout.texts_in(self.mobjects))
-        bodies = [b for b in self.layout_bodies() if self._on_screen(b)]
+        unless the lesson is pending (``layout.is_pending``): then its faults are recorded."""
+        shown: set[int] = set()
+        texts = list(layout.texts_in(self.mobjects, shown))
+        bodies = [b for b in self.layout_bodies() if id(b) in shown]
         self._layout_faults(layout.violations(texts, bodies, self.video_duration))
 
     def _layout_faults(self, faults: Sequence[layout.Violation]) -> None:
@@ -275,16 +277,12 @@ class TimelineScene(Scene):
             if fault.pair in self._allowed:
                 self._allowed_used.add(fault.pair)
                 continue
-            if self.lesson.name not in layout.LAYOUT_PENDING:
+            if not self._layout_pending:
                 raise layout.LayoutError(fault.message(), lesson=self.lesson.name,
                                          scene=type(self).__name__)
             if fault.key not in self._layout_seen:
                 self._layout_seen.add(fault.key)
                 self.layout_violations.append(fault)
-
-    def _on_screen(self, mobject: Mobject) -> bool:
-        # Bodies are added whole, at the top level: the family search is the rare case.
-        return any(m is mobject for m in self.mobjects) or self.shows(mobject)
 
     def allow_overlap(self, a: Mobject, b: Mobject, *, why: str) -> None:
         """Declare that the texts and formulas of ``a`` may overlap those of ``b`` (or a drawn
@@ -420,9 +418,9 @@ class TimelineScene(Scene):
             self.wait(remaining / self.frame_rate)
 
     def title_card(self, subtitle: str | None = None) -> Mobject:
-        """The lesson title at the top (scaled down only if it would not fit)."""
+        """The lesson title at the top (scaled down only if it would not fit the usable
+        frame)."""
         title = theme.text(self.lesson.title, theme.TITLE)
-        if title.width > config.frame_width - 1.0:
-            title.scale_to_fit_width(config.frame_width - 1.0)
+        theme.fit_width(title, theme.FRAME_RIGHT - theme.FRAME_LEFT)
         title.move_to((0, theme.TITLE_Y, 0.0))
         return title

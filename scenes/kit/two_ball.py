@@ -39,6 +39,7 @@ __all__ = [
     "TwoBallScene",
     "choose_slowdown",
     "grid",
+    "mass_label",
     "moving",
     "outcome",
     "plan_collision",
@@ -58,14 +59,23 @@ ARROW_PER_MPS = 0.5
 ARROW_MAX = 2.0
 #: Free track kept at each end (scene units).
 RAIL_MARGIN = 0.3
-#: Half the width of a velocity label such as "v₂ = +3.96 m/s", and of the usable frame.
-LABEL_HALF_WIDTH = 1.6
+#: Half the width of a velocity label such as "v₂ = +3.96 m/s" (at ``theme.LABEL``), and of
+#: the usable frame.
+LABEL_HALF_WIDTH = 2.4
 FRAME_HALF_WIDTH = 7.0
-#: Gaps between a ball and its arrow, and between its bottom and its mass label (scene units);
-#: the mass labels of the two balls in two rows, so that neighbours never overlap.
-ARROW_GAP = 0.3
+#: Least gap between the velocity labels of two balls (scene units).
+VELOCITY_LABEL_GAP = 0.2
+#: Gaps between a ball and its arrow, and between its bottom and its mass label (scene units).
+ARROW_GAP = 0.2
 LABEL_GAP = 0.3
-LABEL_ROW = 0.42
+#: Between a velocity arrow and its label.
+ARROW_LABEL_GAP = 0.08
+#: The mass labels of two bodies stand in one row, each reaching this fraction of its body's
+#: radius towards the other from its centre and away from it beyond: they ride with the bodies,
+#: and balls never come closer than touching, so the labels never meet.
+LABEL_REACH = 0.5
+#: Between the rows of a table (:func:`grid`), glyph to glyph.
+GRID_ROW_GAP = 0.14
 #: The momentum and energy charts side by side under the track: their left edges.
 CHART_LEFT = (-6.95, 0.25)
 _FIT_ATTEMPTS = 8
@@ -127,6 +137,8 @@ class Collision:
     bodies: tuple[DrawnBody, ...]
     wall_x: float | None
     region: Region | None = None
+    #: The names written with the bodies' masses under them (m₁, m₂ unless the lesson's own).
+    mass_names: tuple[str, ...] = ("m₁", "m₂")
 
     @property
     def closing_scale(self) -> float:
@@ -172,6 +184,7 @@ def plan_collision(
     rail_x: tuple[float, float] = (-theme.RAIL_HALF_WIDTH, theme.RAIL_HALF_WIDTH),
     arrows: bool = True,
     fit: bool = True,
+    mass_names: tuple[str, str] | None = None,
 ) -> Collision:
     """Lay out a collision of ball 1 (left) with ball 2 or, with ``wall``, a fixed wall, with
     coefficient of restitution ``e`` (1 elastic, 0 the balls move on together).
@@ -183,7 +196,8 @@ def plan_collision(
     ``after_s`` are the video seconds before and after the contact, shortened until the motion
     fits the track unless ``fit`` is False (lanes that must keep one another's timing: then a
     motion that does not fit is an error); ``arrows`` says whether velocity arrows and labels
-    are drawn (they must fit in the frame too); ``shapes`` and ``across`` draw body 2 as a
+    are drawn (they must fit in the frame too, as must the masses written under the bodies,
+    named ``mass_names``, m₁ and m₂ by default); ``shapes`` and ``across`` draw body 2 as a
     block (half-size ``across`` scene units across the track).
     """
     drawn = radii if radii is not None else (
@@ -196,6 +210,8 @@ def plan_collision(
         slowdown = choose_slowdown(max(abs(u1), abs(u2), abs(v1), abs(v2)))
     t_c, t_after = approach_s / slowdown, after_s / slowdown
     per_mps = arrow_scale(u1, u2, v1, v2)
+    names = mass_names if mass_names is not None else (symbol_of("m", 0), symbol_of("m", 1))
+    masses_w = [mass_label(names[i], m).width for i, m in enumerate((m1, m2)[:1 if wall else 2])]
     centre = (rail_x[0] + rail_x[1]) / 2
     half = (rail_x[1] - rail_x[0]) / 2 - RAIL_MARGIN
     finite = 1 if wall else 2
@@ -216,6 +232,16 @@ def plan_collision(
         mids = (ends + tips) / 2
         label_lo = float(min(tips.min(), (mids - LABEL_HALF_WIDTH / SCALE).min()))
         label_hi = float(max(tips.max(), (mids + LABEL_HALF_WIDTH / SCALE).max()))
+        # The mass labels too, where mass_labels puts them, over the whole motion.
+        left, right = x[:, 0], x[:, finite - 1]
+        if finite == 2:
+            label_lo = min(label_lo, float(left.min()) + (LABEL_REACH * r1
+                                                          - masses_w[0] / SCALE))
+            label_hi = max(label_hi, float(right.max()) - (LABEL_REACH * r2
+                                                           - masses_w[1] / SCALE))
+        else:
+            label_lo = min(label_lo, float(left.min()) - masses_w[0] / SCALE / 2)
+            label_hi = max(label_hi, float(left.max()) + masses_w[0] / SCALE / 2)
         origin_x = centre - SCALE * (lo + hi) / 2 if contact_x is None else contact_x
         on_track = (SCALE * lo + origin_x >= centre - half
                     and SCALE * hi + origin_x <= centre + half)
@@ -246,7 +272,7 @@ def plan_collision(
         key=key, run=run, e=e, masses=(m1, m2_eff), u=(u1, u2),
         v=(float(after[0]), float(after[1])), t_contact=float(events[0].time),
         t_end=t_c + t_after, slowdown=slowdown, origin_x=origin_x, bodies=tuple(tracked),
-        wall_x=origin_x if wall else None, region=region,
+        wall_x=origin_x if wall else None, region=region, mass_names=tuple(names),
     )
 
 
@@ -286,8 +312,10 @@ def readout_charts(c: Collision, *, lost: float | None = None) -> VGroup:
         finite = [(m, x) for m, x in zip(c.masses, vel, strict=True) if math.isfinite(m)]
         rows_p.append(TotalsRow(name, tuple(momentum(m, x) for m, x in finite)))
         rows_k.append(TotalsRow(name, tuple(kinetic_energy(m, x) for m, x in finite)))
-    p = totals_chart("total momentum, kg·m/s", rows_p, "momentum", signed=True)
-    k = totals_chart("total kinetic energy, J", rows_k, "energy", signed=False, lost=lost)
+    # The quantity's name only: each total is written with its unit, and the energy lost
+    # needs the room beside the name.
+    p = totals_chart("momentum", rows_p, "momentum", signed=True)
+    k = totals_chart("kinetic energy", rows_k, "energy", signed=False, lost=lost)
     for chart, left in zip((p, k), CHART_LEFT, strict=True):
         chart.move_to((left, theme.READOUT_TOP, 0.0), aligned_edge=UP + LEFT)
     return VGroup(p, k)
@@ -325,11 +353,12 @@ class TwoBallScene(LessonScene):
         through the collision; 'after' arrows and bars. Captions: ``intro`` (before),
         ``motion`` (during), ``after`` (velocities after), ``agree`` (bars after).
         ``lost`` is the kinetic energy lost, for the energy bars to show it;
-        ``mass_names`` replace m₁, m₂ under the bodies; ``before_names`` and ``after_names``
+        ``mass_names`` replace the collision's (``plan_collision(mass_names=...)``, which
+        makes room for them) under the bodies; ``before_names`` and ``after_names``
         replace u₁, u₂ and v₁, v₂ on the arrows (None: no arrow for that body, as for a dart
         stuck in a block, which moves with it)."""
         balls = self.balls_for(c)
-        masses = self.mass_labels(c, balls, names=mass_names)
+        masses = self.mass_labels(c, balls, names=mass_names or c.mass_names)
         per_mps = arrow_scale(*c.u, *c.v)
         finite = [v for m, v in zip(c.masses, c.u, strict=True) if math.isfinite(m)]
         arrows = self.velocity_arrows(c, balls, finite, "u", per_mps, names=before_names)
@@ -377,17 +406,19 @@ class TwoBallScene(LessonScene):
     def mass_labels(self, c: Collision, balls: Sequence[Mobject], *,
                     names: Sequence[str] | None = None,
                     size: int = theme.SMALL) -> list[tuple[Mobject, np.ndarray]]:
-        """Mass under each body, in two rows so that neighbours never overlap; returns
-        ``(label, offset from the body centre)``. ``names`` replace ``m₁``, ``m₂``."""
+        """Mass under each body, in one row: a lone body's centred under it, two bodies' each
+        on its outer side (``LABEL_REACH``), so that they never meet; returns ``(label, offset
+        from the body centre)``. ``names`` replace ``m₁``, ``m₂``."""
         lowest = c.bodies[0].to_scene(0.0)[1] - max(b.half_across * b.scale for b in c.bodies)
+        labels = [mass_label(names[i] if names is not None else symbol_of("m", i), b.mass,
+                             size) for i, b in enumerate(c.bodies)]
         out: list[tuple[Mobject, np.ndarray]] = []
-        for i, (b, ball) in enumerate(zip(c.bodies, balls, strict=True)):
-            name = names[i] if names is not None else symbol_of("m", i)
-            label = theme.text(stated(name, b.mass, "mass"), size)
-            y = lowest - LABEL_GAP - label.height / 2 - LABEL_ROW * i
-            offset = np.array([0.0, y - ball.get_center()[1], 0.0])
-            label.move_to(ball.get_center() + offset)
-            out.append((label, offset))
+        for i, (label, body, ball) in enumerate(zip(labels, c.bodies, balls, strict=True)):
+            # Outwards from the body's centre: left of ball 1, right of ball 2.
+            side = 0.0 if len(labels) == 1 else (-1.0, 1.0)[i]
+            dx = side * (label.width / 2 - LABEL_REACH * body.radius_scene)
+            label.move_to((ball.get_center()[0] + dx, lowest - LABEL_GAP, 0.0), aligned_edge=UP)
+            out.append((label, label.get_center() - ball.get_center()))
         return out
 
     def velocity_arrows(self, c: Collision, balls: Sequence[Mobject], velocities: Sequence[float],
@@ -413,18 +444,39 @@ class TwoBallScene(LessonScene):
             arrow = Arrow((x, y_arrow, 0.0), (x + length, y_arrow, 0.0), buff=0, color=theme.ARROW,
                           stroke_width=theme.ARROW_STROKE, max_tip_length_to_length_ratio=0.35,
                           max_stroke_width_to_length_ratio=12)
-            label.next_to(arrow, UP, buff=0.12)
+            label.next_to(arrow, UP, buff=ARROW_LABEL_GAP)
             groups.append(VGroup(arrow, label))
         if len(groups) == 2:
-            a, b = groups[0][-1], groups[1][-1]
-            if a.get_right()[0] + 0.2 > b.get_left()[0]:
-                b.shift(UP * (a.get_top()[1] - b.get_bottom()[1] + 0.1))
+            self._part_labels(groups[0][-1], groups[1][-1])
         return VGroup(*groups)
 
+    @staticmethod
+    def _part_labels(a: Mobject, b: Mobject) -> None:
+        """Two velocity labels that would meet: moved apart along the rail, as far as the
+        usable frame allows, each still over its own side; if that is not enough, the second
+        over the first."""
+        need = a.get_right()[0] + VELOCITY_LABEL_GAP - b.get_left()[0]
+        if need <= 0:
+            return
+        room_a = a.get_left()[0] - theme.FRAME_LEFT
+        room_b = theme.FRAME_RIGHT - b.get_right()[0]
+        if room_a + room_b >= need:
+            left = min(room_a, max(need / 2, need - room_b))
+            a.shift(LEFT * left)
+            b.shift(RIGHT * (need - left))
+        else:
+            b.shift(UP * (a.get_top()[1] - b.get_bottom()[1] + VELOCITY_LABEL_GAP / 2))
 
-def grid(rows: list[list[Mobject]], row_gap: float = 0.42, col_gap: float = 0.22,
+
+def mass_label(name: str, mass: float, size: int = theme.SMALL) -> Mobject:
+    """A body's mass as written under it: "m₁ = 0.1 kg"."""
+    return theme.text(stated(name, mass, "mass"), size)
+
+
+def grid(rows: list[list[Mobject]], row_gap: float = GRID_ROW_GAP, col_gap: float = 0.22,
          *, equations: bool = True) -> VGroup:
-    """Rows of cells; the first row is a header whose cells start where their column starts.
+    """Rows of cells, ``row_gap`` between the tallest cells of neighbouring rows; the first
+    row is a header whose cells start where their column starts.
 
     With ``equations``, odd columns (terms ending in '=') are right-aligned so the '=' signs
     line up and even columns (totals) left-aligned after them; otherwise every column is
@@ -435,8 +487,11 @@ def grid(rows: list[list[Mobject]], row_gap: float = 0.42, col_gap: float = 0.22
     for c in range(1, n_cols):
         gap = col_gap if equations and c % 2 == 0 else 0.55
         xs.append(xs[-1] + widths[c - 1] + gap)
+    heights = [max((cell.height for cell in row), default=0.0) for row in rows]
+    y = 0.0
     for r, row in enumerate(rows):
-        y = -r * row_gap
+        if r:
+            y -= heights[r - 1] / 2 + row_gap + heights[r] / 2
         for c, cell in enumerate(row):
             if r == 0 or not equations:
                 cell.move_to((xs[c], y, 0.0), aligned_edge=LEFT)

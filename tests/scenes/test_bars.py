@@ -22,7 +22,7 @@ MOMENTA = (TotalsRow("before", (0.05, -0.15)), TotalsRow("after", (-0.1, 0.0)))
 
 def chart(tmp_path: Path, rows: tuple[TotalsRow, ...], **kwargs: Any) -> Any:
     with tempconfig({**LOW, "media_dir": str(tmp_path)}):
-        return totals_chart("total momentum, kg·m/s", rows, "momentum", **kwargs)
+        return totals_chart("momentum", rows, "momentum", **kwargs)
 
 
 def bars(row: Any) -> list[tuple[str, float, float, float]]:
@@ -50,27 +50,35 @@ def test_each_bodys_share_and_the_total_are_bars_from_one_zero_line(tmp_path: Pa
             assert math.isclose(length, per_unit, rel_tol=1e-9)  # one scale for all
 
 
-def test_the_total_is_written_beside_each_row_in_the_highlight_colour(tmp_path: Path) -> None:
+def test_the_total_is_written_beside_each_row_in_the_highlight_colour_its_unit_once(
+    tmp_path: Path
+) -> None:
     drawn = chart(tmp_path, MOMENTA, signed=True)
+    assert drawn.header.original_text == "momentum, kg·m/s"
     for shown in drawn.rows:
         texts = [m for m in shown if isinstance(m, Text)]
         total = max(texts, key=lambda t: t.get_left()[0])
-        assert total.original_text == "−0.1\u2009kg·m/s"  # a thin space before the unit
+        assert total.original_text == "−0.1"
         assert total.get_color().to_hex().upper() == theme.HIGHLIGHT.upper()
         assert total.get_left()[0] > max(right for _, _, right, _ in bars(shown))
 
 
-def test_the_energy_lost_is_the_grey_rest_of_the_after_total(tmp_path: Path) -> None:
+def test_the_energy_lost_is_a_grey_bar_of_its_own_from_zero_as_long_as_the_totals_differ(
+    tmp_path: Path
+) -> None:
     rows = (TotalsRow("before", (2.25, 0.0)), TotalsRow("after", (0.000864, 0.0432)))
+    lost = 2.25 - 0.000864 - 0.0432
     with tempconfig({**LOW, "media_dir": str(tmp_path)}):
-        drawn = totals_chart("total kinetic energy, J", rows, "energy", signed=False,
-                             lost=2.206)
-    grey = next(m for m in drawn.lost if isinstance(m, Rectangle))
+        drawn = totals_chart("kinetic energy", rows, "energy", signed=False, lost=lost)
+    x_zero = drawn.zero.get_center()[0]
+    ((colour, left, right, y),) = bars(drawn.lost)
     (_, _, before_end, _) = bars(drawn.rows[0])[-1]
     (_, _, after_end, after_y) = bars(drawn.rows[1])[-1]
-    assert math.isclose(grey.get_left()[0], after_end, abs_tol=1e-9)
-    assert math.isclose(grey.get_right()[0], before_end, abs_tol=1e-9)
-    assert math.isclose(grey.get_center()[1], after_y, abs_tol=1e-9)  # on the total's line
+    assert colour == theme.LOST.upper() and math.isclose(left, x_zero, abs_tol=1e-9)
+    assert math.isclose(right - left, before_end - after_end, rel_tol=1e-9)
+    assert y < after_y  # under the rows it compares
+    assert sorted(m.original_text for m in drawn.lost if isinstance(m, Text)) == \
+        ["lost", "≈ 2.21"]
 
 
 def test_a_chart_needs_one_share_per_body_in_every_row(tmp_path: Path) -> None:

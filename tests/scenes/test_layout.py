@@ -25,6 +25,14 @@ LESSON = dataclasses.replace(load_lessons()["heavy-on-light-twice-u"], name="lay
 BASE: Any = scene_class("HeavyOnLightTwiceU")
 
 
+@pytest.fixture(autouse=True)
+def nothing_pending(monkeypatch: pytest.MonkeyPatch, request: pytest.FixtureRequest) -> None:
+    """The broken scenes below draw a lesson's scene: with no lesson pending, their faults
+    fail them (the tests of every lesson keep the real list)."""
+    if "built" not in request.fixturenames:
+        monkeypatch.setattr(layout, "LAYOUT_PENDING", frozenset())
+
+
 def build(cls: type, tmp_path: Path) -> Any:
     with tempconfig({**LOW, "media_dir": str(tmp_path), "dry_run": True}):
         scene = cls(lesson=LESSON, skip_animations=True)
@@ -94,6 +102,23 @@ def test_a_text_past_an_edge_of_the_usable_frame_fails_naming_the_edge(
 
     message = fails(Cut, tmp_path)
     assert "text '≈ 7.04 m' leaves the usable frame" in message and words in message
+
+
+@pytest.mark.parametrize(("make", "words"), [
+    (lambda: theme.fit_width(theme.text("a takeaway far too long for one line of the frame "
+                                        "at the smallest size", theme.SMALL), 10.0),
+     "text 'a takeaway far too long for one line of…' is too small to read on a phone"),
+    (lambda: theme.formula(r"v_1 = u_1 \frac{m_1 - m_2}{m_1 + m_2}", size=theme.MATH_SMALLEST - 6),
+     "formula 'v_1 = u_1 \\\\frac{m_1 - m_2}{m_1 + m_2}' is too small to read on a phone"),
+], ids=["text shrunk to fit", "formula set small"])
+def test_a_text_or_formula_drawn_smaller_than_legible_fails(tmp_path: Path, make: Any,
+                                                            words: str) -> None:
+    class Tiny(BASE):  # type: ignore[misc]
+        def construct(self) -> None:
+            self.play(FadeIn(make()), run_time=0.6)
+
+    message = fails(Tiny, tmp_path)
+    assert words in message and "under the smallest legible" in message
 
 
 class Covering(BASE):
@@ -185,6 +210,19 @@ def test_a_pending_lesson_records_its_faults_instead_of_failing(
     found = build(Crowded, tmp_path).layout_violations
     assert [(v.kind, layout.describe(v.first), layout.describe(v.second), v.at_s)
             for v in found] == [("overlap", "text 'first words'", "text 'second words'", 1.6)]
+
+
+def test_a_scene_that_draws_a_pending_lessons_scene_is_pending_whatever_its_lesson(
+    monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(layout, "LAYOUT_PENDING", frozenset({"heavy-on-light-twice-u"}))
+    assert layout.is_pending("heavy-on-light-twice-u", BASE)
+    assert layout.is_pending("another-lesson", Crowded)  # a subclass of its scene
+    assert not layout.is_pending("equal-mass-exchange", scene_class("EqualMassExchange"))
+
+
+def test_every_pending_lesson_is_a_lesson_of_the_lessons_file() -> None:
+    assert set(LESSONS) >= layout.LAYOUT_PENDING
 
 
 def test_the_check_compares_glyph_boxes_not_loose_ones(tmp_path: Path) -> None:

@@ -1,0 +1,55 @@
+"""The theme's sizes (scenes/kit/theme.py) are legible on a phone: in a 640 px wide player (a
+phone held sideways) the smallest text and the smallest formula have a lowercase x-height of
+14 px, measured from the pixels Manim's camera draws, as the theme's docstring says (the layout
+check refuses anything drawn smaller: tests/scenes/test_layout.py)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from manim import MathTex, Text, tempconfig
+from manim.camera.camera import Camera
+from scene_support import LOW
+
+from scenes.kit import theme
+
+#: The phone held sideways: the player's picture, in px.
+PLAYER = (640, 360)
+#: The x-height the theme's docstring gives for the smallest text and for formulas there, px.
+SMALL_X_HEIGHT_PX = 14
+MATH_X_HEIGHT_PX = 18
+MATH_SMALLEST_X_HEIGHT_PX = 14
+
+
+def x_height_px(make: Any, tmp_path: Path) -> int:
+    """Rows of a 640 x 360 frame at least half covered by a row of lowercase x's."""
+    width, height = PLAYER
+    with tempconfig({**LOW, "media_dir": str(tmp_path), "pixel_width": width,
+                     "pixel_height": height}):
+        camera = Camera(background_color="#000000")
+        camera.capture_mobjects([make()])
+        grey = camera.pixel_array[:, :, :3].astype(float).mean(axis=2) / 255
+    return int(np.count_nonzero(grey.max(axis=1) >= 0.5))
+
+
+@pytest.mark.parametrize(("make", "px"), [
+    (lambda: Text("xxxxxxxx", font=theme.FONT, font_size=theme.SMALL, color="#FFFFFF"),
+     SMALL_X_HEIGHT_PX),
+    (lambda: MathTex("xxxxxxxx", font_size=theme.MATH, color="#FFFFFF"), MATH_X_HEIGHT_PX),
+    (lambda: MathTex("xxxxxxxx", font_size=theme.MATH_SMALLEST, color="#FFFFFF"),
+     MATH_SMALLEST_X_HEIGHT_PX),
+], ids=["smallest text", "formula", "smallest formula"])
+def test_the_smallest_text_and_a_formula_are_legible_in_a_640_px_player(
+    make: Any, px: int, tmp_path: Path
+) -> None:
+    assert x_height_px(make, tmp_path) == px
+
+
+def test_the_measure_sees_a_smaller_text_as_smaller(tmp_path: Path) -> None:
+    # Today's sizes were two thirds of these: their x-height is under the minimum.
+    small = x_height_px(lambda: Text("xxxxxxxx", font=theme.FONT, font_size=theme.SMALL * 2 // 3,
+                                     color="#FFFFFF"), tmp_path)
+    assert small < SMALL_X_HEIGHT_PX * 0.75
