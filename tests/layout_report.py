@@ -44,15 +44,16 @@ def lines(faults: Sequence[Any]) -> list[str]:
     """Each fault in a line; the texts one play fades out over one text fading in, together."""
     from scenes.kit.layout import describe
 
-    out: list[tuple[str, list[str]]] = []  # (line, the texts faded out, for a cross-fade)
+    # (before, the texts faded out for a cross-fade, after): one line each.
+    out: list[tuple[str, list[str], str]] = []
     fading: dict[tuple[float, int], list[str]] = {}
     for fault in faults:
         if fault.kind == "crossfade":
             key = (fault.at_s, id(fault.second))
             if key not in fading:
                 fading[key] = []
-                out.append((f"{fault.at_s:7.2f} s  cross-fade {fault.edge} s: {{}} fade out "
-                            f"over {describe(fault.second)} fading in", fading[key]))
+                out.append((f"{fault.at_s:7.2f} s  cross-fade {fault.edge} s: ", fading[key],
+                            f" fade out over {describe(fault.second)} fading in"))
             fading[key].append(describe(fault.first))
             continue
         if fault.kind == "edge":
@@ -63,8 +64,8 @@ def lines(faults: Sequence[Any]) -> list[str]:
             what = f"{describe(fault.first)} covers a drawn body: {fault.detail}"
         else:
             what = f"{describe(fault.first)} overlaps {describe(fault.second)}: {fault.detail}"
-        out.append((f"{fault.at_s:7.2f} s  {what}", []))
-    return [line.format(", ".join(texts)) if texts else line for line, texts in out]
+        out.append((f"{fault.at_s:7.2f} s  {what}", [], ""))
+    return [before + ", ".join(texts) + after for before, texts, after in out]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -89,20 +89,28 @@ def as_given(x: float) -> Fraction:
 def step_row(steps: Sequence[Any], *, width: float, colour: str = theme.TEXT,
              size: int = theme.MATH) -> VGroup:
     """``steps`` (of a derivation, or numeric steps) side by side, each followed by its
-    equation number ("(3)") if it has one; shrunk to ``width`` if wider."""
+    equation number ("(3)") if it has one; if wider than ``width``, its formulas are shrunk
+    until it fits (the equation numbers and gaps keep their size: they are text already at the
+    smallest size)."""
+    formulas = [theme.formula(step.latex, theme.HIGHLIGHT if step.rule is Rule.NUMERIC
+                              else colour, size) for step in steps]
+    labels = [theme.text(step.label, theme.SMALL, theme.MUTED) if step.label else None
+              for step in steps]
+    fixed = sum(LABEL_GAP + label.width for label in labels if label is not None) + \
+        STEP_GAP * (len(steps) - 1)
+    wide = sum(tex.width for tex in formulas)
+    if fixed + wide > width:
+        factor = max(width - fixed, 0.0) / wide
+        for tex in formulas:
+            tex.scale(factor)
     parts: list[VMobject] = []
-    for step in steps:
-        tex = theme.formula(step.latex, theme.HIGHLIGHT if step.rule is Rule.NUMERIC else colour,
-                            size)
-        if step.label:
-            label = theme.text(step.label, theme.SMALL, theme.MUTED)
+    for tex, label in zip(formulas, labels, strict=True):
+        if label is not None:
             label.next_to(tex, RIGHT, buff=LABEL_GAP)
             parts.append(VGroup(tex, label))
         else:
             parts.append(tex)
-    row = VGroup(*parts).arrange(RIGHT, buff=STEP_GAP)
-    theme.fit_width(row, width)
-    return row
+    return VGroup(*parts).arrange(RIGHT, buff=STEP_GAP)
 
 
 def play_pages(scene: TimelineScene, d: Any, pages: Sequence[Sequence[Beat]], *,

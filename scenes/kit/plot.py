@@ -24,7 +24,9 @@ __all__ = ["AXIS_STROKE", "CURVE_STROKE", "PlotAxes", "curve"]
 AXIS_STROKE = 3
 CURVE_STROKE = 6
 TICK = 0.1
-TICK_GAP = 0.1
+#: Between a tick and its number: a marker's dot at the axis (``markers.MARKER_RADIUS``)
+#: stays clear of the numbers beside it.
+TICK_GAP = 0.15
 #: The x axis's name sits this far under its tick labels.
 X_LABEL_GAP = 0.1
 
@@ -101,6 +103,10 @@ class PlotAxes:
                         stroke_width=AXIS_STROKE)
             label = theme.text(fmt(y), theme.SMALL, theme.MUTED)
             label.next_to(tick, LEFT, buff=TICK_GAP)
+            if py <= y0 and x_ticks:
+                # At the corner, the number of the lowest tick stands on the x axis, clear
+                # of the x axis's numbers under it.
+                label.align_to(x_axis, DOWN)
             group.add(tick, label)
         xl = theme.text(x_label, theme.SMALL, theme.MUTED)
         xl.next_to(under_x, DOWN, buff=X_LABEL_GAP).align_to(x_axis, RIGHT)

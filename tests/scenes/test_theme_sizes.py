@@ -53,3 +53,20 @@ def test_the_measure_sees_a_smaller_text_as_smaller(tmp_path: Path) -> None:
     small = x_height_px(lambda: Text("xxxxxxxx", font=theme.FONT, font_size=theme.SMALL * 2 // 3,
                                      color="#FFFFFF"), tmp_path)
     assert small < SMALL_X_HEIGHT_PX * 0.75
+
+
+def test_a_derivation_row_shrunk_to_fit_keeps_its_equation_numbers_at_the_smallest_size(
+    tmp_path: Path
+) -> None:
+    from collision_core.derivations import derivation
+    from scenes.kit.derive import step_row
+
+    d = derivation("elastic_velocities")
+    with tempconfig({**LOW, "media_dir": str(tmp_path)}):
+        row = step_row([d.step("(5)"), d.step("(6)")], width=8.0)
+    texts = [m for m in row.get_family() if isinstance(m, Text)]
+    formulas = [m for m in row.get_family() if isinstance(m, MathTex)]
+    assert row.width == pytest.approx(8.0)
+    assert [t.original_text for t in texts] == ["(5)", "(6)"]
+    assert all(t.font_size == pytest.approx(theme.SMALL) for t in texts)
+    assert all(f.font_size < theme.MATH for f in formulas)  # only the formulas shrank
