@@ -56,7 +56,9 @@ from typing import cast
 
 import numpy as np
 from manim import Circle, Mobject, Text, config
+from manim.constants import DEFAULT_FONT_SIZE, SCALE_FACTOR_PER_FONT_POINT
 from manim.mobject.text.tex_mobject import SingleStringMathTex
+from manim.mobject.text.text_mobject import TEXT_MOB_SCALE_FACTOR
 
 from scenes.kit import theme
 from scenes.kit.lessons import DEFAULT_LESSONS_FILE
@@ -73,6 +75,7 @@ __all__ = [
     "Violation",
     "crossings",
     "describe",
+    "drawn_size",
     "glyphs_of",
     "is_pending",
     "texts_in",
@@ -363,20 +366,25 @@ def _edges(text: Glyphs) -> Iterator[tuple[str, tuple[float, float], str]]:
                f"and controls (y < {theme.CAPTION_SAFE_Y:.2f})")
 
 
-#: Each text's size per scene unit of its glyphs' height (a text's size is its height times
-#: this, however it is scaled), measured once per text and its copies.
-_SIZE_PER_HEIGHT: weakref.WeakKeyDictionary[Mobject, float] = weakref.WeakKeyDictionary()
+def drawn_size(glyphs: Glyphs) -> float:
+    """The size a text or formula is drawn at: Manim's ``font_size`` (its made size times every
+    scaling since), from the height of its glyphs, which is its height, instead of Manim's
+    measure of the whole family again."""
+    text = glyphs.mobject
+    height = float(glyphs.box[3] - glyphs.box[1])
+    if isinstance(text, Text):
+        # Text.font_size, with the height known.
+        return (height / text.initial_height / TEXT_MOB_SCALE_FACTOR * 2.4
+                * text._font_size / DEFAULT_FONT_SIZE)
+    # SingleStringMathTex.font_size, likewise.
+    formula = cast(SingleStringMathTex, text)
+    return height / formula.initial_height / SCALE_FACTOR_PER_FONT_POINT
 
 
 def _too_small(glyphs: Glyphs) -> str | None:
     """How much smaller than legible a text is drawn, if it is."""
     text = glyphs.mobject
-    height = float(glyphs.box[3] - glyphs.box[1])
-    if text not in _SIZE_PER_HEIGHT:
-        # As drawn: its made size times every scaling since (both kinds keep their first
-        # height); Manim measures it from the whole family, once.
-        _SIZE_PER_HEIGHT[text] = float(cast(Text | SingleStringMathTex, text).font_size) / height
-    size = _SIZE_PER_HEIGHT[text] * height
+    size = drawn_size(glyphs)
     if isinstance(text, Text):
         least, what = theme.SMALL, "text"
     else:

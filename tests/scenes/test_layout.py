@@ -225,6 +225,16 @@ def test_every_pending_lesson_is_a_lesson_of_the_lessons_file() -> None:
     assert set(LESSONS) >= layout.LAYOUT_PENDING
 
 
+def test_the_size_the_check_reads_is_manims_font_size_however_scaled(tmp_path: Path) -> None:
+    with tempconfig({**LOW, "media_dir": str(tmp_path)}):
+        shown = [theme.text("m₁ = 0.1 kg", theme.SMALL).scale(0.8),
+                 theme.formula(r"\frac{1}{2} m_1 u_1^{2}").scale(1.3)]
+    for mobject in shown:
+        glyphs = layout.glyphs_of(mobject)
+        assert glyphs is not None
+        assert layout.drawn_size(glyphs) == pytest.approx(mobject.font_size, rel=1e-6)
+
+
 def test_the_check_compares_glyph_boxes_not_loose_ones(tmp_path: Path) -> None:
     with tempconfig({**LOW, "media_dir": str(tmp_path)}):
         fraction = theme.formula(r"\frac{1}{2}")
