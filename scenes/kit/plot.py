@@ -24,9 +24,11 @@ __all__ = ["AXIS_STROKE", "CURVE_STROKE", "PlotAxes", "curve"]
 AXIS_STROKE = 3
 CURVE_STROKE = 6
 TICK = 0.1
-TICK_GAP = 0.1
-#: The x axis's name sits under its tick labels.
-X_LABEL_GAP = 0.6
+#: Between a tick and its number: a marker's dot at the axis (``markers.MARKER_RADIUS``)
+#: stays clear of the numbers beside it.
+TICK_GAP = 0.15
+#: The x axis's name sits this far under its tick labels.
+X_LABEL_GAP = 0.1
 
 
 @dataclass(frozen=True)
@@ -86,6 +88,7 @@ class PlotAxes:
         y_axis = Line((x0, y0, 0.0), (x0, y0 + self.height, 0.0), color=theme.MUTED,
                       stroke_width=AXIS_STROKE)
         group = VGroup(x_axis, y_axis)
+        under_x = VGroup(x_axis)
         for x in x_ticks:
             px = self.point(x, self.y_min)[0]
             tick = Line((px, y0, 0.0), (px, y0 - TICK, 0.0), color=theme.MUTED,
@@ -93,15 +96,20 @@ class PlotAxes:
             label = theme.text(fmt(x), theme.SMALL, theme.MUTED)
             label.next_to(tick, DOWN, buff=TICK_GAP)
             group.add(tick, label)
+            under_x.add(label)
         for y in y_ticks:
             py = self.point(self.x_min, y)[1]
             tick = Line((x0, py, 0.0), (x0 - TICK, py, 0.0), color=theme.MUTED,
                         stroke_width=AXIS_STROKE)
             label = theme.text(fmt(y), theme.SMALL, theme.MUTED)
             label.next_to(tick, LEFT, buff=TICK_GAP)
+            if py <= y0 and x_ticks:
+                # At the corner, the number of the lowest tick stands on the x axis, clear
+                # of the x axis's numbers under it.
+                label.align_to(x_axis, DOWN)
             group.add(tick, label)
         xl = theme.text(x_label, theme.SMALL, theme.MUTED)
-        xl.next_to(x_axis, DOWN, buff=X_LABEL_GAP).align_to(x_axis, RIGHT)
+        xl.next_to(under_x, DOWN, buff=X_LABEL_GAP).align_to(x_axis, RIGHT)
         yl = theme.text(y_label, theme.SMALL, theme.MUTED)
         yl.next_to(y_axis, UP, buff=TICK_GAP).align_to(y_axis, LEFT)
         group.add(xl, yl)
