@@ -316,7 +316,13 @@ def _overlap_between(a: Glyphs, b: Glyphs) -> tuple[tuple[float, float], str] | 
 def _body_shape(body: Mobject) -> tuple[str, np.ndarray, np.ndarray]:
     """("disc", [cx, cy, r], box) for a ball or marker, ("box", box, box) for a block; box is
     [x0, y0, x1, y1]."""
-    points = body.points[:, :2]
+    # A body drawn as a group (a trolley with its bumper) is the box of its visible parts: an
+    # invisible frame that centres it is not there to be hidden.
+    drawn = [m for m in body.family_members_with_points() if _visible(m)] or \
+        body.family_members_with_points()
+    if not drawn:
+        raise ValueError(f"a drawn body has no points to box: {body!r}")
+    points = np.concatenate([m.points[:, :2] for m in drawn])
     box = np.array([*points.min(axis=0), *points.max(axis=0)])
     if isinstance(body, Circle):
         return "disc", np.array([(box[0] + box[2]) / 2, (box[1] + box[3]) / 2,
