@@ -43,6 +43,12 @@ def test_every_number_shown_is_the_cores_value_under_the_rule(
     assert caption_numbers <= exp.allowed, sorted(caption_numbers - exp.allowed)
 
 
+#: Parameters a lesson does not write on screen, only what they do: the opening lesson names
+#: the kinds of collision in words (the coefficient of restitution is taught later), so its
+#: second bumper's e is seen as the kinetic energy that comes back.
+NOT_SHOWN = {"inside-the-collision": ("e",)}
+
+
 @pytest.mark.parametrize("name", LESSONS)
 def test_a_changed_lessons_file_changes_what_the_scene_shows(
     built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str
@@ -51,9 +57,11 @@ def test_a_changed_lessons_file_changes_what_the_scene_shows(
     changed = _lesson(name, True, tmp_path)
     after = set(shown(built(changed)).numbers)
     assert before != after
-    # The changed parameters themselves are on screen.
-    for value in changed.values.values():
-        if isinstance(value, float) and name != "rebound-height-derivation":
+    # The changed parameters themselves are on screen (but for those a lesson shows only
+    # through what they do: NOT_SHOWN).
+    for key, value in changed.values.items():
+        if isinstance(value, float) and name != "rebound-height-derivation" \
+                and key not in NOT_SHOWN.get(name, ()):
             assert fmt(abs(value)) in {n.lstrip("+−") for n in after}, value
 
 

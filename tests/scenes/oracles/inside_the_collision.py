@@ -31,9 +31,11 @@ def expected(exp: Expected, p: Any) -> None:
     # The lesson's pace: the smallest slowdown that makes the (longer) elastic contact last
     # CONTACT_VIDEO_S on screen.
     slowdown = next(float(s) for s in SLOWDOWNS if elastic.duration * s >= CONTACT_VIDEO_S)
-    # The trolleys are named "trolley 1" and "trolley 2"; e = 1 and e = 0 name the kinds.
+    # The trolleys are named "trolley 1" and "trolley 2"; the force and energy axes start at 0.
+    # The bumper's e is not shown (the kinds are named in words: e is a later lesson's), only
+    # what it does: the energies and velocities below.
     exp.add("1", "2", "0")
-    exp.add(fmt(p.m1), fmt(p.m2), fmt(p.k), fmt(p.e), fmt(p.u1, signed=True), required=True)
+    exp.add(fmt(p.m1), fmt(p.m2), fmt(p.k), fmt(p.u1, signed=True), required=True)
     exp.add(fmt(p.u2, signed=True, scale=max(abs(p.u1), abs(p.u2))), required=True)
     for c in (elastic, inelastic):
         scale = max(abs(x) for x in (p.u1, p.u2, c.v1, c.v2))
