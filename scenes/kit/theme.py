@@ -419,10 +419,11 @@ def fit_width(mobject: Mobject, width: float = TAKEAWAY_WIDTH) -> Mobject:
 
 def lines(content: Sequence[str], size: int = BODY, colour: str = TEXT,
           width: float = TAKEAWAY_WIDTH) -> VGroup:
-    """Lines of text stacked and centred, shrunk only if one is wider than ``width``."""
-    group = VGroup(*[text(line, size, colour) for line in content])
+    """Lines of text stacked and centred; a line wider than ``width`` is broken at spaces
+    into as many lines as it needs (:func:`wrapped`), not shrunk, so it keeps ``size``."""
+    rows = [row for line in content for row in wrapped(line, size, colour, width)]
+    group = VGroup(*rows)
     group.arrange(DOWN, buff=0.18)
-    fit_width(group, width)
     return group
 
 

@@ -47,6 +47,7 @@ from typing import Any, ClassVar, cast
 from manim import (
     DOWN,
     LEFT,
+    RIGHT,
     UP,
     Animation,
     FadeIn,
@@ -76,10 +77,13 @@ __all__ = [
     "CAPTION_LEAD_S",
     "CAPTION_MIN_S",
     "NARRATION_PAUSE_S",
+    "QUESTION_COLUMN_GAP",
+    "QUESTION_LINE_GAP",
     "READING_WORDS_PER_SECOND",
     "THINK_S",
     "DeclaredOverlap",
     "TimelineScene",
+    "question_panel",
 ]
 
 #: Reading pace of the captions: Class XI learners, often in their second language.
@@ -92,6 +96,85 @@ CAPTION_MIN_S = 2.0
 NARRATION_PAUSE_S = 0.6
 #: After a question is asked, the picture holds this long for the learner to think.
 THINK_S = 4.0
+#: Between the lines of a question (its prompt's and its choices').
+QUESTION_LINE_GAP = 0.18
+#: Between a question's choices set side by side, and between its prompt and choices
+#: standing side by side.
+QUESTION_COLUMN_GAP = 0.6
+
+
+def question_panel(prompt: str, choices: Sequence[str], *, width: float,
+                   height: float) -> VGroup:
+    """A question's prompt and its choices ("•  ...") laid out to fit ``width`` x ``height``
+    scene units: the first of these that fits, at ``theme.BODY`` and then at
+    ``theme.SMALL`` (never smaller), is taken:
+
+    * the prompt over the choices set side by side on one line;
+    * the prompt beside (left of) the choices stacked, wrapped to the width they leave;
+    * the prompt over the choices stacked.
+
+    When none fits, the least tall of them at ``theme.SMALL`` (the prompt over the choices
+    stacked, shrunk to ``width``, if none is narrow enough): the layout check then names what
+    leaves the band or is drawn too small, at the time it is asked, as for any other text."""
+    if width <= 0 or height <= 0:
+        raise ValueError(f"question_panel: width={width} and height={height} must both be "
+                         "positive scene units; give the band the question is asked in")
+    for size in (theme.BODY, theme.SMALL):
+        candidates = [layout(prompt, choices, size, width)
+                      for layout in (_choices_in_a_row, _choices_beside, _choices_stacked)]
+        drawn = [panel for panel in candidates if panel is not None]
+        fitting = [panel for panel in drawn if panel.height <= height]
+        if fitting:
+            return fitting[0]
+    if drawn:
+        return min(drawn, key=lambda panel: panel.height)
+    column = VGroup(*_bullets(choices, theme.SMALL)).arrange(DOWN, aligned_edge=LEFT,
+                                                             buff=QUESTION_LINE_GAP)
+    panel = _over(theme.wrapped(prompt, theme.SMALL, theme.HIGHLIGHT, width), column)
+    theme.fit_width(panel, width)
+    return panel
+
+
+def _bullets(choices: Sequence[str], size: int) -> list[Text]:
+    return [theme.text(f"•  {text}", size) for text in choices]
+
+
+def _choices_in_a_row(prompt: str, choices: Sequence[str], size: int,
+                      width: float) -> VGroup | None:
+    row = VGroup(*_bullets(choices, size)).arrange(RIGHT, buff=QUESTION_COLUMN_GAP)
+    if row.width > width:
+        return None
+    return _over(theme.wrapped(prompt, size, theme.HIGHLIGHT, width), row)
+
+
+def _over(asked: VGroup, choices: VGroup) -> VGroup:
+    """The prompt's lines over the choices, left-aligned, the line gap between."""
+    asked.arrange(DOWN, aligned_edge=LEFT, buff=QUESTION_LINE_GAP)
+    choices.next_to(asked, DOWN, buff=QUESTION_LINE_GAP, aligned_edge=LEFT)
+    return VGroup(*asked, *choices)
+
+
+def _choices_beside(prompt: str, choices: Sequence[str], size: int,
+                    width: float) -> VGroup | None:
+    column = VGroup(*_bullets(choices, size)).arrange(DOWN, aligned_edge=LEFT,
+                                                      buff=QUESTION_LINE_GAP)
+    room = width - column.width - QUESTION_COLUMN_GAP
+    if room <= 0:
+        return None
+    asked = theme.wrapped(prompt, size, theme.HIGHLIGHT, room)
+    if asked.width > room:  # a word wider than the room: shrunk, so not this layout
+        return None
+    asked.next_to(column, LEFT, buff=QUESTION_COLUMN_GAP, aligned_edge=UP)
+    return VGroup(*asked, *column)
+
+
+def _choices_stacked(prompt: str, choices: Sequence[str], size: int,
+                     width: float) -> VGroup | None:
+    column = VGroup(*_bullets(choices, size)).arrange(DOWN, aligned_edge=LEFT,
+                                                      buff=QUESTION_LINE_GAP)
+    if column.width > width:
+        return None
+    return _over(theme.wrapped(prompt, size, theme.HIGHLIGHT, width), column)
 
 
 @dataclass(frozen=True)
@@ -432,23 +515,23 @@ class TimelineScene(Scene):
         self.finish_caption(extra=hold)
 
     def ask(self, *, top: float = theme.READOUT_TOP, x: float = 0.0,
-            width: float = theme.TAKEAWAY_WIDTH) -> None:
+            width: float = theme.TAKEAWAY_WIDTH,
+            bottom: float = theme.CAPTION_SAFE_Y) -> None:
         """Ask the lesson's question (its table in the lessons file) before its key event: the
-        prompt and the choices on screen, under ``top``, centred on ``x`` and at most
-        ``width`` wide, said by the voice; the picture held :data:`THINK_S` for the learner
-        to think (the course page pauses here); then the question fades, for the event to
-        play. :meth:`reveal` says the answer after the event. A lesson without a question
-        table asks nothing."""
+        prompt and the choices on screen, in the band from ``top`` down to ``bottom``,
+        centred on ``x`` and at most ``width`` wide, said by the voice; the picture held
+        :data:`THINK_S` for the learner to think (the course page pauses here); then the
+        question fades, for the event to play. :meth:`reveal` says the answer after the
+        event. A lesson without a question table asks nothing.
+
+        The panel takes the first layout of :func:`question_panel` that fits the band."""
         question = self.lesson.question
         if question is None:
             return
         if self._asked_at is not None:
             raise RuntimeError("a lesson asks its question once")
         texts = [text for _, text in question.choices]
-        panel = VGroup(*theme.wrapped(question.prompt, theme.BODY, theme.HIGHLIGHT, width),
-                       *[theme.text(f"•  {text}", theme.BODY) for text in texts])
-        panel.arrange(DOWN, aligned_edge=LEFT, buff=0.18)
-        theme.fit_width(panel, width)
+        panel = question_panel(question.prompt, texts, width=width, height=top - bottom)
         panel.move_to((x, top, 0.0), aligned_edge=UP)
         options = ", ".join([texts[0], *(t[:1].lower() + t[1:] for t in texts[1:-1])])
         last = texts[-1][:1].lower() + texts[-1][1:]

@@ -11,12 +11,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+from manim import VGroup
 from scene_support import changed_lessons_file
 
+from scenes.kit import theme
+from scenes.kit.layout import drawn_size, glyphs_of
 from scenes.kit.lessons import Lesson, Question, load_lessons
 from scenes.kit.motion import LessonScene
 from scenes.kit.params import LessonError, LessonParams
-from scenes.kit.timeline import THINK_S
+from scenes.kit.timeline import THINK_S, question_panel
 
 ASKING = [name for name, lesson in load_lessons().items() if lesson.question is not None]
 BOTH = pytest.mark.parametrize("changed", [False, True], ids=["defaults", "changed"])
@@ -27,8 +30,47 @@ def _lesson(name: str, changed: bool, tmp_path: Path) -> Lesson:
     return lessons[name]
 
 
-def test_every_lesson_but_the_one_still_to_come_asks_a_question() -> None:
-    assert len(ASKING) >= 9
+def test_every_lesson_asks_a_question() -> None:
+    assert sorted(ASKING) == sorted(load_lessons())
+
+
+CHOICES = ["It stops", "It bounces back", "It keeps going"]
+
+
+def _sizes(panel: VGroup) -> set[float]:
+    return {round(drawn_size(glyphs_of(part)), 1) for part in panel}
+
+
+def test_a_question_with_room_is_asked_at_body_size_its_choices_side_by_side() -> None:
+    panel = question_panel("What will ball 1 do?", CHOICES, width=16.0, height=1.9)
+    assert panel.height <= 1.9 and panel.width <= 16.0
+    prompt, *choices = panel
+    assert _sizes(panel) == {float(theme.BODY)}
+    assert len({round(c.get_center()[1], 3) for c in choices}) == 1  # one line of choices
+    assert all(c.get_top()[1] < prompt.get_bottom()[1] for c in choices)
+
+
+def test_a_narrow_band_puts_the_prompt_beside_the_stacked_choices() -> None:
+    panel = question_panel("What will ball 1 do?", CHOICES, width=13.6, height=2.2)
+    assert panel.height <= 2.2 and panel.width <= 13.6
+    prompt, *choices = panel
+    assert _sizes(panel) == {float(theme.BODY)}
+    assert all(prompt.get_right()[0] < c.get_left()[0] for c in choices)
+    assert len({round(c.get_left()[0], 3) for c in choices}) == 1  # a left-aligned column
+
+
+def test_a_question_too_large_for_every_layout_is_left_to_the_layout_check_at_small_size(
+) -> None:
+    panel = question_panel("What will ball 1 do when it meets ball 2 on the track?", CHOICES,
+                           width=13.6, height=0.5)
+    assert panel.height > 0.5  # not shrunk to fit: the layout check names the overflow
+    assert _sizes(panel) == {float(theme.SMALL)}
+
+
+@pytest.mark.parametrize(("width", "height"), [(0.0, 1.0), (5.0, -1.0)])
+def test_a_band_without_room_is_refused_naming_both_sides(width: float, height: float) -> None:
+    with pytest.raises(ValueError, match=r"width=.* and height=.* must both be positive"):
+        question_panel("What?", CHOICES, width=width, height=height)
 
 
 @BOTH
