@@ -128,8 +128,7 @@ def question_panel(prompt: str, choices: Sequence[str], *, width: float,
             return fitting[0]
     if drawn:
         return min(drawn, key=lambda panel: panel.height)
-    column = VGroup(*_bullets(choices, theme.SMALL)).arrange(DOWN, aligned_edge=LEFT,
-                                                             buff=QUESTION_LINE_GAP)
+    column = _column(choices, theme.SMALL)
     panel = _over(theme.wrapped(prompt, theme.SMALL, theme.HIGHLIGHT, width), column)
     theme.fit_width(panel, width)
     return panel
@@ -137,6 +136,12 @@ def question_panel(prompt: str, choices: Sequence[str], *, width: float,
 
 def _bullets(choices: Sequence[str], size: int) -> list[Text]:
     return [theme.text(f"•  {text}", size) for text in choices]
+
+
+def _column(choices: Sequence[str], size: int) -> VGroup:
+    """The choices stacked, left-aligned."""
+    return VGroup(*_bullets(choices, size)).arrange(DOWN, aligned_edge=LEFT,
+                                                    buff=QUESTION_LINE_GAP)
 
 
 def _choices_in_a_row(prompt: str, choices: Sequence[str], size: int,
@@ -156,8 +161,7 @@ def _over(asked: VGroup, choices: VGroup) -> VGroup:
 
 def _choices_beside(prompt: str, choices: Sequence[str], size: int,
                     width: float) -> VGroup | None:
-    column = VGroup(*_bullets(choices, size)).arrange(DOWN, aligned_edge=LEFT,
-                                                      buff=QUESTION_LINE_GAP)
+    column = _column(choices, size)
     room = width - column.width - QUESTION_COLUMN_GAP
     if room <= 0:
         return None
@@ -170,8 +174,7 @@ def _choices_beside(prompt: str, choices: Sequence[str], size: int,
 
 def _choices_stacked(prompt: str, choices: Sequence[str], size: int,
                      width: float) -> VGroup | None:
-    column = VGroup(*_bullets(choices, size)).arrange(DOWN, aligned_edge=LEFT,
-                                                      buff=QUESTION_LINE_GAP)
+    column = _column(choices, size)
     if column.width > width:
         return None
     return _over(theme.wrapped(prompt, size, theme.HIGHLIGHT, width), column)
