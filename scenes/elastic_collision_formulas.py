@@ -43,32 +43,37 @@ class ElasticCollisionFormulasParams(HeadOnParams):
 
 
 #: The derivation as pages of beats (step keys of ``elastic_velocities``); a page starts with
-#: the steps of the page before that it builds on.
+#: the steps of the page before that it builds on, one step a row (two side by side would be
+#: drawn under the smallest formula size).
 PAGES = (
     (Beat((("(1)",), ("(2)",)),
           "Momentum is conserved: equation (1). The collision is elastic, so kinetic energy "
           "is conserved too: equation (2)."),
      Beat((("(3)",), ("(4)",)),
           "Put each ball's terms on its own side: equations (3) and (4).")),
-    (Beat((("(3)",), ("(4)",))),
+    (Beat((("(4)",),)),
      Beat((("a^2 - b^2",), ("(4) factorised",)),
           "Equation (4) holds two differences of squares. Write each as a product: "
           "a² − b² = (a − b)(a + b).")),
     (Beat((("(3)",), ("(4) factorised",))),
      Beat((("(4)/(3)",),),
           "Divide equation (4) by equation (3): only the sums are left. We may divide, "
-          "because u₁ ≠ v₁: the balls do collide."),
-     Beat((("(5)", "(6)"),),
-          "So the collision reverses the relative velocity: equation (6).")),
-    (Beat((("(3)", "(6)"),)),
-     Beat((("before (7)",),), "Put v₂ = v₁ + u₁ − u₂ into equation (3)."),
-     Beat((("(7)",), ("(8)",)),
-          "Divide by m₁ + m₂ to get v₁: equation (7). In the same way, equation (8) gives "
-          "v₂.")),
+          "because u₁ ≠ v₁: the balls do collide.")),
+    (Beat((("(4)/(3)",),)),
+     Beat((("(5)",), ("(6)",)),
+          "So the collision reverses the relative velocity: equations (5) and (6).")),
+    (Beat((("(3)",), ("(5)",))),
+     Beat((("before (7)",),), "From equation (5), v₂ = v₁ + u₁ − u₂. Put it into equation (3)."),
+     Beat((("(7)",),), "Divide by m₁ + m₂ to get v₁: equation (7).")),
+    (Beat((("(3)",), ("(5)",))),
+     Beat((("(8)",),),
+          "In the same way, put v₁ = v₂ − u₁ + u₂ into equation (3): equation (8) gives v₂.")),
 )
+#: Steps too wide for one line at the smallest formula size, written on two.
+BROKEN = ("(4) factorised",)
 #: The given values above the substituted (7) and (8), and the gaps between them.
-GIVEN_GAP = 0.6
-NUMBERS_GAP = 0.5
+GIVEN_GAP = 0.4
+NUMBERS_GAP = 0.34
 
 
 def numeric_steps(m1: float, m2: float, u1: float, u2: float) -> tuple[object, object]:
@@ -134,7 +139,7 @@ class ElasticCollisionFormulas(TwoBallScene):
         hit = self.hit
         title = self.title_card()
         self.play(FadeIn(title), run_time=0.8)
-        play_pages(self, self.derivation, PAGES, keep_last=False)
+        play_pages(self, self.derivation, PAGES, keep_last=False, broken=BROKEN)
         self._example()
 
         self.open_stage(hit, title=False, run_time=0.6)
@@ -147,10 +152,12 @@ class ElasticCollisionFormulas(TwoBallScene):
             agree="The total momentum and the total kinetic energy are the same before and "
                   "after.",
         )
-        takeaway = theme.lines(["Elastic collision: momentum and kinetic energy, both",
-                                "conserved, give v₁ (equation 7) and v₂ (equation 8)."])
+        takeaway = theme.lines(["Elastic collision: conserving momentum and kinetic energy "
+                                "gives v₁ and v₂."])
         takeaway.move_to((0.0, theme.TAKEAWAY_Y, 0.0))
         assert shown.readouts is not None
-        self.narrate(FadeOut(shown.readouts), FadeIn(takeaway),
+        # The bars gone before the takeaway comes where they were.
+        self.play(FadeOut(shown.readouts), run_time=0.5)
+        self.narrate(FadeIn(takeaway),
                      caption="Conserving momentum and kinetic energy gives both velocities "
                              "after an elastic collision.", hold=1.0)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from manim import DOWN, FadeIn, FadeOut
+from manim import FadeIn, FadeOut
 
 from scenes.kit import theme
 from scenes.kit.numbers import quantity
@@ -88,7 +88,9 @@ class EqualMassExchange(TwoBallScene):
         swap1 = theme.text(self._swap("first"), theme.BODY, theme.HIGHLIGHT)
         swap1.move_to((0, theme.TAKEAWAY_Y, 0.0))
         assert shown.readouts is not None
-        self.play(FadeOut(shown.readouts), FadeIn(swap1), run_time=0.8)
+        # The bars gone before the swap is written where they were.
+        self.play(FadeOut(shown.readouts), run_time=0.4)
+        self.play(FadeIn(swap1), run_time=0.4)
         self.wait(1.5)
 
         if second.slowdown != first.slowdown:
@@ -109,12 +111,15 @@ class EqualMassExchange(TwoBallScene):
                   "and after.",
         )
         swap2 = theme.text(self._swap("second"), theme.BODY, theme.HIGHLIGHT)
-        swap2.move_to((0, theme.TAKEAWAY_Y + 0.65, 0.0))
-        takeaway = theme.lines(["Equal masses, elastic collision: v₁ = u₂ and v₂ = u₁.",
+        swap2.move_to((0, theme.TAKEAWAY_Y, 0.0))
+        # The band under the stage holds the swap or the takeaway's two lines, one at a time.
+        takeaway = theme.lines(["Equal masses, elastic collision: v₁ = u₂ and v₂ = u₁. "
                                 "They swap velocities."])
+        takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
         assert shown.readouts is not None
-        self.play(FadeOut(shown.readouts), FadeIn(swap2), run_time=0.8)
+        self.play(FadeOut(shown.readouts), run_time=0.4)
+        self.play(FadeIn(swap2), run_time=0.4)
         self.wait(1.5)
-        takeaway.next_to(swap2, DOWN, buff=0.25)
+        self.play(FadeOut(swap2), run_time=0.4)
         self.narrate(FadeIn(takeaway), caption="Whatever their velocities, two equal balls in an "
                                                "elastic collision swap velocities.", hold=1.0)

@@ -13,7 +13,7 @@ centred in the area it is given.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -32,6 +32,7 @@ __all__ = [
     "Beat",
     "as_given",
     "play_pages",
+    "sides",
     "step_row",
 ]
 
@@ -39,6 +40,10 @@ __all__ = [
 STEP_GAP = 0.9
 LABEL_GAP = 0.3
 ROW_GAP = 0.34
+#: How far the second line of a step broken at its "=" is set in from the first line's left
+#: edge, and the gap between its two lines (closer than rows: one step).
+BROKEN_INDENT = 0.9
+BROKEN_GAP = 0.2
 #: How long writing one beat takes, and fading a page out (seconds of video).
 WRITE_S = 1.5
 TURN_S = 0.6
@@ -86,16 +91,36 @@ def as_given(x: float) -> Fraction:
     return Fraction(repr(float(x)))
 
 
+def sides(latex: str) -> tuple[str, str] | None:
+    """A step's LaTeX cut before its first "=" outside any braces, as its left side and the
+    rest ("= ..."), or None if it has no such "="."""
+    depth = 0
+    for i, ch in enumerate(latex):
+        if ch == "{":
+            depth += 1
+        elif ch == "}":
+            depth -= 1
+        elif ch == "=" and depth == 0:
+            left, right = latex[:i].strip(), latex[i:].strip()
+            return (left, right) if left and right != "=" else None
+    return None
+
+
 def step_row(steps: Sequence[Any], *, width: float, colour: str = theme.TEXT,
-             size: int = theme.MATH) -> VGroup:
+             size: int = theme.MATH, broken: bool = False) -> VGroup:
     """``steps`` (of a derivation, or numeric steps) side by side, each followed by its
     equation number ("(3)") if it has one; if wider than ``width``, its formulas are shrunk
     until it fits (the equation numbers and gaps keep their size: they are text already at the
-    smallest size)."""
-    formulas = [theme.formula(step.latex, theme.HIGHLIGHT if step.rule is Rule.NUMERIC
-                              else colour, size) for step in steps]
-    labels = [theme.text(step.label, theme.SMALL, theme.MUTED) if step.label else None
-              for step in steps]
+    smallest size).
+
+    ``broken`` writes a single step too wide for one line on two: its left side over the rest
+    from its "=" (:func:`sides`), the second line set in; shrunk too if it must be."""
+    if broken:
+        if len(steps) != 1:
+            raise ValueError(f"only a row of one step can be broken, got {len(steps)} steps")
+        return _broken_step(steps[0], width=width, colour=colour, size=size)
+    formulas = [theme.formula(step.latex, _colour_of(step, colour), size) for step in steps]
+    labels = [_label_of(step) for step in steps]
     fixed = sum(LABEL_GAP + label.width for label in labels if label is not None) + \
         STEP_GAP * (len(steps) - 1)
     wide = sum(tex.width for tex in formulas)
@@ -113,19 +138,51 @@ def step_row(steps: Sequence[Any], *, width: float, colour: str = theme.TEXT,
     return VGroup(*parts).arrange(RIGHT, buff=STEP_GAP)
 
 
+def _colour_of(step: Any, colour: str) -> str:
+    """A numeric step in the highlight colour, any other in ``colour``."""
+    return theme.HIGHLIGHT if step.rule is Rule.NUMERIC else colour
+
+
+def _label_of(step: Any) -> VMobject | None:
+    """The step's equation number ("(3)") as text, if it has one."""
+    return theme.text(step.label, theme.SMALL, theme.MUTED) if step.label else None
+
+
+def _broken_step(step: Any, *, width: float, colour: str, size: int) -> VGroup:
+    """``step`` on two lines (see :func:`step_row`), its equation number after the second."""
+    cut = sides(step.latex)
+    if cut is None:
+        raise ValueError(f"step {step.key!r} has no \"=\" outside braces to break it at: "
+                         f"{step.latex!r}; write it on one line")
+    first, second = (theme.formula(part, _colour_of(step, colour), size) for part in cut)
+    second.next_to(first, DOWN, buff=BROKEN_GAP)
+    second.align_to(first, LEFT).shift(RIGHT * BROKEN_INDENT)
+    formulas = VGroup(first, second)
+    label = _label_of(step)
+    fixed = LABEL_GAP + label.width if label is not None else 0.0
+    if formulas.width + fixed > width:
+        formulas.scale(max(width - fixed, 0.0) / formulas.width, about_edge=LEFT)
+    if label is None:
+        return formulas
+    label.next_to(second, RIGHT, buff=LABEL_GAP)
+    return VGroup(formulas, label)
+
+
 def play_pages(scene: TimelineScene, d: Any, pages: Sequence[Sequence[Beat]], *,
                area: Area = WHOLE_PAGE, keep_last: bool = True, size: int = theme.MATH,
-               extra: Mapping[str, Any] | None = None) -> VGroup:
+               extra: Mapping[str, Any] | None = None, broken: Collection[str] = ()) -> VGroup:
     """Write ``pages`` of derivation ``d`` in ``scene``: each beat's rows with its caption, a
     page faded out before the next; each page centred in ``area``.
-    ``extra`` holds steps made outside ``d`` (numeric steps) by key. Returns the last page
+    ``extra`` holds steps made outside ``d`` (numeric steps) by key; a row of one step whose
+    key is in ``broken`` is written on two lines (:func:`step_row`). Returns the last page
     (still on screen if ``keep_last``)."""
     extra = extra or {}
     left, top, bottom, width = area.left, area.top, area.bottom, area.width
     page = VGroup()
     for n, beats in enumerate(pages):
         rows = [[step_row([extra[k] if k in extra else d.step(k) for k in keys], width=width,
-                          size=size) for keys in beat.rows]
+                          size=size, broken=len(keys) == 1 and keys[0] in broken)
+                 for keys in beat.rows]
                 for beat in beats]
         page = VGroup(*[row for beat_rows in rows for row in beat_rows])
         page.arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)

@@ -70,3 +70,43 @@ def test_a_derivation_row_shrunk_to_fit_keeps_its_equation_numbers_at_the_smalle
     assert [t.original_text for t in texts] == ["(5)", "(6)"]
     assert all(t.font_size == pytest.approx(theme.SMALL) for t in texts)
     assert all(f.font_size < theme.MATH for f in formulas)  # only the formulas shrank
+
+
+def test_a_step_too_wide_for_one_line_is_broken_at_its_equals_sign_not_shrunk(
+    tmp_path: Path
+) -> None:
+    from collision_core.derivations import derivation
+    from scenes.kit.derive import WHOLE_PAGE, step_row
+
+    d = derivation("elastic_velocities")
+    step = d.step("(4) factorised")
+    with tempconfig({**LOW, "media_dir": str(tmp_path)}):
+        one_line = step_row([step], width=WHOLE_PAGE.width)
+        broken = step_row([step], width=WHOLE_PAGE.width, broken=True)
+        labelled = step_row([d.step("(7)")], width=4.0, broken=True)
+    # On one line it would be drawn under the smallest formula size; on two it keeps MATH.
+    assert one_line[0].font_size < theme.MATH_SMALLEST
+    first, second = broken
+    assert first.tex_string + " " + second.tex_string == step.latex
+    assert second.tex_string.startswith("= ")
+    assert first.font_size == second.font_size == pytest.approx(theme.MATH)
+    assert second.get_top()[1] < first.get_bottom()[1]
+    assert second.get_left()[0] > first.get_left()[0]  # the second line set in
+    # Shrunk to a width too narrow for even two lines, the equation number keeps its size,
+    # after the second line.
+    formulas, label = labelled
+    assert labelled.width == pytest.approx(4.0)
+    assert label.original_text == "(7)" and label.font_size == pytest.approx(theme.SMALL)
+    assert label.get_left()[0] > formulas[1].get_right()[0]
+
+
+def test_a_step_broken_needs_an_equals_sign_outside_braces() -> None:
+    from collision_core.derivations import derivation
+    from scenes.kit.derive import sides, step_row
+
+    assert sides(r"a^{2} - b^{2} = \left(a - b\right)") == (r"a^{2} - b^{2}",
+                                                            r"= \left(a - b\right)")
+    assert sides(r"\frac{a = b}{c}") is None
+    d = derivation("elastic_velocities")
+    with pytest.raises(ValueError, match="only a row of one step"):
+        step_row([d.step("(5)"), d.step("(6)")], width=8.0, broken=True)

@@ -32,4 +32,9 @@ def expected(exp: Expected, p: Any) -> None:
     numeric = [substitute(d.step(k), given, digits=3, key=f"{k} with numbers")
                for k in ("(7)", "(8)")]
     check_with(d, *numeric)
-    exp.tex = {s.latex for s in d} | {s.latex for s in numeric}
+    # The factorised (4) is too wide for one line at the smallest formula size: it is written
+    # on two, its left side over the rest from its "=".
+    broken = d.step("(4) factorised").latex
+    left, _, right = broken.partition(" = ")
+    exp.tex = ({s.latex for s in d} - {broken}) | {left, f"= {right}"} | \
+        {s.latex for s in numeric}
