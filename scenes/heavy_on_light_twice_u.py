@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from manim import UP, FadeIn, FadeOut, VGroup
+from manim import UP, FadeIn, FadeOut, Mobject, VGroup
 
 from collision_core import collide
 from scenes.kit import theme
@@ -75,31 +75,35 @@ class HeavyOnLightTwiceU(TwoBallScene):
 
         lim1, lim2 = self.limit
         t = theme.text
-        panel = grid([
-            [t(stated("m₁/m₂", p.m1 / p.m2), theme.SMALL), VGroup(), VGroup()],
-            # The exact velocities in m/s are on the arrows above; here as multiples of u₁.
-            [t("exact:", theme.SMALL, theme.HIGHLIGHT),
-             t(multiple("v₁", v1 / u1, "u₁"), theme.SMALL),
-             t(multiple("v₂", v2 / u1, "u₁"), theme.SMALL)],
-            [t("limit m₁/m₂ → ∞:", theme.SMALL, theme.LIMIT),
-             t(f"v₁ → u₁ = {quantity(lim1, 'm/s', signed=True, scale=s)}", theme.SMALL),
-             t(f"v₂ → 2u₁ = {quantity(lim2, 'm/s', signed=True, scale=s)}", theme.SMALL)],
-        ], equations=False)
-        theme.fit_width(panel)
+        # The exact velocities in m/s are on the arrows above; here as multiples of u₁, a
+        # column of them beside a column of their limits. The grid's header row is left
+        # empty, so that the column titles size their columns like the values; an empty
+        # middle column sets the two columns further apart than the cells of one row.
+        exact = VGroup(t(f"exact, {stated('m₁/m₂', p.m1 / p.m2)}", theme.SMALL, theme.HIGHLIGHT),
+                       t(multiple("v₁", v1 / u1, "u₁"), theme.SMALL),
+                       t(multiple("v₂", v2 / u1, "u₁"), theme.SMALL))
+        limit = VGroup(t("limit m₁/m₂ → ∞", theme.SMALL, theme.LIMIT),
+                       t(f"v₁ → u₁ = {quantity(lim1, 'm/s', signed=True, scale=s)}", theme.SMALL),
+                       t(f"v₂ → 2u₁ = {quantity(lim2, 'm/s', signed=True, scale=s)}",
+                         theme.SMALL))
+        rows: list[list[Mobject]] = [[VGroup(), VGroup(), VGroup()]]
+        rows += [[e, VGroup(), lim] for e, lim in zip(exact, limit, strict=True)]
+        panel = grid(rows, equations=False)[1:]
         panel.move_to((0, theme.READOUT_TOP, 0.0), aligned_edge=UP)
         assert shown.readouts is not None  # collision_part drew the readouts
         self.play(FadeOut(shown.readouts), run_time=0.6)
-        self.narrate(FadeIn(panel[0]), FadeIn(panel[1]),
+        self.narrate(FadeIn(exact),
                      caption=f"So {multiple('v₁', v1 / u1, 'u₁')} and "
                              f"{multiple('v₂', v2 / u1, 'u₁')}: close to u₁ and 2u₁, but not "
                              "equal.")
-        self.narrate(FadeIn(panel[2]), caption="Only an infinitely heavy ball 1 would keep "
-                                               "exactly u₁ and send ball 2 off at exactly 2u₁.",
+        self.narrate(FadeIn(limit), caption="Only an infinitely heavy ball 1 would keep "
+                                            "exactly u₁ and send ball 2 off at exactly 2u₁.",
                      hold=0.5)
+        self.play(FadeOut(panel), run_time=0.5)
 
-        takeaway = theme.lines(["Heavy on light: the heavy ball keeps almost u₁;",
-                                "the light one leaves at almost 2u₁."])
+        takeaway = theme.lines(["Heavy on light: the heavy ball keeps",
+                                "almost u₁, the light one gets almost 2u₁."])
         takeaway.move_to((0, theme.TAKEAWAY_Y, 0.0))
-        self.narrate(FadeOut(panel), FadeIn(takeaway),
+        self.narrate(FadeIn(takeaway),
                      caption="The heavy ball hardly notices the light one, which leaves at "
                              "almost twice the speed the heavy ball came in with.", hold=1.0)
