@@ -103,10 +103,8 @@ SIZE_SLACK = 1e-3
 #: whatever its lesson. This set must end empty: it is the list of lessons still to fix, not an
 #: exemption.
 LAYOUT_PENDING: frozenset[str] = frozenset({
-    "ball-stack-drop", "dart-and-block", "energy-transfer",
-    "inside-the-collision",
-    "heavy-on-light-twice-u", "impulse-landing", "light-on-heavy-rebound",
-    "rebound-height-derivation", "restitution-compared",
+    "ball-stack-drop", "dart-and-block", "energy-transfer", "impulse-landing",
+    "inside-the-collision", "rebound-height-derivation", "restitution-compared",
 })
 
 
