@@ -81,35 +81,36 @@ LABEL_GAP = 0.15
 FALL_REGION = (theme.FRAME_LEFT, FLOOR_Y - 0.3, -3.6, theme.STAGE_TOP)
 #: Physical seconds shown after he lands (he stays on the floor).
 AFTER_LANDING_S = 0.5
-#: The right of the frame: the derivation, then the two graphs.
-RIGHT_LEFT = -2.9
+#: The right of the frame, clear of the person's mass label: the derivations, the question.
+RIGHT_LEFT = -2.5
 RIGHT_WIDTH = theme.FRAME_RIGHT - RIGHT_LEFT
 RIGHT_TOP = theme.SLOWED_Y - 0.35
 ROW_GAP = 0.35
 #: The fall's derivation starts clear of the person's mass label.
 PAGE_INDENT = 0.6
-#: The two graphs: as large as the right of the frame allows, their time axes' names above
-#: the bottom sixth (the player's band), their titles under the pace label.
-GRAPH_WIDTH = 3.7
-GRAPH_HEIGHT = 2.8
-GRAPH_BOTTOM = -1.75
-GRAPH_LEFTS = (RIGHT_LEFT + 0.9, RIGHT_LEFT + 0.9 + GRAPH_WIDTH + 1.45)
-#: The formula of each graph sits in its top right corner, inside the axes.
-FORMULA_INSET = 0.1
-#: A graph's title, and under it (above the force axis's name) the row where the floor's push
-#: is written later, as wide as the graph and the gap beside it.
-TITLE_DY = 1.4
-FLOOR_ROW_DY = 0.72
-FLOOR_WIDTH = GRAPH_WIDTH + 0.9
-FORMULA_WIDTH = GRAPH_WIDTH - 2 * FORMULA_INSET
+#: The two graphs, side by side: their time axes' names above the bottom sixth (the player's
+#: band), their force axes' names clear of each other and of the frame's right edge, their
+#: titles under the pace label. The first graph's numbers stand over the landed person.
+GRAPH_WIDTH = 3.3
+GRAPH_HEIGHT = 2.5
+GRAPH_BOTTOM = -1.33
+GRAPH_LEFTS = (-2.3, -2.3 + GRAPH_WIDTH + 1.85)
+#: A graph's title, over its axes, this far above their top; the second kept off the frame's
+#: edge, the first kept clear of the second.
+TITLE_DY = 1.03
+TITLE_EDGE_GAP = 0.05
+TITLES_GAP = 0.3
 LEVEL_GAP = 0.08
-#: The takeaway's place at the end, when the graphs have gone.
+#: The net forces, then the floor's pushes, each a page of its own once the graphs have gone;
+#: the floor's pushes take the width right of the height axis, above the landed person.
+FLOOR_PAGE_LEFT = -5.0
+FLOOR_PAGE_WIDTH = theme.FRAME_RIGHT - FLOOR_PAGE_LEFT
+#: The takeaway's place at the end.
 TAKEAWAY_Y = 0.6
 #: The time axis runs a little past the longer stop; the force axis well past the
-#: larger force, with room above the larger force for the graph's formula.
+#: larger force, with room above the larger force for its value.
 AXIS_ROOM = 1.7
 SHADE_OPACITY = 0.45
-GRAPH_MATH = 40
 TICK_STEPS = 2
 
 
@@ -198,7 +199,8 @@ class ImpulseLanding(LessonScene):
         width = RIGHT_WIDTH - PAGE_INDENT
         rows = [step_row([self.derivation.step("fall"), self.derivation.step("v")], width=width),
                 step_row([self.v_step], width=width),
-                step_row([self.derivation.step("impulse"), self.J_step], width=width)]
+                step_row([self.derivation.step("impulse")], width=width),
+                step_row([self.J_step], width=width)]
         page = VGroup(*rows).arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
         page.move_to((RIGHT_LEFT + PAGE_INDENT, RIGHT_TOP, 0.0), aligned_edge=UP + LEFT)
         self.play(FadeIn(rows[0]), run_time=0.8)
@@ -210,7 +212,7 @@ class ImpulseLanding(LessonScene):
         self.finish_caption()
         self.narrate(FadeIn(rows[1]), caption=f"v = √(2gh) {relation(self.v)} "
                                               f"{quantity(self.v, 'm/s')}.")
-        self.narrate(FadeIn(rows[2]),
+        self.narrate(FadeIn(rows[2]), FadeIn(rows[3]),
                      caption=f"To stop him, the net force on him must take away his downward "
                              f"momentum of {quantity(self.J, 'momentum')}. That change of "
                              "momentum is the impulse, and it acts upwards on him.", hold=0.5)
@@ -218,14 +220,8 @@ class ImpulseLanding(LessonScene):
 
     # -- the stops -------------------------------------------------------------------------------
 
-    @staticmethod
-    def _corner(plot: PlotAxes) -> np.ndarray:
-        """The top right corner inside a graph's axes, for its formula."""
-        return np.array([plot.left + plot.width - FORMULA_INSET,
-                         plot.bottom + plot.height - FORMULA_INSET, 0.0])
-
-    def _graph(self, n: int) -> tuple[VGroup, VGroup, VGroup]:
-        """Axes and title of stop ``n``; its shaded impulse; its formula, in the corner."""
+    def _graph(self, n: int) -> tuple[VGroup, VGroup]:
+        """Axes and title of stop ``n``; its shaded impulse with its force and its area."""
         plot = self.graphs[n]
         dt, force = self.stops[n], self.forces[n]
         t_ticks = [k * max(self.stops) / TICK_STEPS for k in range(TICK_STEPS + 1)]
@@ -234,9 +230,8 @@ class ImpulseLanding(LessonScene):
                          y_label="net force F / N")
         title = theme.text(("stiff legs" if n == 0 else "bent knees")
                            + f": {quantity(dt, 's', as_given=True)}", theme.BODY)
-        title.next_to(axes, UP, buff=0.15)
-        # Both titles on one line, whatever their letters' descenders.
-        title.set_y(GRAPH_BOTTOM + GRAPH_HEIGHT + TITLE_DY)
+        # Both titles on one line, whatever their letters' descenders, each over its axes.
+        title.move_to((plot.left + plot.width / 2, plot.bottom + plot.height + TITLE_DY, 0.0))
         corner, far = plot.point(0.0, 0.0), plot.point(dt, force)
         shade = Rectangle(width=far[0] - corner[0], height=far[1] - corner[1],
                           fill_color=theme.HIGHLIGHT, fill_opacity=SHADE_OPACITY,
@@ -255,11 +250,16 @@ class ImpulseLanding(LessonScene):
             # A long, low one: the force off its top right corner, the impulse above its
             # middle.
             level.next_to(shade.get_corner(UP + RIGHT), UP + RIGHT, buff=LEVEL_GAP)
-            area.next_to(shade, UP, buff=LEVEL_GAP)
-        # The force from the impulse, in the graph's empty top right corner.
-        formulas = VGroup(step_row([self.F_steps[n]], width=FORMULA_WIDTH, size=GRAPH_MATH))
-        formulas.move_to(self._corner(plot), aligned_edge=UP + RIGHT)
-        return VGroup(axes, title), VGroup(shade, level, area), formulas
+            # Its right edge over the stop's end, clear of the force beside it.
+            area.next_to(shade, UP, buff=LEVEL_GAP).align_to(shade, RIGHT)
+        return VGroup(axes, title), VGroup(shade, level, area)
+
+    def _page(self, steps: list[Any], left: float, width: float) -> VGroup:
+        """``steps`` one under another, a row each, from the top left of the area given."""
+        page = VGroup(*[step_row([step], width=width) for step in steps])
+        page.arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
+        page.move_to((left + (width - page.width) / 2, RIGHT_TOP, 0.0), aligned_edge=UP + LEFT)
+        return page
 
     def construct(self) -> None:
         title = self.title_card()
@@ -269,16 +269,21 @@ class ImpulseLanding(LessonScene):
         self.ask(top=RIGHT_TOP, x=RIGHT_LEFT + RIGHT_WIDTH / 2,
                  width=RIGHT_WIDTH)
         stiff, bent = self._graph(0), self._graph(1)
+        first, second = stiff[0][1], bent[0][1]
+        if second.get_right()[0] > theme.FRAME_RIGHT - TITLE_EDGE_GAP:
+            second.shift((theme.FRAME_RIGHT - TITLE_EDGE_GAP - second.get_right()[0]) * RIGHT)
+        if first.get_right()[0] > second.get_left()[0] - TITLES_GAP:
+            first.shift((second.get_left()[0] - TITLES_GAP - first.get_right()[0]) * RIGHT)
         f_stiff, f_bent = self.forces
         self.narrate(FadeIn(stiff[0]), FadeIn(bent[0]),
                      caption="Two ways to stop him, each with the same change of momentum. The "
                              "graphs show the net force on him against time.")
         weights = [times(float(step.value), "his weight") for step in self.ratio_steps]
         stops = [quantity(dt, "s", as_given=True) for dt in self.stops]
-        self.narrate(FadeIn(stiff[1]), FadeIn(stiff[2]),
+        self.narrate(FadeIn(stiff[1]),
                      caption=f"Suppose stiff legs stop him in {stops[0]}. Then "
                              f"F {relation(f_stiff)} {quantity(f_stiff, 'N')}, {weights[0]}.")
-        self.narrate(FadeIn(bent[1]), FadeIn(bent[2]),
+        self.narrate(FadeIn(bent[1]),
                      caption=f"Suppose bending his knees makes the stop last {stops[1]}. Then "
                              f"F {relation(f_bent)} {quantity(f_bent, 'N')}, {weights[1]}.",
                      poster=True)
@@ -287,21 +292,22 @@ class ImpulseLanding(LessonScene):
                     "The same change of momentum in less time needs a larger force.")
         self.narrate(caption=f"The shaded areas are equal: force times time, "
                              f"{quantity(self.J, 'N·s')}, the impulse.")
-        floor = VGroup(*[step_row([step], width=FLOOR_WIDTH, size=GRAPH_MATH)
-                         for step in self.floor_steps])
-        for row, plot in zip(floor, self.graphs, strict=True):
-            row.move_to((plot.left + plot.width / 2, plot.bottom + plot.height + FLOOR_ROW_DY,
-                         0.0))
-            if row.get_right()[0] > theme.FRAME_RIGHT:
-                row.shift((theme.FRAME_RIGHT - row.get_right()[0]) * RIGHT)
-        pushes = [float(step.value) for step in self.floor_steps]
-        self.narrate(FadeOut(stiff[2]), FadeOut(bent[2]), FadeIn(floor),
+        self.play(*[FadeOut(m) for m in (*stiff, *bent)], run_time=0.6)
+        # The force of each stop from the impulse, one under the other.
+        forces = self._page(self.F_steps, RIGHT_LEFT, RIGHT_WIDTH)
+        self.narrate(FadeIn(forces),
                      caption="The graphs show the net force, taken as constant during the "
-                             "stop. The floor pushes up with F plus his weight: "
+                             "stop: the change of momentum divided by the time.")
+        self.play(FadeOut(forces), run_time=0.6)
+        floor = self._page(self.floor_steps, FLOOR_PAGE_LEFT, FLOOR_PAGE_WIDTH)
+        pushes = [float(step.value) for step in self.floor_steps]
+        self.narrate(FadeIn(floor),
+                     caption="The floor pushes up with F plus his weight: "
                              f"{quantity(pushes[0], 'N')} and {quantity(pushes[1], 'N')}.")
+        self.play(FadeOut(floor), run_time=0.6)
         takeaway = theme.lines(["Bent knees: the same impulse over a longer time,",
                                 "so a smaller force."], width=RIGHT_WIDTH - 0.6)
-        takeaway.move_to((RIGHT_LEFT + RIGHT_WIDTH / 2 - 0.3, TAKEAWAY_Y, 0.0))
-        self.narrate(*[FadeOut(m) for m in (floor, *stiff[:2], *bent[:2])], FadeIn(takeaway),
+        takeaway.move_to((RIGHT_LEFT + RIGHT_WIDTH / 2, TAKEAWAY_Y, 0.0))
+        self.narrate(FadeIn(takeaway),
                      caption="Bending the knees makes the stop longer, so the force is "
                              "smaller for the same change of momentum.", hold=1.0)
