@@ -81,38 +81,54 @@ class ReboundHeightDerivationParams(LessonParams):
 
 BALL_MASS = 0.057  # kg, a tennis ball; e and h' do not depend on it
 SLOWDOWN = 2.0
-#: The height axis fills the stage from the floor (just above the captions' band) to under
-#: the title; the derivation fills the right half.
+#: The height axis fills the stage from the floor (just above the captions' band) up to where
+#: the ball, dropped from its top, stays under the axis's name; the derivation fills the right,
+#: clear of the marks' names.
 FLOOR_Y = -2.4
-AXIS_X = -5.7
-BALL_X = -4.75
+AXIS_X = -5.9
+BALL_X = -4.95
 #: Drawn radius of the ball (scene units): large enough to see at 480p.
 BALL_RADIUS = 0.3
 #: Scene height of the drop height h (the top of the axis).
-AXIS_HEIGHT = 4.75
-PANEL_LEFT = 0.15
+AXIS_HEIGHT = 4.25
+#: The axis's name stands this far above the ball at its highest.
+UNIT_GAP = 0.08
+PANEL_LEFT = 0.75
 PANEL_TOP = 2.45
+#: The question's left edge, clear of the marks' heights before they are named.
+ASK_LEFT = -0.9
 #: Kept clear of the frame's right edge.
-PANEL_WIDTH = theme.FRAME_RIGHT - PANEL_LEFT - 0.2
+PANEL_WIDTH = theme.FRAME_RIGHT - PANEL_LEFT - 0.05
 ROW_GAP = 0.32
 MATH_SIZE = theme.MATH
-LABEL_GAP = 0.4
+#: Between the centres of two marks' names: their height and the gap a phone needs.
+LABEL_GAP = 0.55
+#: A mark's name pushed down this close to the floor is left out (its dashed line stays).
+LOWEST_LABEL_Y = FLOOR_Y + 0.3
 #: Show the bounces until the ball rests if that comes soon after the last marked apex.
 REST_SHOWN_WITHIN_T0 = 4.0
 _SUPERSCRIPT = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
 #: The step the module's numbers are put into (rebound_height_substitution's step).
 NUMBERS_INTO = "e from heights"
 # The derivation as pages of beats; a beat is shown at once with one caption, and is a list of
-# rows, each row the core's step keys shown side by side.
+# rows, each row the core's step keys shown side by side. A page is as much as the right of
+# the frame holds at formula size.
 PAGES = (
     (
         ((("e",), ("u2", "v2")),
          "Start from e, with up as positive. The floor is at rest before and after the bounce."),
-        ((("fall", "u1"), ("rise", "v1")),
-         "Energy gives the speeds: down at √(2gh) before the bounce, up at √(2gh′) after it."),
     ),
     (
-        ((("substituted", "roots"),), "Put them into e. The two minus signs cancel."),
+        ((("fall",), ("u1",)),
+         "Energy gives the speeds: down at √(2gh) before the bounce,"),
+    ),
+    (
+        ((("rise",), ("v1",)), "and up at √(2gh′) after it."),
+    ),
+    (
+        ((("substituted",), ("roots",)), "Put them into e. The two minus signs cancel."),
+    ),
+    (
         ((("e from heights", "h'"),),
          "2g cancels, so e = √(h′/h). Squared: each bounce reaches e² of the height before."),
     ),
@@ -176,7 +192,9 @@ class ReboundHeightDerivation(LessonScene):
             ticks.add(tick, label)
             k += 1
         unit = theme.text("height / m", theme.SMALL, theme.MUTED)
-        unit.next_to(axis, UP, buff=0.1).align_to(axis, LEFT).shift(LEFT * 0.6)
+        # Over the ball at its highest (it is dropped from the axis's top), at the frame's left.
+        highest = FLOOR_Y + AXIS_HEIGHT + 2 * BALL_RADIUS
+        unit.move_to((theme.FRAME_LEFT + 0.1, highest + UNIT_GAP, 0.0), aligned_edge=DOWN + LEFT)
         return VGroup(axis, ticks, unit)
 
     def _apex_marks(self, *, named: bool) -> list[VGroup]:
@@ -193,12 +211,17 @@ class ReboundHeightDerivation(LessonScene):
                 name = f"h′ = {name}"
             shown = stated(name, float(height), "m") if named or n == 0 else \
                 ("h′ = " if n == 1 else "") + marked(float(height), "m")
-            label = theme.text(shown, theme.SMALL)
             label_y = min(y, label_y - LABEL_GAP)
             x0 = BALL_X + self.body.radius_scene + 0.15
-            label.move_to((x0 + 0.45, label_y, 0.0), aligned_edge=LEFT)
             line = DashedLine((AXIS_X, y, 0.0), (x0 + 0.3, y, 0.0), color=theme.MUTED,
                               stroke_width=2, dash_length=0.08)
+            if label_y < LOWEST_LABEL_Y:
+                # No room for its name beside the marks above it: the mark alone (an empty
+                # name keeps every mark's parts in the same places).
+                marks.append(VGroup(line, VGroup(), VGroup()))
+                continue
+            label = theme.text(shown, theme.SMALL)
+            label.move_to((x0 + 0.45, label_y, 0.0), aligned_edge=LEFT)
             leader = Line((x0 + 0.3, y, 0.0), (x0 + 0.4, label_y, 0.0), color=theme.MUTED,
                           stroke_width=2)
             marks.append(VGroup(line, leader, label))
@@ -218,9 +241,10 @@ class ReboundHeightDerivation(LessonScene):
         self.narrate(caption=f"A ball dropped from h = {quantity(p.h, 'm', as_given=True)} "
                              f"bounces back up to h′ = {quantity(p.h_rebound, 'm', as_given=True)}"
                              ".")
-        # Asked in the empty right half, where the derivation will go.
-        self.ask(top=PANEL_TOP, x=PANEL_LEFT + PANEL_WIDTH / 2,
-                 width=PANEL_WIDTH)
+        # Asked on the right, where the derivation will go, as wide as the marks' heights
+        # (named later, and wider then) leave it.
+        self.ask(top=PANEL_TOP, x=(ASK_LEFT + theme.FRAME_RIGHT) / 2,
+                 width=theme.FRAME_RIGHT - ASK_LEFT - 0.05)
         apex_times = self.schedule.apex_times[: self.n]
         for n, t_apex in enumerate(apex_times, start=1):
             self.advance("bounce", float(t_apex),
@@ -274,20 +298,17 @@ class ReboundHeightDerivation(LessonScene):
                                      "and h′ = "
                                      f"{quantity(self.params.h_rebound, 'm', as_given=True)}: "
                                      f"{stated('e', self.e)}.", poster=True)
-                # The result stays, moved to the top; the steps before it make room for the
-                # takeaway.
-                kept = VGroup(*beats[-1], numbers)
+                # The result stays; the numbers make room for the takeaway.
+                kept = VGroup(*beats[-1])
                 # Now that the derivation says why, each top is named as a power of e.
                 named = self._apex_marks(named=True)
-                self.narrate(*[FadeOut(old[2]) for old in self.marks],
-                             *[FadeIn(new[2]) for new in named],
+                self.play(*[FadeOut(old[2]) for old in self.marks], run_time=0.5)
+                self.narrate(*[FadeIn(new[2]) for new in named],
                              caption="So the tops are h′ = e²h, then e⁴h, e⁶h and so on.")
                 for old, new in zip(self.marks, named, strict=True):
                     old.remove(old[2])
                     old.add(new[2])
-                earlier = [row for beat in beats[:-1] for row in beat]
-                self.play(*[FadeOut(row) for row in earlier],
-                          kept.animate.shift(UP * (PANEL_TOP - kept.get_top()[1])), run_time=0.8)
+                self.play(FadeOut(numbers), run_time=0.6)
             else:
                 self.play(FadeOut(page), run_time=0.6)
         return kept
@@ -297,8 +318,9 @@ class ReboundHeightDerivation(LessonScene):
         self.play(FadeIn(title), run_time=0.8)
         self._bounce()
         kept = self._derive()
-        takeaway = theme.lines(["Each bounce rises to e² of the height",
-                                "before: h′ = e²h, so e = √(h′/h)."], width=PANEL_WIDTH)
-        takeaway.next_to(kept, DOWN, buff=0.6).align_to(kept, LEFT)
+        # Under e = √(h′/h) and h′ = e²h, which say the rest.
+        takeaway = theme.lines(["Each bounce rises to e² of the height before."],
+                               width=PANEL_WIDTH)
+        takeaway.next_to(kept, DOWN, buff=0.5).align_to(kept, LEFT)
         self.narrate(FadeIn(takeaway), caption="So a rebound height tells us e, and e tells us "
                                                "every rebound.", hold=1.0)
