@@ -91,10 +91,10 @@ PAGE_INDENT = 0.6
 #: The two graphs, side by side: their time axes' names above the bottom sixth (the player's
 #: band), their force axes' names clear of each other and of the frame's right edge, their
 #: titles under the pace label. The first graph's numbers stand over the landed person.
-GRAPH_WIDTH = 3.3
+GRAPH_WIDTH = 3.2
 GRAPH_HEIGHT = 2.5
 GRAPH_BOTTOM = -1.33
-GRAPH_LEFTS = (-2.3, -2.3 + GRAPH_WIDTH + 1.85)
+GRAPH_LEFTS = (-2.15, -2.15 + GRAPH_WIDTH + 1.85)
 #: A graph's title, over its axes, this far above their top; the second kept off the frame's
 #: edge, the first kept clear of the second.
 TITLE_DY = 1.03
@@ -105,6 +105,9 @@ LEVEL_GAP = 0.08
 #: the floor's pushes take the width right of the height axis, above the landed person.
 FLOOR_PAGE_LEFT = -5.0
 FLOOR_PAGE_WIDTH = theme.FRAME_RIGHT - FLOOR_PAGE_LEFT
+#: The two stops' names (over their graphs and their steps); under a name, its step.
+STOP_NAMES = ("stiff legs", "bent knees")
+NAME_GAP = 0.1
 #: The takeaway's place at the end.
 TAKEAWAY_Y = 0.6
 #: The time axis runs a little past the longer stop; the force axis well past the
@@ -228,7 +231,7 @@ class ImpulseLanding(LessonScene):
         f_ticks = [k * max(self.forces) / TICK_STEPS for k in range(TICK_STEPS + 1)]
         axes = plot.axes(x_ticks=t_ticks, y_ticks=f_ticks, x_label="time / s",
                          y_label="net force F / N")
-        title = theme.text(("stiff legs" if n == 0 else "bent knees")
+        title = theme.text(STOP_NAMES[n]
                            + f": {quantity(dt, 's', as_given=True)}", theme.BODY)
         # Both titles on one line, whatever their letters' descenders, each over its axes.
         title.move_to((plot.left + plot.width / 2, plot.bottom + plot.height + TITLE_DY, 0.0))
@@ -248,15 +251,19 @@ class ImpulseLanding(LessonScene):
             area.next_to(shade, RIGHT, buff=LEVEL_GAP)
         else:
             # A long, low one: the force off its top right corner, the impulse above its
-            # middle.
+            # middle, over the force's height (the two are too wide to stand side by side).
             level.next_to(shade.get_corner(UP + RIGHT), UP + RIGHT, buff=LEVEL_GAP)
-            # Its right edge over the stop's end, clear of the force beside it.
-            area.next_to(shade, UP, buff=LEVEL_GAP).align_to(shade, RIGHT)
+            area.next_to(shade, UP, buff=LEVEL_GAP)
+            area.shift((level.get_top()[1] + LEVEL_GAP - area.get_bottom()[1]) * UP)
         return VGroup(axes, title), VGroup(shade, level, area)
 
     def _page(self, steps: list[Any], left: float, width: float) -> VGroup:
-        """``steps`` one under another, a row each, from the top left of the area given."""
-        page = VGroup(*[step_row([step], width=width) for step in steps])
+        """``steps``, one for each stop, one under another, each under the stop's name, from
+        the top of the area given."""
+        page = VGroup(*[VGroup(theme.text(name, theme.SMALL, theme.MUTED),
+                               step_row([step], width=width)).arrange(DOWN, aligned_edge=LEFT,
+                                                                      buff=NAME_GAP)
+                        for name, step in zip(STOP_NAMES, steps, strict=True)])
         page.arrange(DOWN, aligned_edge=LEFT, buff=ROW_GAP)
         page.move_to((left + (width - page.width) / 2, RIGHT_TOP, 0.0), aligned_edge=UP + LEFT)
         return page
@@ -296,8 +303,8 @@ class ImpulseLanding(LessonScene):
         # The force of each stop from the impulse, one under the other.
         forces = self._page(self.F_steps, RIGHT_LEFT, RIGHT_WIDTH)
         self.narrate(FadeIn(forces),
-                     caption="The graphs show the net force, taken as constant during the "
-                             "stop: the change of momentum divided by the time.")
+                     caption="F is the net force, taken as constant during the stop: the "
+                             "change of momentum divided by the time.")
         self.play(FadeOut(forces), run_time=0.6)
         floor = self._page(self.floor_steps, FLOOR_PAGE_LEFT, FLOOR_PAGE_WIDTH)
         pushes = [float(step.value) for step in self.floor_steps]
@@ -305,7 +312,7 @@ class ImpulseLanding(LessonScene):
                      caption="The floor pushes up with F plus his weight: "
                              f"{quantity(pushes[0], 'N')} and {quantity(pushes[1], 'N')}.")
         self.play(FadeOut(floor), run_time=0.6)
-        takeaway = theme.lines(["Bent knees: the same impulse over a longer time,",
+        takeaway = theme.lines(["Bent knees: the same impulse", "over a longer time,",
                                 "so a smaller force."], width=RIGHT_WIDTH - 0.6)
         takeaway.move_to((RIGHT_LEFT + RIGHT_WIDTH / 2, TAKEAWAY_Y, 0.0))
         self.narrate(FadeIn(takeaway),

@@ -100,6 +100,7 @@ ASK_LEFT = -0.9
 #: Kept clear of the frame's right edge.
 PANEL_WIDTH = theme.FRAME_RIGHT - PANEL_LEFT - 0.05
 ROW_GAP = 0.32
+TAKEAWAY_INSET = 0.2
 MATH_SIZE = theme.MATH
 #: Between the centres of two marks' names: their height and the gap a phone needs.
 LABEL_GAP = 0.55
@@ -298,8 +299,10 @@ class ReboundHeightDerivation(LessonScene):
                                      "and h′ = "
                                      f"{quantity(self.params.h_rebound, 'm', as_given=True)}: "
                                      f"{stated('e', self.e)}.", poster=True)
-                # The result stays; the numbers make room for the takeaway.
+                # The result stays; the numbers make room for the marks' names (wider now)
+                # and the takeaway.
                 kept = VGroup(*beats[-1])
+                self.play(FadeOut(numbers), run_time=0.6)
                 # Now that the derivation says why, each top is named as a power of e.
                 named = self._apex_marks(named=True)
                 self.play(*[FadeOut(old[2]) for old in self.marks], run_time=0.5)
@@ -308,7 +311,6 @@ class ReboundHeightDerivation(LessonScene):
                 for old, new in zip(self.marks, named, strict=True):
                     old.remove(old[2])
                     old.add(new[2])
-                self.play(FadeOut(numbers), run_time=0.6)
             else:
                 self.play(FadeOut(page), run_time=0.6)
         return kept
@@ -318,9 +320,10 @@ class ReboundHeightDerivation(LessonScene):
         self.play(FadeIn(title), run_time=0.8)
         self._bounce()
         kept = self._derive()
-        # Under e = √(h′/h) and h′ = e²h, which say the rest.
+        # Under e = √(h′/h) and h′ = e²h, which say the rest; centred on the right, clear of
+        # the marks' names.
         takeaway = theme.lines(["Each bounce rises to e² of the height before."],
-                               width=PANEL_WIDTH)
-        takeaway.next_to(kept, DOWN, buff=0.5).align_to(kept, LEFT)
+                               width=PANEL_WIDTH - 2 * TAKEAWAY_INSET)
+        takeaway.next_to(kept, DOWN, buff=0.5).set_x(PANEL_LEFT + PANEL_WIDTH / 2)
         self.narrate(FadeIn(takeaway), caption="So a rebound height tells us e, and e tells us "
                                                "every rebound.", hold=1.0)
