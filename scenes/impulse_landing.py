@@ -312,8 +312,8 @@ class ImpulseLanding(LessonScene):
                      caption="The floor pushes up with F plus his weight: "
                              f"{quantity(pushes[0], 'N')} and {quantity(pushes[1], 'N')}.")
         self.play(FadeOut(floor), run_time=0.6)
-        takeaway = theme.lines(["Bent knees: the same impulse", "over a longer time,",
-                                "so a smaller force."], width=RIGHT_WIDTH - 0.6)
+        takeaway = theme.lines(["Bent knees: a longer stop,", "so a smaller force."],
+                               width=RIGHT_WIDTH - 0.6)
         takeaway.move_to((RIGHT_LEFT + RIGHT_WIDTH / 2, TAKEAWAY_Y, 0.0))
         self.narrate(FadeIn(takeaway),
                      caption="Bending the knees makes the stop longer, so the force is "

@@ -100,7 +100,10 @@ ASK_LEFT = -0.9
 #: Kept clear of the frame's right edge.
 PANEL_WIDTH = theme.FRAME_RIGHT - PANEL_LEFT - 0.05
 ROW_GAP = 0.32
-TAKEAWAY_INSET = 0.2
+#: At the end: the result's bottom, over the captions' band, and the takeaway's left edge,
+#: right of the name of h (the height's mark at the axis's top).
+KEPT_BOTTOM = theme.CAPTION_SAFE_Y + 0.1
+TAKEAWAY_LEFT = -1.7
 MATH_SIZE = theme.MATH
 #: Between the centres of two marks' names: their height and the gap a phone needs.
 LABEL_GAP = 0.55
@@ -320,10 +323,12 @@ class ReboundHeightDerivation(LessonScene):
         self.play(FadeIn(title), run_time=0.8)
         self._bounce()
         kept = self._derive()
-        # Under e = √(h′/h) and h′ = e²h, which say the rest; centred on the right, clear of
-        # the marks' names.
-        takeaway = theme.lines(["Each bounce rises to e² of the height before."],
-                               width=PANEL_WIDTH - 2 * TAKEAWAY_INSET)
-        takeaway.next_to(kept, DOWN, buff=0.5).set_x(PANEL_LEFT + PANEL_WIDTH / 2)
+        # The result moves to the bottom right, under the names of the lower marks' ends; the
+        # takeaway takes the wider band over it, between the names of h and of h′.
+        self.play(kept.animate.move_to((PANEL_LEFT, KEPT_BOTTOM, 0.0), aligned_edge=DOWN + LEFT),
+                  run_time=0.8)
+        takeaway = theme.lines(["Each bounce rises to e² of", "the height before: h′ = e²h."],
+                               theme.LABEL, width=theme.FRAME_RIGHT - TAKEAWAY_LEFT)
+        takeaway.move_to(((TAKEAWAY_LEFT + theme.FRAME_RIGHT) / 2, PANEL_TOP, 0.0), aligned_edge=UP)
         self.narrate(FadeIn(takeaway), caption="So a rebound height tells us e, and e tells us "
                                                "every rebound.", hold=1.0)
