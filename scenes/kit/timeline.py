@@ -165,9 +165,9 @@ def _choices_beside(prompt: str, choices: Sequence[str], size: int,
     room = width - column.width - QUESTION_COLUMN_GAP
     if room <= 0:
         return None
+    if any(theme.text(word, size).width > room for word in prompt.split()):
+        return None  # wrapped() would shrink the whole prompt to fit that word
     asked = theme.wrapped(prompt, size, theme.HIGHLIGHT, room)
-    if asked.width > room:  # a word wider than the room: shrunk, so not this layout
-        return None
     asked.next_to(column, LEFT, buff=QUESTION_COLUMN_GAP, aligned_edge=UP)
     return VGroup(*asked, *column)
 

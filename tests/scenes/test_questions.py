@@ -59,6 +59,14 @@ def test_a_narrow_band_puts_the_prompt_beside_the_stacked_choices() -> None:
     assert len({round(c.get_left()[0], 3) for c in choices}) == 1  # a left-aligned column
 
 
+def test_a_prompt_word_wider_than_the_room_beside_the_choices_is_not_shrunk_into_it() -> None:
+    # Beside the choices a 9-unit band leaves about 3.5 units: too narrow for this word.
+    panel = question_panel("Incomprehensibilities here?", CHOICES, width=9.0, height=5.0)
+    assert _sizes(panel) == {float(theme.BODY)}
+    prompt, *choices = panel
+    assert all(c.get_top()[1] < prompt.get_bottom()[1] for c in choices)  # stacked under it
+
+
 def test_a_question_too_large_for_every_layout_is_left_to_the_layout_check_at_small_size(
 ) -> None:
     panel = question_panel("What will ball 1 do when it meets ball 2 on the track?", CHOICES,
