@@ -4,9 +4,11 @@ coefficients of restitution (the module's section 10).
 Each lane is its own ``collision_core.simulate`` run (e = 1, 0.5, 0 by default) drawn in its own
 region of the frame, so verify finds each lane's balls there; the three run at one pace and
 touch at the same instant. Beside each lane: its e, then its speed of separation (e times the
-speed of approach), then the definition e = (v2 - v1)/(u1 - u2) with that lane's velocities put
-in (a numeric step of the core's ``restitution_general`` that the checker verifies), then the
-kinetic energy kept. At e = 0 the balls stick together and move on as one.
+speed of approach). Then the lanes give way to pages with a row per lane: the definition
+e = (v2 - v1)/(u1 - u2) with that lane's velocities put in (a numeric step of the core's
+``restitution_general`` that the checker verifies), the kinetic energy kept and the share lost,
+and the total momentum before and after, the same in every lane: so even at e = 0, where the
+balls stick together, they move on and keep some kinetic energy.
 
 Render: ``manim -ql scenes/restitution_compared.py RestitutionCompared``.
 """
@@ -19,7 +21,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, cast
 
-from manim import LEFT, RIGHT, UP, FadeIn, FadeOut, VGroup, VMobject
+from manim import DOWN, LEFT, RIGHT, UP, FadeIn, FadeOut, VGroup, VMobject
 
 from collision_core import collide, fractional_energy_loss, kinetic_energy, momentum
 from collision_core.derivations import derivation, substitute
@@ -81,24 +83,29 @@ class RestitutionComparedParams(HeadOnParams):
 
 
 #: Lane centres, top to bottom, and each lane's half-height (its region); the lanes take the
-#: left of the frame, their readouts the right.
+#: left of the frame, their readouts the right. Once the balls have moved the lanes give way to
+#: pages that use the whole width, a row per lane at the lane's height.
 LANE_Y = (1.85, 0.3, -1.25)
 LANE_HALF = 0.75
-#: The takeaway, under the bottom lane's balls.
-TAKEAWAY_Y = -2.3
 RAIL_X = (-6.95, 1.0)
 COLUMN_X = 1.3
-COLUMN_WIDTH = theme.FRAME_RIGHT - COLUMN_X
 #: The heavier ball's drawn radius in a lane (the lighter by the cube root of the mass ratio).
 LANE_BALL = 0.48
 LEGEND_Y = 2.85
 LEGEND_BALL = 0.15
+LEGEND_GAP = 0.4
 #: Vertical offsets in a lane's column: its e, and the readout under it.
 E_DY = 0.32
 READOUT_DY = -0.25
-FORMULA_SIZE = 44
-BAR_WIDTH = 3.6
-BAR_DY = -0.05
+#: A row of a page: its e at the left edge, what it says from ROW_X on.
+ROW_LABEL_X = theme.FRAME_LEFT + 0.1
+ROW_X = -4.2
+ROW_GAP = 0.3
+BAR_WIDTH = 4.0
+BAR_DY = 0.3
+#: The formulas' page: the three formulas stacked under the legend.
+FORMULA_GAP = 0.1
+FORMULA_TOP_GAP = 0.1
 
 
 def restitution_step(m1: float, m2: float, u1: float, u2: float, e: float) -> Any:
@@ -152,10 +159,10 @@ class RestitutionCompared(TwoBallScene):
         parts: list[VMobject] = []
         for i, (m, u) in enumerate(((p.m1, p.u1), (p.m2, p.u2))):
             dot = theme.ball(LEGEND_BALL, theme.BALL_COLOURS[i])
-            words = theme.text(f"{quantity(m, 'kg', as_given=True)} at "
+            words = theme.text(f"{quantity(m, 'kg', as_given=True)}, "
                                f"{quantity(u, 'm/s', signed=True, as_given=True)}", theme.SMALL)
             parts.append(VGroup(dot, words).arrange(RIGHT, buff=0.15))
-        legend = VGroup(*parts).arrange(RIGHT, buff=0.8)
+        legend = VGroup(*parts).arrange(RIGHT, buff=LEGEND_GAP)
         # Left, clear of the pace in the top right corner.
         legend.move_to((theme.FRAME_LEFT, LEGEND_Y, 0.0), aligned_edge=LEFT)
         return legend
@@ -179,28 +186,59 @@ class RestitutionCompared(TwoBallScene):
             out.append(self._column(k, line))
         return out
 
-    def _formulas(self) -> list[VGroup]:
-        rows = [step_row([step], width=math.inf, size=FORMULA_SIZE) for step in self.steps]
-        # One size for the three: the widest fits the column.
-        factor = min(1.0, COLUMN_WIDTH / max(row.width for row in rows))
-        out = []
-        for k, row in enumerate(rows):
-            row.scale(factor)
-            row.move_to((COLUMN_X, LANE_Y[k], 0.0), aligned_edge=LEFT)
-            out.append(VGroup(row))
-        return out
+    def _formulas(self, legend: VMobject) -> VGroup:
+        """The three lanes' formulas, stacked under the legend at the formulas' size."""
+        rows = VGroup(*[step_row([step], width=theme.FRAME_RIGHT - theme.FRAME_LEFT,
+                                 size=theme.MATH_SMALLEST) for step in self.steps])
+        rows.arrange(DOWN, aligned_edge=LEFT, buff=FORMULA_GAP)
+        rows.next_to(legend, DOWN, buff=FORMULA_TOP_GAP)
+        rows.set_x(0.0)
+        return rows
+
+    def _row_label(self, k: int) -> VMobject:
+        label = theme.text(f"e = {fmt(self.es[k])}", theme.BODY, theme.HIGHLIGHT)
+        label.move_to((ROW_LABEL_X, LANE_Y[k], 0.0), aligned_edge=LEFT)
+        return label
+
+    def _lane_totals(self, k: int) -> tuple[float, float, list[float], list[float]]:
+        """Lane ``k``'s total kinetic energy before and after, and each ball's momentum before
+        and after (from the core)."""
+        p, c = self.params, self.lanes[k]
+        return (kinetic_energy(p.m1, p.u1) + kinetic_energy(p.m2, p.u2),
+                kinetic_energy(p.m1, c.v[0]) + kinetic_energy(p.m2, c.v[1]),
+                [momentum(p.m1, p.u1), momentum(p.m2, p.u2)],
+                [momentum(p.m1, c.v[0]), momentum(p.m2, c.v[1])])
 
     def _energies(self) -> list[VGroup]:
+        """A row per lane: the kinetic energy kept (a bar) and the share lost."""
         p = self.params
         out = []
-        for k, c in enumerate(self.lanes):
-            before = kinetic_energy(p.m1, p.u1) + kinetic_energy(p.m2, p.u2)
-            after = kinetic_energy(p.m1, c.v[0]) + kinetic_energy(p.m2, c.v[1])
+        for k in range(LANES):
+            before, after, _, _ = self._lane_totals(k)
             bar = kept_bar(before, after, "energy", width=BAR_WIDTH)
-            bar.move_to((COLUMN_X, LANE_Y[k] + BAR_DY, 0.0), aligned_edge=LEFT + UP)
-            e_label = theme.text(f"e = {fmt(self.es[k])}", theme.BODY, theme.HIGHLIGHT)
-            e_label.move_to((COLUMN_X, LANE_Y[k] + E_DY, 0.0), aligned_edge=LEFT)
-            out.append(VGroup(e_label, bar))
+            bar.move_to((ROW_X, LANE_Y[k] + BAR_DY, 0.0), aligned_edge=LEFT + UP)
+            lost = fractional_energy_loss(p.m1, p.m2, p.u1, p.u2, self.es[k])
+            words = "nothing lost" if fmt(lost, scale=1.0) == "0" else f"{percent(lost)} lost"
+            share = theme.text(words, theme.SMALL, theme.MUTED)
+            kept_words = bar[-1]
+            share.next_to(kept_words, RIGHT, buff=ROW_GAP).align_to(kept_words, DOWN)
+            out.append(VGroup(bar, share))
+        return out
+
+    def _momenta(self) -> list[VGroup]:
+        """A row per lane: the total momentum before and after the collision."""
+        out = []
+        for k in range(LANES):
+            _, _, before, after = self._lane_totals(k)
+            # Rounded on the scale of the balls' own momenta: a total that is 0 reads 0.
+            s = max(abs(x) for x in (*before, *after))
+            rows = VGroup(*[theme.text(f"momentum {when}: "
+                                       f"{marked(math.fsum(x), 'kg·m/s', signed=True, scale=s)}",
+                                       theme.SMALL)
+                            for when, x in (("before", before), ("after", after))])
+            rows.arrange(DOWN, aligned_edge=LEFT, buff=0.18)
+            rows.move_to((ROW_X, LANE_Y[k], 0.0), aligned_edge=LEFT)
+            out.append(rows)
         return out
 
     def _energy_caption(self) -> str:
@@ -213,6 +251,12 @@ class RestitutionCompared(TwoBallScene):
             stuck = " the balls stick together and" if e == 0 else ","
             parts.append(f"at e = {fmt(e)}{stuck} {how}")
         return "Kinetic energy: " + "; ".join(parts[:-1]) + "; and " + parts[-1] + "."
+
+    def _momentum_caption(self) -> str:
+        p = self.params
+        total = momentum(p.m1, p.u1) + momentum(p.m2, p.u2)
+        return (f"Momentum is kept in every lane: the total is "
+                f"{marked(total, 'kg·m/s', signed=True)} before the collision and after it.")
 
     def _kept_caption(self) -> str | None:
         """Why the least elastic lane cannot lose all its kinetic energy: the momentum stays,
@@ -265,22 +309,32 @@ class RestitutionCompared(TwoBallScene):
         self.reveal("The speed of separation is e times the speed of approach, so the largest e "
                     "separates them fastest.")
 
-        formulas = self._formulas()
-        self.narrate(*[FadeOut(col) for col in separations], *[FadeIn(f) for f in formulas],
+        # The balls have moved: the lanes give way to pages a row per lane, the whole width.
+        self.play(*[FadeOut(m) for m in (*separations, *rails, *(b for pair in balls
+                                                                for b in pair), slowed)],
+                  run_time=0.6)
+        formulas = self._formulas(legend)
+        self.narrate(FadeIn(formulas),
                      caption="Put each lane's velocities into e = (v₂ − v₁)/(u₁ − u₂): it "
                              "gives back that lane's e.", hold=1.0)
+        self.play(FadeOut(formulas), run_time=0.6)
 
+        labels = [self._row_label(k) for k in range(LANES)]
         energies = self._energies()
-        self.narrate(*[FadeOut(f) for f in formulas], *[FadeIn(e) for e in energies],
+        self.narrate(*[FadeIn(m) for m in (*labels, *energies)],
                      caption=self._energy_caption(), hold=1.0)
+        self.play(*[FadeOut(e) for e in energies], run_time=0.6)
+        momenta = self._momenta()
+        self.narrate(*[FadeIn(m) for m in momenta], caption=self._momentum_caption())
         kept = self._kept_caption()
         if kept is not None:
-            self.narrate(caption=kept)
+            self.narrate(caption=kept, hold=1.0)
 
-        takeaway = theme.text("e = separation / approach speed: smaller e, more energy lost.",
-                              theme.BODY)
-        theme.fit_width(takeaway)
-        takeaway.move_to((0.0, TAKEAWAY_Y, 0.0))
+        self.play(*[FadeOut(m) for m in (*labels, *momenta)], run_time=0.6)
+        takeaway = theme.lines(["e = separation speed / approach speed.",
+                                "Smaller e: more kinetic energy is lost.",
+                                "Momentum: the same before and after."])
+        takeaway.move_to((0.0, LANE_Y[1], 0.0))
         self.narrate(FadeIn(takeaway),
                      caption="The smaller e is, the slower they separate and the more kinetic "
                              "energy is lost. Momentum is kept in every lane.", hold=1.0)

@@ -39,7 +39,10 @@ def expected(exp: Expected, p: Any) -> None:
 
     k0 = math.ceil(math.log10(p.ratio_min) - 1e-9)
     k1 = math.floor(math.log10(p.ratio_max) + 1e-9)
-    exp.add(*(fmt(10.0**k) for k in range(k0, k1 + 1)), required=True)  # the log axis
+    # The log axis: powers of ten, the first, 1 and the last always written (those between
+    # every second or third one only, when the axis spans more than its width holds).
+    exp.add(*(fmt(10.0**k) for k in range(k0, k1 + 1)))
+    exp.add(fmt(10.0**k0), fmt(1.0), fmt(10.0**k1), required=True)
     exp.add(fmt(0.0), fmt(0.5), fmt(1.0), required=True)  # the fraction's axis
     exp.add(fmt(p.ratio_min), fmt(p.ratio_max))  # in a caption
     for ratio in (p.light_ratio, 1.0, p.heavy_ratio):

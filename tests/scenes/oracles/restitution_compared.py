@@ -1,8 +1,10 @@
 """What the restitution lesson shows: three lanes, one per e; in each the speed of separation,
-e read back from the lane's velocities, and the kinetic energy kept."""
+e read back from the lane's velocities, the kinetic energy kept and the share lost, and the
+total momentum before and after (the same in every lane)."""
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 from typing import Any
 
@@ -52,7 +54,13 @@ def expected(exp: Expected, p: Any) -> None:
         exp.add(fmt(e), fmt(v2 - v1, scale=s), fmt(after, scale=before), required=True)
         lost = fractional_energy_loss(p.m1, p.m2, p.u1, p.u2, e)
         if fmt(lost, scale=1.0) != "0":
-            exp.add(percent_number(lost))  # the share lost, in a caption
+            exp.add(percent_number(lost), required=True)  # the share lost, beside its bar
+        # The lane's total momentum before and after, each from the balls' own momenta.
+        balls = [momentum(m, x) for m, x in ((p.m1, p.u1), (p.m2, p.u2), (p.m1, v1),
+                                             (p.m2, v2))]
+        sp = max(abs(x) for x in balls)
+        exp.add(fmt(math.fsum(balls[:2]), signed=True, scale=sp),
+                fmt(math.fsum(balls[2:]), signed=True, scale=sp), required=True)
         exact = collide(*(Fraction(repr(x)) for x in (p.m1, p.m2, p.u1, p.u2, e)))
         step = substitute(d.step("e"), {sym.u1: Fraction(repr(p.u1)),
                                         sym.u2: Fraction(repr(p.u2)), sym.v1: exact[0],
