@@ -130,7 +130,7 @@ MARK_ROW_BOTTOM = PLOT_TOP + 0.15
 MARK_ROOM = 0.3
 #: The takeaway: under the title, its lines over the plot's top, centred right of the y axis's
 #: name.
-TAKEAWAY_TOP = 3.05
+TAKEAWAY_TOP = 2.9
 TAKEAWAY_X = 1.3
 #: Video seconds for the dot's sweep along the whole curve, and for a move to a ratio.
 SWEEP_S = 4.0

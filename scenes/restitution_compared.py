@@ -103,6 +103,9 @@ ROW_X = -4.2
 ROW_GAP = 0.3
 BAR_WIDTH = 4.0
 BAR_DY = 0.3
+#: The momentum page's rows (two lines each): further apart than the lanes, so that each
+#: lane's two lines read as one.
+MOMENTUM_Y = (1.75, 0.05, -1.65)
 #: The formulas' page: the three formulas stacked under the legend.
 FORMULA_GAP = 0.1
 FORMULA_TOP_GAP = 0.1
@@ -195,9 +198,9 @@ class RestitutionCompared(TwoBallScene):
         rows.set_x(0.0)
         return rows
 
-    def _row_label(self, k: int) -> VMobject:
+    def _row_label(self, k: int, y: float) -> VMobject:
         label = theme.text(f"e = {fmt(self.es[k])}", theme.BODY, theme.HIGHLIGHT)
-        label.move_to((ROW_LABEL_X, LANE_Y[k], 0.0), aligned_edge=LEFT)
+        label.move_to((ROW_LABEL_X, y, 0.0), aligned_edge=LEFT)
         return label
 
     def _lane_totals(self, k: int) -> tuple[float, float, list[float], list[float]]:
@@ -221,8 +224,8 @@ class RestitutionCompared(TwoBallScene):
             words = "nothing lost" if fmt(lost, scale=1.0) == "0" else f"{percent(lost)} lost"
             share = theme.text(words, theme.SMALL, theme.MUTED)
             kept_words = bar[-1]
-            share.next_to(kept_words, RIGHT, buff=ROW_GAP).align_to(kept_words, DOWN)
-            out.append(VGroup(bar, share))
+            share.next_to(kept_words, RIGHT, buff=ROW_GAP).align_to(kept_words, UP)
+            out.append(VGroup(self._row_label(k, LANE_Y[k]), bar, share))
         return out
 
     def _momenta(self) -> list[VGroup]:
@@ -237,8 +240,8 @@ class RestitutionCompared(TwoBallScene):
                                        theme.SMALL)
                             for when, x in (("before", before), ("after", after))])
             rows.arrange(DOWN, aligned_edge=LEFT, buff=0.18)
-            rows.move_to((ROW_X, LANE_Y[k], 0.0), aligned_edge=LEFT)
-            out.append(rows)
+            rows.move_to((ROW_X, MOMENTUM_Y[k], 0.0), aligned_edge=LEFT)
+            out.append(VGroup(self._row_label(k, MOMENTUM_Y[k]), rows))
         return out
 
     def _energy_caption(self) -> str:
@@ -255,8 +258,8 @@ class RestitutionCompared(TwoBallScene):
     def _momentum_caption(self) -> str:
         p = self.params
         total = momentum(p.m1, p.u1) + momentum(p.m2, p.u2)
-        return (f"Momentum is kept in every lane: the total is "
-                f"{marked(total, 'kg·m/s', signed=True)} before the collision and after it.")
+        return (f"In every lane the total momentum is {marked(total, 'kg·m/s', signed=True)}, "
+                "before the collision and after it.")
 
     def _kept_caption(self) -> str | None:
         """Why the least elastic lane cannot lose all its kinetic energy: the momentum stays,
@@ -319,9 +322,8 @@ class RestitutionCompared(TwoBallScene):
                              "gives back that lane's e.", hold=1.0)
         self.play(FadeOut(formulas), run_time=0.6)
 
-        labels = [self._row_label(k) for k in range(LANES)]
         energies = self._energies()
-        self.narrate(*[FadeIn(m) for m in (*labels, *energies)],
+        self.narrate(*[FadeIn(m) for m in energies],
                      caption=self._energy_caption(), hold=1.0)
         self.play(*[FadeOut(e) for e in energies], run_time=0.6)
         momenta = self._momenta()
@@ -330,7 +332,7 @@ class RestitutionCompared(TwoBallScene):
         if kept is not None:
             self.narrate(caption=kept, hold=1.0)
 
-        self.play(*[FadeOut(m) for m in (*labels, *momenta)], run_time=0.6)
+        self.play(*[FadeOut(m) for m in momenta], run_time=0.6)
         takeaway = theme.lines(["e = separation speed / approach speed.",
                                 "Smaller e: more kinetic energy is lost.",
                                 "Momentum: the same before and after."])
