@@ -101,31 +101,45 @@ AFTER_VIDEO_S = 2.0
 #: (it sets the scene's metres: the squeeze must be seen).
 BUMPER = 0.75
 SQUEEZE_SHARE = 0.55
-#: The trolleys: half their height, and the rail through their centres.
-HALF_HEIGHT = 0.4
-RAIL_Y = 1.75
+#: The trolleys: half their height, and the rail through their centres (low enough that the
+#: velocity labels stay under the row of the bumper and the pace, high enough that the masses
+#: stay over the readouts).
+HALF_HEIGHT = 0.35
+RAIL_Y = 1.2
 #: The longest velocity arrow (scene units), and the gap between a trolley and its mass.
 ARROW_LONGEST = 1.6
-MASS_GAP = 0.22
+MASS_GAP = 0.1
 #: The rectangle the trolleys stay in (verify looks for them there only).
 STAGE = (theme.FRAME_LEFT, RAIL_Y - 1.0, theme.FRAME_RIGHT, RAIL_Y + 0.75)
 #: The bumper's coils: how many, and how far they reach across its line (of HALF_HEIGHT).
 COILS = 6
 COIL_REACH = 0.6
 SPRING_STROKE = 4
-#: The readouts under the stage: their top, their bottom (above the player's band).
-PANEL_TOP = 0.35
-PANEL_BOTTOM = theme.CAPTION_SAFE_Y + 0.2
-#: The force graph (left), the momentum bars (middle), the energy column (right).
-GRAPH_LEFT, GRAPH_WIDTH = -5.5, 3.6
-MOMENTUM_LEFT, BAR_WIDTH, BAR_GAP = -1.2, 0.6, 0.3
-ENERGY_LEFT, ENERGY_WIDTH = 3.2, 0.7
-HEADER_GAP = 0.12
+#: The readouts under the stage: their top, their bottom (above the player's band), and the
+#: height of a row of small text in them (headers, the curves' names, the totals).
+PANEL_TOP = 0.12
+PANEL_BOTTOM = theme.CAPTION_SAFE_Y + 0.05
+ROW = 0.6
+#: The force graph (left: its force labels left of it, the contact's time right of its end),
+#: the momentum bars (middle: the total's bar apart, for its longer name), the energy column
+#: (right, its parts named right of it).
+GRAPH_LEFT, GRAPH_WIDTH = -5.1, 2.75
+BAR_XS, BAR_WIDTH = (0.95, 1.6, 2.85), 0.45
+ENERGY_LEFT, ENERGY_WIDTH = 4.0, 0.6
 FILL_OPACITY = 0.45
 CURVE_STROKE = 5
 CURVE_SAMPLES = 90
-LABEL_GAP = 0.12
-TAKEAWAY_Y = -0.9
+LABEL_GAP = 0.08
+#: Between the energy parts' names, stacked.
+NAME_GAP = 0.06
+#: The impulses written in the force areas: at this share of the elastic peak force, and
+#: ending at least this far left of the axis' end.
+IMPULSE_HEIGHT = 0.36
+IMPULSE_MARGIN = 0.15
+#: The bumper's row, top left (the pace is top right): between its k and what it does.
+BUMPER_WORDS_GAP = 0.4
+#: The largest squeeze is written where the velocity labels were, centred over the rail.
+SQUEEZE_Y = RAIL_Y + HALF_HEIGHT + 0.65
 
 
 def _spring(x0: float, x1: float, y: float) -> VMobject:
@@ -187,9 +201,14 @@ class InsideTheCollision(TwoBallScene):
         self.collisions = {key: self._collision(key, run) for key, run in runs.items()}
         c = self.contacts["elastic"]
         self.f_top = float(c.force(c.t_max_overlap))
-        self.graph = PlotAxes(0.0, 1.15 * c.duration, -1.3 * self.f_top, 1.3 * self.f_top,
-                              GRAPH_LEFT, PANEL_BOTTOM, GRAPH_WIDTH,
-                              PANEL_TOP - PANEL_BOTTOM - 0.55)
+        # The force axis reaches the larger peak of the two contacts (a dashpot's push can
+        # peak above the spring's); a row for each curve's name above and below it.
+        peak = max(float(np.max(k.force(np.linspace(0.0, k.duration, CURVE_SAMPLES))))
+                   for k in self.contacts.values())
+        peak = max(peak, self.f_top)
+        bottom = PANEL_BOTTOM + ROW
+        self.graph = PlotAxes(0.0, c.duration, -peak, peak, GRAPH_LEFT, bottom, GRAPH_WIDTH,
+                              PANEL_TOP - ROW - bottom)
         # Momentum bars: the axis covers every share and total of every run.
         shares = [self.P0, 0.0]
         for run in runs.values():
@@ -281,7 +300,7 @@ class InsideTheCollision(TwoBallScene):
         """Velocity arrows above the trolleys, the fastest of the lesson ``ARROW_LONGEST``."""
         fastest = max(abs(x) for run in self.collisions.values() for x in (*run.u, *run.v))
         return self.velocity_arrows(c, drawn, velocities, letter, ARROW_LONGEST / fastest,
-                                    names=names)
+                                    size=theme.SMALL, names=names)
 
     def squeezed(self, c: Collision) -> Callable[[Mobject, float], None]:
         """Redraw trolley 1's front bumper for time ``t``: from its face to its tip, the tip
@@ -311,13 +330,12 @@ class InsideTheCollision(TwoBallScene):
             label = theme.text(fmt(f), theme.SMALL, theme.MUTED)
             label.next_to(tick, LEFT, buff=0.08)
             parts.add(tick, label)
+        # The time axis ends where the elastic contact does: its time written there.
         end = g.point(c.duration, 0.0)
         tick = Line(end + DOWN * 0.06, end + UP * 0.06, color=theme.MUTED, stroke_width=3)
         label = theme.text(marked(c.duration, "s"), theme.SMALL, theme.MUTED)
-        label.next_to(tick, DOWN, buff=0.08).align_to(tick, LEFT)
-        header = theme.text("force / N", theme.SMALL, theme.MUTED)
-        header.move_to((theme.FRAME_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
-        parts.add(tick, label, header)
+        label.next_to(tick, RIGHT, buff=0.1)
+        parts.add(tick, label)
         return parts
 
     def force_curves(self, key: str) -> tuple[VGroup, Callable[[Mobject, float], None]]:
@@ -346,10 +364,11 @@ class InsideTheCollision(TwoBallScene):
     def momentum_bars(self, key: str) -> tuple[VGroup, VGroup, Callable[[Mobject, float], None]]:
         """p₁, p₂ and their total as bars from zero; their names under them."""
         p, run = self.params, self.runs[key]
-        top, bottom = PANEL_TOP - 0.85, PANEL_BOTTOM + 0.45
+        # A row for the header, one for the total over the bars, one for the names under them.
+        top, bottom = PANEL_TOP - 2 * ROW - LABEL_GAP, PANEL_BOTTOM + ROW
         per = (top - bottom) / (self.p_hi - self.p_lo)
         zero_y = bottom - self.p_lo * per
-        xs = [MOMENTUM_LEFT + k * (BAR_WIDTH + BAR_GAP) for k in range(3)]
+        xs = BAR_XS
         colours = (*theme.BALL_SHARE_COLOURS, theme.HIGHLIGHT)
         bars = VGroup(*[Rectangle(width=BAR_WIDTH, height=0.01, stroke_width=0, fill_color=col,
                                   fill_opacity=1.0) for col in colours])
@@ -366,21 +385,31 @@ class InsideTheCollision(TwoBallScene):
                     color=theme.MUTED, stroke_width=2)
         names = VGroup(*[theme.text(n, theme.SMALL, theme.MUTED) for n in ("p₁", "p₂", "total")])
         for name, x in zip(names, xs, strict=True):
-            name.move_to((x + BAR_WIDTH / 2, bottom - 0.25, 0.0))
-        header = theme.text("momentum / kg·m/s", theme.SMALL, theme.MUTED)
-        header.move_to((MOMENTUM_LEFT - 0.1, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
-        # The total is the same at every instant: written once, beside its bar.
+            name.move_to((x + BAR_WIDTH / 2, PANEL_BOTTOM, 0.0), aligned_edge=DOWN)
+        right = xs[2] + BAR_WIDTH
+        header = theme.text("momentum", theme.SMALL, theme.MUTED)
+        header.move_to((right, PANEL_TOP, 0.0), aligned_edge=UP + RIGHT)
+        # The total is the same at every instant: written once, over the bars, ending over its
+        # own bar.
         total = theme.text(marked(self.P0, "momentum", signed=True), theme.SMALL,
                            theme.HIGHLIGHT)
-        total.move_to((xs[2] + BAR_WIDTH / 2, zero_y + self.p_hi * per + LABEL_GAP, 0.0),
-                      aligned_edge=DOWN)
+        total.move_to((right, zero_y + self.p_hi * per + LABEL_GAP, 0.0),
+                      aligned_edge=DOWN + RIGHT)
         draw(bars, 0.0)
         return bars, VGroup(zero, names, header, total), draw
 
     def energy_column(self, key: str) -> tuple[VGroup, VGroup, Callable[[Mobject, float], None]]:
         """The energy at the start as one column: kinetic at the bottom, stored in the spring
         over it, heat on top; their names beside it."""
-        top, bottom = PANEL_TOP - 0.55, PANEL_BOTTOM + 0.2
+        # The parts' names stacked beside the column, as tall as it; the energy in all over it,
+        # under the header.
+        names = VGroup(*[theme.text(word, theme.SMALL, colour)
+                         for word, colour in (("kinetic", theme.HIGHLIGHT),
+                                              ("spring", theme.LIMIT), ("heat", theme.MUTED))])
+        names.arrange(UP, buff=NAME_GAP, aligned_edge=LEFT)
+        names.move_to((ENERGY_LEFT + ENERGY_WIDTH + 0.15, PANEL_BOTTOM, 0.0),
+                      aligned_edge=DOWN + LEFT)
+        top, bottom = names.get_top()[1], PANEL_BOTTOM
         per = (top - bottom) / self.E0
         colours = (theme.HIGHLIGHT, theme.LIMIT, theme.LOST)
         parts = VGroup(*[Rectangle(width=ENERGY_WIDTH, height=0.01, stroke_width=0,
@@ -396,19 +425,12 @@ class InsideTheCollision(TwoBallScene):
                 part.move_to((x, y + height / 2, 0.0))
                 y += value * per
 
-        names = VGroup()
-        for n, (word, colour) in enumerate((("kinetic", theme.HIGHLIGHT),
-                                            ("in the spring", theme.LIMIT),
-                                            ("heat and sound", theme.MUTED))):
-            name = theme.text(word, theme.SMALL, colour)
-            name.move_to((ENERGY_LEFT + ENERGY_WIDTH + 0.2, bottom + 0.25 + n * 0.6, 0.0),
-                         aligned_edge=LEFT)
-            names.add(name)
-        header = theme.text(f"energy: {marked(self.E0, 'J')} in all", theme.SMALL,
-                            theme.MUTED)
-        header.move_to((ENERGY_LEFT - 0.1, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
+        header = theme.text("energy", theme.SMALL, theme.MUTED)
+        header.move_to((ENERGY_LEFT, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
+        total = theme.text(marked(self.E0, "J"), theme.SMALL, theme.MUTED)
+        total.move_to((ENERGY_LEFT, top + NAME_GAP, 0.0), aligned_edge=DOWN + LEFT)
         draw(parts, 0.0)
-        return parts, VGroup(names, header), draw
+        return parts, VGroup(names, header, total), draw
 
     # -- the story ----------------------------------------------------------------------------
 
@@ -475,7 +497,7 @@ class InsideTheCollision(TwoBallScene):
         after = self.arrows(c, drawn, c.v, "v")
         squeeze = theme.text(f"largest squeeze {marked(elastic.max_overlap * 100, 'cm')}",
                              theme.SMALL, theme.MUTED)
-        squeeze.move_to((theme.FRAME_RIGHT, theme.SLOWED_Y - 0.42, 0.0), aligned_edge=RIGHT)
+        squeeze.move_to((0.0, SQUEEZE_Y, 0.0))
         names = self._force_names()
         self.narrate(FadeIn(after), FadeIn(names),
                      caption="Look at the two force curves: they are mirror images.")
@@ -487,15 +509,20 @@ class InsideTheCollision(TwoBallScene):
                      f"{marked(self.P0, 'momentum')} all through.", poster=True)
         stored = self.energy("elastic", self.runs["elastic"].t_touch
                              + elastic.t_max_overlap).stored
+        # The squeeze is written where the velocities after were: they go first.
+        self.play(FadeOut(after), run_time=0.4)
         self.narrate(FadeIn(squeeze),
                      caption=f"The kinetic energy dips: at the largest squeeze "
                              f"{marked(stored, 'J')} is in the spring. It all comes back: "
                              "a perfectly elastic collision.")
-        # The inelastic bumper.
+        # The inelastic bumper: what the bumper does changes once the old words have gone
+        # (its k stays).
         inelastic_bumper = self.bumper_text(p.e)
-        self.play(*[FadeOut(m) for m in (*drawn, *(m for m, _ in masses), after, squeeze, curves,
-                                         areas, bars, column, bumper)], FadeIn(inelastic_bumper),
-                  run_time=0.6)
+        self.play(*[FadeOut(m) for m in (*drawn, *(m for m, _ in masses), squeeze, curves,
+                                         areas, bars, column, bumper[1])], run_time=0.6)
+        self.remove(bumper[0])
+        self.add(inelastic_bumper[0])
+        self.play(FadeIn(inelastic_bumper[1]), run_time=0.4)
         c = self.collisions["inelastic"]
         bars, _, draw_bars = self.momentum_bars("inelastic")
         column, _, draw_column = self.energy_column("inelastic")
@@ -513,9 +540,12 @@ class InsideTheCollision(TwoBallScene):
         self.narrate(caption=f"As they part, the bumper still holds {marked(left, 'J')}. "
                              "Springing back, it loses that as heat too.")
         # Sticking: a latch, not a spring.
+        latch = self.bumper_text(0.0)
         self.play(*[FadeOut(m) for m in (*shown, bars, column, axes, names, self._last_areas,
-                                         inelastic_bumper)], FadeIn(self.bumper_text(0.0)),
-                  run_time=0.6)
+                                         inelastic_bumper[1])], run_time=0.6)
+        self.remove(inelastic_bumper[0])
+        self.add(latch[0])
+        self.play(FadeIn(latch[1]), run_time=0.4)
         bars, _, draw_bars = self.momentum_bars("stick")
         column, _, draw_column = self.energy_column("stick")
         self.add(bars, column)
@@ -527,10 +557,10 @@ class InsideTheCollision(TwoBallScene):
             motion=f"With a latch they stick, and move on together at "
                    f"{marked(V, 'm/s', signed=True, scale=c.closing_scale)}: a perfectly "
                    "inelastic collision.")
-        takeaway = theme.lines(["Momentum is conserved in every collision: the forces are",
-                                "equal and opposite. Kinetic energy only if perfectly elastic."],
-                               theme.BODY)
-        takeaway.move_to((0.0, TAKEAWAY_Y, 0.0))
+        takeaway = theme.lines(["Momentum is always conserved:",
+                                "the forces are equal and opposite.",
+                                "Kinetic energy only if perfectly elastic."], theme.BODY)
+        takeaway.move_to((0.0, PANEL_TOP, 0.0), aligned_edge=UP)
         self.play(*[FadeOut(m) for m in (bars, column, *self._panels)], run_time=0.6)
         self.narrate(FadeIn(takeaway),
                      caption="In every collision the total momentum is conserved. Kinetic "
@@ -548,21 +578,21 @@ class InsideTheCollision(TwoBallScene):
         coefficient of restitution is a later lesson's: this one names the kinds)."""
         p = self.params
         words = "a latch" if e == 0 else "springs back fully" if e == 1 else "loses energy"
-        lines = VGroup(theme.text(f"k = {quantity(p.k, 'N/m', as_given=True)}", theme.SMALL,
-                                  theme.MUTED),
-                       theme.text(words, theme.SMALL, theme.MUTED))
-        lines.arrange(DOWN, aligned_edge=LEFT, buff=0.12)
-        lines.move_to((theme.FRAME_LEFT, theme.SLOWED_Y + 0.15, 0.0), aligned_edge=UP + LEFT)
-        return lines
+        row = VGroup(theme.text(f"k = {quantity(p.k, 'N/m', as_given=True)}", theme.SMALL,
+                                theme.MUTED),
+                     theme.text(words, theme.SMALL, theme.MUTED))
+        row.arrange(RIGHT, buff=BUMPER_WORDS_GAP, aligned_edge=DOWN)
+        row.move_to((theme.FRAME_LEFT, theme.SLOWED_Y, 0.0), aligned_edge=LEFT)
+        return row
 
     def _force_names(self) -> VGroup:
         """Which curve is which: F₂₁ on trolley 2 above, F₁₂ on trolley 1 below."""
         g = self.graph
-        c = self.contacts["elastic"]
         upper = theme.text("F₂₁ on trolley 2", theme.SMALL)
         lower = theme.text("F₁₂ on trolley 1", theme.SMALL)
-        upper.move_to(g.point(c.duration / 2, 1.15 * self.f_top), aligned_edge=DOWN)
-        lower.move_to(g.point(c.duration / 2, -1.15 * self.f_top), aligned_edge=UP)
+        # In the rows kept over and under the graph, right of the force labels.
+        upper.move_to((g.left, PANEL_TOP, 0.0), aligned_edge=UP + LEFT)
+        lower.move_to((g.left, PANEL_BOTTOM, 0.0), aligned_edge=DOWN + LEFT)
         return VGroup(upper, lower)
 
     def _impulses(self, key: str) -> VGroup:
@@ -572,8 +602,13 @@ class InsideTheCollision(TwoBallScene):
         scale = c.impulse
         upper = theme.text(marked(c.impulse, "N·s", signed=True, scale=scale), theme.SMALL)
         lower = theme.text(marked(-c.impulse, "N·s", signed=True, scale=scale), theme.SMALL)
-        upper.move_to(g.point(c.duration / 2, 0.4 * self.f_top))
-        lower.move_to(g.point(c.duration / 2, -0.4 * self.f_top))
+        # Centred in the areas, unless that reaches the contact's time written right of the
+        # axis: then ending short of it.
+        right = g.left + g.width - IMPULSE_MARGIN
+        for label, sign in ((upper, 1.0), (lower, -1.0)):
+            label.move_to(g.point(c.duration / 2, sign * IMPULSE_HEIGHT * self.f_top))
+            if label.get_right()[0] > right:
+                label.shift(LEFT * (label.get_right()[0] - right))
         self._last_areas = VGroup(upper, lower)
         return self._last_areas
 

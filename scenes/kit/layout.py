@@ -104,7 +104,6 @@ SIZE_SLACK = 1e-3
 #: exemption.
 LAYOUT_PENDING: frozenset[str] = frozenset({
     "ball-stack-drop", "dart-and-block", "elastic-collision-formulas", "energy-transfer",
-    "inside-the-collision",
     "equal-mass-exchange", "heavy-on-light-twice-u", "impulse-landing", "light-on-heavy-rebound",
     "rebound-height-derivation", "restitution-compared",
 })
