@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from typing import Any, cast
 
 import numpy as np
-from manim import DOWN, LEFT, RIGHT, UP, DashedLine, FadeIn, FadeOut, Line, Mobject, Polygon, VGroup
+from manim import DOWN, LEFT, UP, DashedLine, FadeIn, FadeOut, Line, Mobject, Polygon, VGroup
 
 from collision_core import (
     Body,
@@ -52,11 +52,13 @@ from scenes.kit.numbers import SIG_FIGS, fmt, marked, percent, quantity, relatio
 from scenes.kit.params import ExpectedRun, LessonParams, SwingApex, param
 from scenes.kit.two_ball import (
     APPROACH_VIDEO_S,
+    LABEL_REACH,
     SLOWDOWNS,
     Collision,
     TwoBallScene,
     arrow_scale,
     choose_slowdown,
+    mass_label,
     readout_charts,
     slowed_text,
 )
@@ -116,15 +118,29 @@ class DartAndBlockParams(LessonParams):
                 "very-little": lost <= 0.1}
 
 
-#: The question's top: under the hanging block and its labels.
-QUESTION_TOP = -0.1
-#: Scene units per metre on the stage (the strings' length and the swing must show).
+#: The question and the readouts start this far under the masses' labels.
+UNDER_MASSES = 0.12
+#: Scene units per metre on the stage (the strings' length and the swing must show), at most:
+#: less when the strings would reach higher than BEAM_TOP.
 SCALE = 3.6
 #: The block's half-height (scene units); its half-width is the heavier body's drawn radius.
-BLOCK_HALF_HEIGHT = 0.4
-#: Where the blocks hang at rest (their centres), and the pivots' beam.
-HANG_Y = 0.7
+BLOCK_HALF_HEIGHT = 0.3
+#: Where the blocks hang at rest (their centres): high enough that the readouts fit under
+#: the masses, low enough that the velocity labels stay under the pace; the pivots' beam, its
+#: top at most BEAM_TOP.
+HANG_Y = 1.0
 BEAM_HALF = 1.0
+BEAM_TOP = theme.TITLE_BOTTOM - 0.25
+#: The givens (the strings, g) top right, in rows this far apart, starting right of where the
+#: block's velocity label ends; the pace top left. The masses' labels are lifted this much
+#: nearer the bodies than the kit puts them, for the readouts' room.
+GIVEN_LEFT = 2.5
+GIVEN_Y = theme.SLOWED_Y - 0.06
+ROW_STEP = 0.64
+MASS_LIFT = 0.15
+#: The dart starts no further left than its mass label allows (its left end this far inside
+#: the frame).
+LABEL_MARGIN = 0.1
 #: The dart's steel tip ahead of its body (scene units, and how much of it starts inside the
 #: body's edge), and its tail behind.
 TIP = 0.3
@@ -138,17 +154,18 @@ AFTER_VIDEO_S = 1.6
 RISE_VIDEO_S = 1.5
 #: The stage: where the darts and blocks stay (verify looks for them there only).
 STAGE = (theme.FRAME_LEFT, HANG_Y - 0.9, theme.FRAME_RIGHT, theme.TITLE_BOTTOM - 0.3)
-TAKEAWAY_GAP = 0.5
+PAGE_GAP = 0.25
 #: Keys of the numeric steps (numeric_steps) in the pages.
 SPEED, LOST, RISE, BACK = ("V with numbers", "answer with numbers", "H with numbers",
                            "v from H with numbers")
 PAGES = (
     (Beat((("momentum", "V"),),
-          "Momentum: m v before, (m + M) V after, as they move together."),
-     Beat((("K_i", "K_f"), ("K_f of K_i",)),
-          "Kinetic energy before and after: put in V, only m / (m + M) of it is left.")),
+          "Momentum: m v before, (m + M) V after, as they move together."),),
+    (Beat((("K_i", "K_f"), ("K_f of K_i",)),
+          "Kinetic energy before and after: put in V, only m / (m + M) of it is left."),),
 )
-#: The swing's derivation: energy in the swing gives H; read backwards, the speed.
+#: The swing's derivation: energy in the swing gives H; read backwards, the speed (a page
+#: each).
 SWING_ROWS = ((("swing", "H"),), (("v from H",), (BACK,)))
 SWING_CAPTION = "The strings do no work, so energy is conserved in the swing: H = V²/2g."
 
@@ -191,11 +208,12 @@ class DartAndBlock(TwoBallScene):
     """A dart into a block hanging at rest, and a pellet whose block swings up (lessons.toml)."""
 
     Params = DartAndBlockParams
-    #: The pace shown, top right (it changes with each example's pace).
+    #: The pace shown, top left (it changes with each example's pace).
     _pace: Mobject
 
     def prepare(self) -> None:
         p = self.params
+        self.scale = min(SCALE, (BEAM_TOP - HANG_Y - BLOCK_HALF_HEIGHT) / p.L)
         self.dart = self._example("dart", p.m, p.v, p.M)
         self.pellet = self._example("pellet", p.pellet_m, p.pellet_v, p.pellet_M)
         self.derivation = derivation("dart_and_block")
@@ -214,9 +232,15 @@ class DartAndBlock(TwoBallScene):
         middle of the pivots' beam, and the swing after it."""
         p = self.params
         dart_r, block_r = theme.ball_radii(m, M)
-        r1, r2 = dart_r / SCALE, block_r / SCALE
-        slowdown = choose_slowdown(v, scale=SCALE)
-        t_c = APPROACH_VIDEO_S / slowdown
+        scale = self.scale
+        r1, r2 = dart_r / scale, block_r / scale
+        slowdown = choose_slowdown(v, scale=scale)
+        # The dart starts APPROACH_VIDEO_S before the touch, or nearer if its mass label (left
+        # of it) would leave the frame.
+        touch_x = -(dart_r + block_r)
+        reach = touch_x - (theme.FRAME_LEFT + LABEL_MARGIN
+                           + mass_label("m", m).width - LABEL_REACH * dart_r)
+        t_c = min(APPROACH_VIDEO_S / slowdown, reach / (v * scale))
         t_after = AFTER_VIDEO_S / slowdown
         # World x = 0 is the block's centre at rest, under the beam.
         bodies = [Body(m, -r2 - r1 - v * t_c, v, radius=r1, name="dart"),
@@ -224,10 +248,10 @@ class DartAndBlock(TwoBallScene):
         run = simulate(bodies, restitution=0.0, t_end=t_c + t_after)
         origin = (0.0, HANG_Y, 0.0)
         drawn = (DrawnBody(name="dart", mass=m, radius=r1, colour=theme.BALL_COLOURS[0],
-                           index=0, origin=origin, axis=(1.0, 0.0, 0.0), scale=SCALE),
+                           index=0, origin=origin, axis=(1.0, 0.0, 0.0), scale=scale),
                  DrawnBody(name="block", mass=M, radius=r2, colour=theme.BALL_COLOURS[1],
-                           index=1, origin=origin, axis=(1.0, 0.0, 0.0), scale=SCALE,
-                           shape="block", across=BLOCK_HALF_HEIGHT / SCALE))
+                           index=1, origin=origin, axis=(1.0, 0.0, 0.0), scale=scale,
+                           shape="block", across=BLOCK_HALF_HEIGHT / scale))
         after = run.velocities([t_c + t_after])[0]
         collision = Collision(key=key, run=run, e=0.0, masses=(m, M), u=(v, 0.0),
                               v=(float(after[0]), float(after[1])),
@@ -243,7 +267,7 @@ class DartAndBlock(TwoBallScene):
         swing_slowdown = next((float(s) for s in SLOWDOWNS
                                if probe.swing.t_apex * s >= RISE_VIDEO_S), float(SLOWDOWNS[-1]))
         hanging = tuple(DrawnBody(name=b.name, mass=b.mass, radius=b.radius, colour=b.colour,
-                                  index=b.index, origin=origin, axis=b.axis, scale=SCALE,
+                                  index=b.index, origin=origin, axis=b.axis, scale=scale,
                                   shape=b.shape, across=b.across, hang=p.L,
                                   rest=float(at_touch[b.index].x))
                         for b in drawn)
@@ -256,7 +280,7 @@ class DartAndBlock(TwoBallScene):
         rest."""
         block = ex.bodies[1]
         half = block.radius_scene
-        top = HANG_Y + BLOCK_HALF_HEIGHT + self.params.L * SCALE
+        top = HANG_Y + BLOCK_HALF_HEIGHT + self.params.L * self.scale
         return [np.array([side * half, top, 0.0]) for side in (-1.0, 1.0)]
 
     def beam(self, ex: Hanging) -> VGroup:
@@ -317,27 +341,33 @@ class DartAndBlock(TwoBallScene):
         self.add_run(c.key, c.run, c.bodies, shown, slowdown=c.slowdown, region=c.region)
         parts = self.dart_parts(shown[0], c.bodies[0].radius_scene)
         strings, draw_strings = self.strings(ex, shown[1])
-        masses = self.mass_labels(c, shown, names=names)
+        masses = [(label.shift(UP * MASS_LIFT), offset + UP * MASS_LIFT)
+                  for label, offset in self.mass_labels(c, shown, names=names)]
         per_mps = arrow_scale(*c.u, *c.v)
-        before = self.velocity_arrows(c, shown, c.u, "u", per_mps, names=("v", None))
+        before = self.velocity_arrows(c, shown, c.u, "u", per_mps, size=theme.SMALL,
+                                      names=("v", None))
         everything = [strings, *shown, *(m for m, _ in parts), *(m for m, _ in masses)]
         self.play(*[FadeIn(m) for m in everything], run_time=1.0)
         self.say(intro)
         self.play(FadeIn(before), run_time=0.8)
-        charts = readout_charts(c, lost=self.k_lost) if agree is not None else None
-        if charts is not None:
-            self.play(*[FadeIn(m) for chart in charts for m in cast(TotalsChart, chart).first()],
-                      run_time=0.8)
+        under = min(m.get_bottom()[1] for m, _ in masses) - UNDER_MASSES
         self.finish_caption()
         if why is not None:
-            self.ask(top=QUESTION_TOP)
+            # Asked before the readouts come: it takes the band under the masses.
+            self.ask(top=under)
+        charts = readout_charts(c, lost=self.k_lost) if agree is not None else None
+        if charts is not None:
+            charts.shift(UP * (under - charts.get_top()[1]))
+            self.play(*[FadeIn(m) for chart in charts for m in cast(TotalsChart, chart).first()],
+                      run_time=0.8)
         self.play(FadeOut(before), run_time=0.5)
         riders = [(m, 0, off) for m, off in parts] + [(m, i, off) for i, (m, off)
                                                     in enumerate(masses)]
         self.advance(c.key, c.t_end, followers=riders, watchers=[(strings, draw_strings)],
                      subcaption=motion)
         self.finish_caption()
-        arrows = self.velocity_arrows(c, shown, c.v, "v", per_mps, names=(None, "V"))
+        arrows = self.velocity_arrows(c, shown, c.v, "v", per_mps, size=theme.SMALL,
+                                      names=(None, "V"))
         self.narrate(FadeIn(arrows), caption=after)
         if charts is not None and agree is not None:
             totals = [cast(TotalsChart, chart) for chart in charts]
@@ -364,7 +394,9 @@ class DartAndBlock(TwoBallScene):
         self.remove(strings)
         self.add(strings_2)
         pace = self.pace(ex.swing_slowdown)
-        self.play(FadeOut(self._pace), FadeIn(pace), run_time=0.5)
+        # The new pace once the old has gone: they are written in the same place.
+        self.play(FadeOut(self._pace), run_time=0.3)
+        self.play(FadeIn(pace), run_time=0.3)
         self._pace = pace
         riders = [(m, 0, off) for m, off in parts] + [(m, i, off) for i, (m, off)
                                                     in enumerate(masses)]
@@ -384,22 +416,25 @@ class DartAndBlock(TwoBallScene):
                           stroke_width=3)
         rest = DashedLine((left, low, 0.0), (right, low, 0.0), color=theme.MUTED, stroke_width=2)
         label = theme.text(stated("H", sw.height, "length"), theme.SMALL, theme.HIGHLIGHT)
-        label.next_to(line, RIGHT, buff=0.15)
+        # Left of the lines: the block swings right, the givens are top right.
+        label.next_to(line, LEFT, buff=0.15)
         return VGroup(rest, line, label)
 
     def pace(self, slowdown: float) -> Mobject:
-        """The pace, top right."""
-        return theme.slowed_label(slowed_text(slowdown))
+        """The pace, top left (the givens are right of the beam)."""
+        pace = theme.slowed_label(slowed_text(slowdown))
+        pace.move_to((theme.FRAME_LEFT, theme.SLOWED_Y, 0.0), aligned_edge=LEFT)
+        return pace
 
     def given_labels(self, beam: Mobject) -> VGroup:
-        """The strings' length and g, left of the beam."""
+        """The strings' length and g, top right, in the pace's row and the next."""
         p = self.params
-        labels = VGroup(theme.text(f"strings {quantity(p.L, 'm', as_given=True)} long",
+        labels = VGroup(theme.text(f"strings: {quantity(p.L, 'm', as_given=True)}",
                                    theme.SMALL, theme.MUTED),
                         theme.text(f"g = {quantity(p.g, 'acceleration', as_given=True)}",
                                    theme.SMALL, theme.MUTED))
-        labels.arrange(DOWN, aligned_edge=RIGHT, buff=0.12)
-        labels.next_to(beam, LEFT, buff=0.4).align_to(beam, UP)
+        for n, label in enumerate(labels):
+            label.move_to((GIVEN_LEFT, GIVEN_Y - n * ROW_STEP, 0.0), aligned_edge=LEFT)
         return labels
 
     def construct(self) -> None:
@@ -422,34 +457,35 @@ class DartAndBlock(TwoBallScene):
             motion="The dart sticks in the block.",
             after=f"Together they move off slowly: {stated('V', V, 'm/s', signed=True, scale=s)}.",
             agree="Momentum is the same as before: look at the bars.",
-            names=("dart m", "block M"),
+            names=("m", "M"),
             why=f"The grey bar is the kinetic energy lost: {percent(self.lost)} of it.")
-        self.play(*[FadeOut(m) for m in (*shown, beam, strings_label) if self.shows(m)],
-                  run_time=0.8)
+        self.play(*[FadeOut(m) for m in (*shown, beam, strings_label, self._pace)
+                    if self.shows(m)], run_time=0.8)
         play_pages(self, self.derivation, PAGES, keep_last=False)
         # The answer with the numbers, checked against the collision's readouts.
         answer = step_row([self.derivation.step("answer")], width=WHOLE_PAGE.width)
         numbers = step_row([self.numbers[LOST]], width=WHOLE_PAGE.width)
         check = theme.lines([
             f"{stated('K before', self.k_before, 'J')},   "
-            f"{stated('K after', self.k_after, 'J', scale=self.k_before)}: "
+            f"{stated('K after', self.k_after, 'J', scale=self.k_before)}:",
             f"{percent(self.lost)} of it lost"], theme.BODY)
         rise = step_row([self.derivation.step("H"), self.numbers[RISE]],
                         width=WHOLE_PAGE.width)
-        page = VGroup(VGroup(answer, numbers).arrange(RIGHT, buff=0.9), check, rise)
-        page.arrange(DOWN, buff=TAKEAWAY_GAP)
+        page = VGroup(answer, numbers, check)
+        page.arrange(DOWN, buff=PAGE_GAP)
         page.move_to(WHOLE_PAGE.centre)
         self.play(FadeIn(answer), run_time=0.6)
         self.narrate(FadeIn(numbers), FadeIn(check),
                      caption=f"So the fraction lost is M / (m + M): {percent(self.lost)} "
                              "here.")
+        self.play(FadeOut(page), run_time=0.6)
+        rise.move_to(WHOLE_PAGE.centre)
         self.narrate(FadeIn(rise), caption=f"It then swings up only "
                      f"{marked(self.rise * 1000, 'mm')}: too little to see.")
-        self.play(FadeOut(page), run_time=0.6)
+        self.play(FadeOut(rise), run_time=0.6)
         # The second example: a pellet swings its block up visibly.
         pace = self.pace(pellet.slowdown)
-        self.play(FadeOut(self._pace), FadeIn(pace), FadeIn(beam), FadeIn(strings_label),
-                  run_time=0.5)
+        self.play(FadeIn(pace), FadeIn(beam), FadeIn(strings_label), run_time=0.5)
         self._pace = pace
         V_2, s_2 = pellet.collision.v[1], pellet.collision.closing_scale
         shown, drawn = self.collide_part(
@@ -459,7 +495,7 @@ class DartAndBlock(TwoBallScene):
                   f"{quantity(p.pellet_M, 'kg', as_given=True)} block swings it higher.",
             motion="It sticks.",
             after=f"Together: {stated('V', V_2, 'm/s', signed=True, scale=s_2)}.",
-            agree=None, names=("pellet m", "block M"))
+            agree=None, names=("m", "M"))
         arrows = shown[-1]
         self.play(FadeOut(arrows), run_time=0.4)
         sw = pellet.swing.swing
@@ -477,13 +513,15 @@ class DartAndBlock(TwoBallScene):
         area = Area(left=WHOLE_PAGE.left, top=WHOLE_PAGE.top, bottom=WHOLE_PAGE.bottom,
                     width=WHOLE_PAGE.width)
         speed = marked(float(self.numbers[BACK].value), "m/s")
-        pages = ((Beat(SWING_ROWS[0], SWING_CAPTION),
-                  Beat(SWING_ROWS[1], f"Read backwards, the height gives the pellet's speed: "
-                                      f"{speed}.")),)
-        play_pages(self, self.derivation, pages, area=area, extra=self.numbers)
-        takeaway = theme.lines(["A ballistic pendulum: momentum is conserved in the",
-                                "sticking, energy in the swing; the height gives the speed."])
-        takeaway.move_to((0.0, theme.TAKEAWAY_Y - 0.4, 0.0))
+        pages = ((Beat(SWING_ROWS[0], SWING_CAPTION),),
+                 (Beat(SWING_ROWS[1], f"Read backwards, the height gives the pellet's speed: "
+                                      f"{speed}."),))
+        play_pages(self, self.derivation, pages, area=area, extra=self.numbers, keep_last=False)
+        takeaway = theme.lines(["A ballistic pendulum:",
+                                "momentum is conserved in the sticking,",
+                                "energy in the swing;",
+                                "the height gives the speed."])
+        takeaway.move_to(WHOLE_PAGE.centre)
         self.narrate(FadeIn(takeaway),
                      caption="A ballistic pendulum: momentum is conserved in the sticking, "
                              "energy in the swing.",

@@ -103,7 +103,7 @@ SIZE_SLACK = 1e-3
 #: whatever its lesson. This set must end empty: it is the list of lessons still to fix, not an
 #: exemption.
 LAYOUT_PENDING: frozenset[str] = frozenset({
-    "ball-stack-drop", "dart-and-block", "elastic-collision-formulas", "energy-transfer",
+    "ball-stack-drop", "elastic-collision-formulas", "energy-transfer",
     "equal-mass-exchange", "heavy-on-light-twice-u", "impulse-landing", "light-on-heavy-rebound",
     "rebound-height-derivation", "restitution-compared",
 })
