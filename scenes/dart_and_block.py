@@ -517,10 +517,9 @@ class DartAndBlock(TwoBallScene):
                  (Beat(SWING_ROWS[1], f"Read backwards, the height gives the pellet's speed: "
                                       f"{speed}."),))
         play_pages(self, self.derivation, pages, area=area, extra=self.numbers, keep_last=False)
-        takeaway = theme.lines(["A ballistic pendulum:",
-                                "momentum is conserved in the sticking,",
-                                "energy in the swing;",
-                                "the height gives the speed."])
+        takeaway = theme.lines(["A ballistic pendulum: momentum is",
+                                "conserved in the sticking, energy in",
+                                "the swing: the height gives the speed."])
         takeaway.move_to(WHOLE_PAGE.centre)
         self.narrate(FadeIn(takeaway),
                      caption="A ballistic pendulum: momentum is conserved in the sticking, "

@@ -557,9 +557,9 @@ class InsideTheCollision(TwoBallScene):
             motion=f"With a latch they stick, and move on together at "
                    f"{marked(V, 'm/s', signed=True, scale=c.closing_scale)}: a perfectly "
                    "inelastic collision.")
-        takeaway = theme.lines(["Momentum is always conserved:",
-                                "the forces are equal and opposite.",
-                                "Kinetic energy only if perfectly elastic."], theme.BODY)
+        takeaway = theme.lines(["The forces are equal and opposite:",
+                                "momentum is always conserved.",
+                                "Kinetic energy: only if perfectly elastic."], theme.BODY)
         takeaway.move_to((0.0, PANEL_TOP, 0.0), aligned_edge=UP)
         self.play(*[FadeOut(m) for m in (bars, column, *self._panels)], run_time=0.6)
         self.narrate(FadeIn(takeaway),
