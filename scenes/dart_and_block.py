@@ -16,8 +16,9 @@ apex, which the frame track carries and verify reads against ``V^2/(2g)``; then 
 read backwards, ``v = ((m + M)/m) sqrt(2 g H)``, gives the pellet's speed back.
 
 While the collision runs (a few hundredths of a second at most) the block is drawn on a level
-line: in that time the strings would lift it by ``(V t)^2/(2 L)``, 0.043 px at 1080p for the
-module's example and 0.003 px for the pellet's; the swing run that follows is exact.
+line: in that time the strings would lift it by ``(V t)^2/(2 L)``, a small fraction of a pixel
+at 1080p for both examples; the swing run that follows is exact. The stage's scale is at most
+``SCALE``, less when long strings would reach above the title.
 
 Render: ``manim -ql scenes/dart_and_block.py DartAndBlock``.
 """
