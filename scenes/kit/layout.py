@@ -103,7 +103,7 @@ SIZE_SLACK = 1e-3
 #: whatever its lesson. This set must end empty: it is the list of lessons still to fix, not an
 #: exemption.
 LAYOUT_PENDING: frozenset[str] = frozenset({
-    "ball-stack-drop", "dart-and-block", "inside-the-collision",
+    "ball-stack-drop",
 })
 
 
