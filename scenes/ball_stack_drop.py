@@ -281,10 +281,10 @@ class BallStackDrop(LessonScene):
                      caption=f"Real balls have e from about {fmt(self.es[1])} to "
                              f"{fmt(p.e_high)}: a rise of {marked(real, 'm')} to "
                              f"{marked(high, 'm')} above the bounce, about 3 m.", hold=0.5)
-        takeaway = theme.lines(["Stacked balls: the light ball",
-                                "leaves far faster than it fell.",
+        takeaway = theme.lines(["The light ball leaves",
+                                "far faster than it fell.",
                                 "Ideal balls: up to 9h;",
-                                "real balls: about 3 m."], width=PANEL_WIDTH)
+                                "real ones: about 3 m."], theme.SMALL, width=PANEL_WIDTH)
         takeaway.move_to((PANEL_LEFT + PANEL_WIDTH / 2, PANEL_TOP, 0.0), aligned_edge=UP)
         self.narrate(FadeOut(real_rows), FadeIn(takeaway),
                      caption="A light ball on a heavy one shoots up far higher than it was "

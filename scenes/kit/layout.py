@@ -107,13 +107,29 @@ LAYOUT_PENDING: frozenset[str] = frozenset({
 })
 
 
-def is_pending(lesson: str, scene: type) -> bool:
+def is_pending(lesson: str, scene: type, *, own_scene: str | None = None) -> bool:
     """Whether faults of ``lesson`` drawn by ``scene`` are recorded instead of raised: the
-    lesson is in :data:`LAYOUT_PENDING`, or ``scene`` draws a pending lesson's scene."""
+    lesson is in :data:`LAYOUT_PENDING`, or ``scene`` draws a pending lesson's scene.
+
+    ``own_scene``, the lesson's scene in the lessons file: when ``scene`` draws that scene and
+    no other lesson's, the answer needs no lessons file, which a render then does not read (a
+    file a render reads is one of its inputs: editing another lesson would render this one
+    again)."""
     if lesson in LAYOUT_PENDING:
         return True
-    drawn = {k.__name__ for k in scene.__mro__}
-    return bool(drawn & _scenes_of(LAYOUT_PENDING))
+    if not LAYOUT_PENDING:
+        return False
+    drawn = {k.__name__ for k in scene.__mro__ if _is_lesson_scene(k)}
+    if own_scene is not None and drawn <= {own_scene}:
+        return False
+    return bool({k.__name__ for k in scene.__mro__} & _scenes_of(LAYOUT_PENDING))
+
+
+def _is_lesson_scene(cls: type) -> bool:
+    """A class of a scene file (``scenes/<lesson>.py``), not of the kit or of a test."""
+    module = cls.__module__
+    return module.startswith("scenes.") and not module.startswith(("scenes.kit.",
+                                                                    "scenes.speech."))
 
 
 @functools.lru_cache(maxsize=4)

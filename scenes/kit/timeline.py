@@ -257,7 +257,8 @@ class TimelineScene(Scene):
         #: each the first frame it was seen in.
         self.layout_violations: list[layout.Violation] = []
         self._layout_seen: set[tuple[str, int, int, str]] = set()
-        self._layout_pending = layout.is_pending(self.lesson.name, type(self))
+        self._layout_pending = layout.is_pending(self.lesson.name, type(self),
+                                                own_scene=self.lesson.scene)
         self._declared: list[DeclaredOverlap] = []
         self._allowed: set[frozenset[int]] = set()
         self._allowed_used: set[frozenset[int]] = set()

@@ -221,6 +221,18 @@ def test_a_scene_that_draws_a_pending_lessons_scene_is_pending_whatever_its_less
     assert not layout.is_pending("equal-mass-exchange", scene_class("EqualMassExchange"))
 
 
+def test_a_lesson_drawn_by_its_own_scene_is_found_not_pending_without_the_lessons_file(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    # A render reads no lessons file for this (a file it read would be one of its inputs).
+    monkeypatch.setattr(layout, "LAYOUT_PENDING", frozenset({"heavy-on-light-twice-u", "x"}))
+    monkeypatch.setattr(layout, "DEFAULT_LESSONS_FILE", tmp_path / "no-such-lessons.toml")
+    assert not layout.is_pending("equal-mass-exchange", scene_class("EqualMassExchange"),
+                                 own_scene="EqualMassExchange")
+    with pytest.raises(FileNotFoundError):  # a subclass: only the lessons file can tell
+        layout.is_pending("another-lesson", Crowded, own_scene="Crowded")
+
+
 def test_every_pending_lesson_is_a_lesson_of_the_lessons_file() -> None:
     assert set(LESSONS) >= layout.LAYOUT_PENDING
 
