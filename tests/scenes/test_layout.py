@@ -233,6 +233,13 @@ def test_a_lesson_drawn_by_its_own_scene_is_found_not_pending_without_the_lesson
         layout.is_pending("another-lesson", Crowded, own_scene="Crowded")
 
 
+@pytest.mark.parametrize("name", LESSONS)
+def test_every_title_is_drawn_at_title_size_without_shrinking(name: str) -> None:
+    # The title card shrinks a title wider than the usable frame: keep every one narrower.
+    title = load_lessons()[name].title
+    assert theme.text(title, theme.TITLE).width <= theme.FRAME_RIGHT - theme.FRAME_LEFT, title
+
+
 def test_every_pending_lesson_is_a_lesson_of_the_lessons_file() -> None:
     assert set(LESSONS) >= layout.LAYOUT_PENDING
 
