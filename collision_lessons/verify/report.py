@@ -62,8 +62,12 @@ class LessonResult:
                 fail(f"{p.n_covered} of {p.n_tracked} body-frames covered by overlays "
                      f"(allowed {b.max_covered_fraction:.0%})")
         timed = [c for c in self.collisions if c.timed]
-        if self.collisions and not timed:
-            fail("no collision could be timed from the video")
+        # A contact that lasts is timed by its squeeze, frame by frame (a render a frame late
+        # misses it by the approach speed times a frame): it too shows the video keeps time.
+        squeezed = [q for q in self.squeezes if q.worst_px is not None]
+        if self.collisions and not timed and not squeezed:
+            fail("no collision could be timed from the video, and no lasting contact was seen "
+                 "squeezing")
         for c in timed:
             if not c.right_frame:
                 fail(f"collision {c.run}/{c.event} ({c.bodies[0]}-{c.bodies[1]}) shown at "
