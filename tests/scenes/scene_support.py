@@ -31,6 +31,13 @@ def changed_params(lesson: Lesson) -> dict[str, Any]:
     return dict(oracle_for(lesson.scene).CHANGED)
 
 
+def lesson_named(name: str, changed: bool, tmp_path: Path) -> Lesson:
+    """The lesson ``name`` of lessons.toml, with its scene's CHANGED parameters if ``changed``
+    (the changed file written in ``tmp_path``)."""
+    lessons = load_lessons(changed_lessons_file(tmp_path)) if changed else load_lessons()
+    return lessons[name]
+
+
 def changed_lessons_file(tmp_path: Path) -> Path:
     """A copy of lessons.toml with every lesson's parameters set to its scene's CHANGED."""
     out = []

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 from manim import VGroup
-from scene_support import changed_lessons_file
+from scene_support import lesson_named
 
 from scenes.kit import theme
 from scenes.kit.layout import drawn_size, glyphs_of
@@ -23,11 +23,6 @@ from scenes.kit.timeline import THINK_S, question_panel
 
 ASKING = [name for name, lesson in load_lessons().items() if lesson.question is not None]
 BOTH = pytest.mark.parametrize("changed", [False, True], ids=["defaults", "changed"])
-
-
-def _lesson(name: str, changed: bool, tmp_path: Path) -> Lesson:
-    lessons = load_lessons(changed_lessons_file(tmp_path)) if changed else load_lessons()
-    return lessons[name]
 
 
 def test_every_lesson_asks_a_question() -> None:
@@ -86,7 +81,7 @@ def test_a_band_without_room_is_refused_naming_both_sides(width: float, height: 
 def test_the_question_is_asked_then_the_picture_holds_then_the_answer_is_said(
     built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
 ) -> None:
-    lesson = _lesson(name, changed, tmp_path)
+    lesson = lesson_named(name, changed, tmp_path)
     scene = built(lesson)
     asked = scene.question
     assert asked is not None and lesson.question is not None

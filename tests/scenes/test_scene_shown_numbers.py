@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from manim import MathTex
 from oracles import expected, shown, slowdowns
-from scene_support import changed_lessons_file
+from scene_support import lesson_named
 
 from scenes.kit.lessons import Lesson, load_lessons
 from scenes.kit.motion import LessonScene
@@ -19,17 +19,12 @@ from scenes.kit.numbers import fmt, numbers_in
 LESSONS = list(load_lessons())
 
 
-def _lesson(name: str, changed: bool, tmp_path: Path) -> Lesson:
-    lessons = load_lessons(changed_lessons_file(tmp_path)) if changed else load_lessons()
-    return lessons[name]
-
-
 @pytest.mark.parametrize("changed", [False, True], ids=["defaults", "changed"])
 @pytest.mark.parametrize("name", LESSONS)
 def test_every_number_shown_is_the_cores_value_under_the_rule(
     built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
 ) -> None:
-    lesson = _lesson(name, changed, tmp_path)
+    lesson = lesson_named(name, changed, tmp_path)
     scene = built(lesson)
     exp = expected(lesson, slowdowns(scene))
     seen = shown(scene)
@@ -54,7 +49,7 @@ def test_a_changed_lessons_file_changes_what_the_scene_shows(
     built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str
 ) -> None:
     before = set(shown(built(load_lessons()[name])).numbers)
-    changed = _lesson(name, True, tmp_path)
+    changed = lesson_named(name, True, tmp_path)
     after = set(shown(built(changed)).numbers)
     assert before != after
     # The changed parameters themselves are on screen (but for those a lesson shows only
@@ -69,7 +64,7 @@ def test_a_changed_lessons_file_changes_what_the_scene_shows(
 def test_the_derivation_shows_the_cores_latex_step_by_step_then_the_numbers(
     built: Callable[[Lesson], LessonScene], tmp_path: Path, changed: bool
 ) -> None:
-    lesson = _lesson("rebound-height-derivation", changed, tmp_path)
+    lesson = lesson_named("rebound-height-derivation", changed, tmp_path)
     scene = built(lesson)
     exp = expected(lesson, slowdowns(scene))
     seen = shown(scene)
@@ -103,7 +98,7 @@ def test_every_formula_shown_is_a_step_the_checker_proves(
 ) -> None:
     # The oracle derives each formula from the core's derivations and the parameters, and
     # proves the numeric ones with check_with (every derivation itself: tests/core).
-    lesson = _lesson(name, changed, tmp_path)
+    lesson = lesson_named(name, changed, tmp_path)
     scene = built(lesson)
     exp = expected(lesson, slowdowns(scene))
     assert set(shown(scene).tex) == exp.tex

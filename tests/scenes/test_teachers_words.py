@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 from manim import MathTex, Text
-from scene_support import changed_lessons_file
+from scene_support import lesson_named
 
 from scenes.kit.lessons import Lesson, load_lessons
 from scenes.kit.motion import LessonScene
@@ -35,11 +35,6 @@ EQUATION_NUMBER = re.compile(r"\((\d+)\)")
 EQUATION_WORDS = ("equation", "equations", "and", "or", "to")
 #: What a learner must not meet: the source text and its mistakes.
 SOURCE_WORDS = re.compile(r"\b(module|NCERT|misprint\w*|textbook)\b", re.IGNORECASE)
-
-
-def _lesson(name: str, changed: bool, tmp_path: Path) -> Lesson:
-    lessons = load_lessons(changed_lessons_file(tmp_path)) if changed else load_lessons()
-    return lessons[name]
 
 
 def _seen(scene: LessonScene) -> list[str]:
@@ -71,7 +66,7 @@ def _figures(number: str) -> int:
 def test_the_voice_never_says_a_zero_at_the_end_of_a_decimal(
     built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
 ) -> None:
-    scene = built(_lesson(name, changed, tmp_path))
+    scene = built(lesson_named(name, changed, tmp_path))
     assert scene.captions
     for shown, said in scene.captions:
         assert not TRAILING_ZERO.search(said), (shown, said)
@@ -82,7 +77,7 @@ def test_the_voice_never_says_a_zero_at_the_end_of_a_decimal(
 def test_an_equation_number_never_stands_alone(
     built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
 ) -> None:
-    scene = built(_lesson(name, changed, tmp_path))
+    scene = built(lesson_named(name, changed, tmp_path))
     for shown, said in scene.captions:
         for found in EQUATION_NUMBER.finditer(shown):
             before = shown[:found.start()].split()
@@ -97,7 +92,7 @@ def test_an_equation_number_never_stands_alone(
 def test_every_parameter_appears_only_as_the_lessons_file_gives_it(
     built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
 ) -> None:
-    lesson = _lesson(name, changed, tmp_path)
+    lesson = lesson_named(name, changed, tmp_path)
     scene = built(lesson)
     parameters = {abs(float(v)) for v in lesson.values.values()
                   if isinstance(v, int | float) and not isinstance(v, bool) and v != 0}
@@ -117,7 +112,7 @@ def test_every_parameter_appears_only_as_the_lessons_file_gives_it(
 def test_approx_stands_only_before_a_rounded_value_and_equals_never_before_one(
     built: Callable[[Lesson], LessonScene], tmp_path: Path, name: str, changed: bool
 ) -> None:
-    scene = built(_lesson(name, changed, tmp_path))
+    scene = built(lesson_named(name, changed, tmp_path))
     number = r"([+\u2212-]?\d+(?:\.\d+)?(?:\u00d710[⁻]?[⁰¹²³⁴⁵⁶⁷⁸⁹]+)?)(\s*%)?"
     for text in _seen(scene):
         for found in re.finditer(rf"(?:{APPROX}|\\approx)\s*{number}", text):
