@@ -119,15 +119,16 @@ def question_panel(prompt: str, choices: Sequence[str], *, width: float,
     if width <= 0 or height <= 0:
         raise ValueError(f"question_panel: width={width} and height={height} must both be "
                          "positive scene units; give the band the question is asked in")
+    at_small: list[VGroup] = []  # the layouts drawn at the last size tried, theme.SMALL
     for size in (theme.BODY, theme.SMALL):
         candidates = [layout(prompt, choices, size, width)
                       for layout in (_choices_in_a_row, _choices_beside, _choices_stacked)]
-        drawn = [panel for panel in candidates if panel is not None]
-        fitting = [panel for panel in drawn if panel.height <= height]
+        at_small = [panel for panel in candidates if panel is not None]
+        fitting = [panel for panel in at_small if panel.height <= height]
         if fitting:
             return fitting[0]
-    if drawn:
-        return min(drawn, key=lambda panel: panel.height)
+    if at_small:
+        return min(at_small, key=lambda panel: panel.height)
     column = _column(choices, theme.SMALL)
     panel = _over(theme.wrapped(prompt, theme.SMALL, theme.HIGHLIGHT, width), column)
     theme.fit_width(panel, width)
